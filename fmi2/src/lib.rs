@@ -1,0 +1,3 @@
+//! The shared FMI 2.0 co-simulation layer (work in progress).
+pub mod model;
+pub use model::*;

@@ -1,0 +1,82 @@
+//! What one FMU supplies to the shared layer: its description and a step.
+//!
+//! The layer owns the variable values (indexed by value reference), the FMI
+//! state machine, logging and FMU-state handling; a model only reads its
+//! parameters and inputs from [`Values`] and writes its outputs back.
+
+use model_description::ModelDescription;
+use serde::{de::DeserializeOwned, Serialize};
+
+/// Every variable's current value, indexed by value reference.
+///
+/// Each vector has one slot per variable of the description; only the slots
+/// whose variable has the matching base type are meaningful (Enumerations
+/// live in `integer`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Values {
+    pub real: Vec<f64>,
+    pub integer: Vec<i32>,
+    pub boolean: Vec<bool>,
+    pub string: Vec<String>,
+}
+
+/// Severity of a log message (maps to fmi2Status).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Severity {
+    Ok,
+    Warning,
+    Discard,
+    Error,
+    Fatal,
+}
+
+/// Logging from inside a model. `category` must be one of the description's
+/// log categories (e.g. "logStatusWarning", "logSolver"); the layer filters it
+/// by `fmi2SetDebugLogging` and forwards it to the importer's callback.
+pub trait Log {
+    fn log(&mut self, severity: Severity, category: &str, message: &str);
+}
+
+/// The result of a model's step (or initialization).
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepOutcome {
+    Ok,
+    /// Step done, with a warning already logged.
+    Warning,
+    /// The step could not be completed (e.g. a non-finite state): the layer
+    /// returns fmi2Discard and remembers the last successful time.
+    Discard(String),
+    /// The instance is unusable until reset: fmi2Error.
+    Error(String),
+}
+
+/// One FMU model. The layer creates it with `new` at fmi2Instantiate (values
+/// at their start values), calls `exit_initialization` once parameters are
+/// set, `calculate` whenever outputs are read before a step, and `do_step` for
+/// each communication step.
+pub trait Model: Sized + Send + Clone + Serialize + DeserializeOwned + 'static {
+    /// The description (built once, e.g. in a `OnceLock`).
+    fn description() -> &'static ModelDescription;
+
+    /// A fresh instance. `values` hold the start values.
+    fn new(values: &Values) -> Self;
+
+    /// fmi2ExitInitializationMode: validate parameters (refuse invalid ones with
+    /// `Err`, which the layer logs and returns as fmi2Error), build the internal
+    /// state, and write the initial outputs into `values`.
+    fn exit_initialization(
+        &mut self,
+        values: &mut Values,
+        start_time: f64,
+        log: &mut dyn Log,
+    ) -> Result<(), String>;
+
+    /// Compute calculated outputs from the current parameters/inputs while in
+    /// initialization mode (InitialUnknowns). Default: nothing.
+    fn calculate(&mut self, _values: &mut Values, _log: &mut dyn Log) -> Result<(), String> {
+        Ok(())
+    }
+
+    /// Advance from `t` to `t + h` (h > 0, finite, checked by the layer).
+    fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &mut dyn Log) -> StepOutcome;
+}

@@ -1,0 +1,1 @@
+//! The Dahlquist test FMU of the layer (to be written).
