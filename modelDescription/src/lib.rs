@@ -1,4 +1,89 @@
 //! The typed description of each FMU and its `modelDescription.xml` writer.
+//!
+//! One table per FMU ([`tables`]) is built with a [`Builder`]; from it come the
+//! value references the glue uses, the XML the FMU carries ([`ModelDescription::to_xml`])
+//! and its GUID ([`ModelDescription::guid`]).
 mod types;
 pub use types::*;
+mod builder;
+mod defaults;
+mod names;
+mod units;
+mod validate;
+mod xml;
+pub use builder::Builder;
+pub use defaults::standard_log_categories;
+pub use names::is_structured_name;
+pub use units::si_unit;
 pub mod tables;
+
+impl ModelDescription {
+    /// The variable called `name`, if any.
+    pub fn variable(&self, name: &str) -> Option<&Variable> {
+        self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// The value reference of `name`. Panics naming the variable if it is
+    /// missing: glue calls this once at startup, so a typo fails loudly there.
+    pub fn vr(&self, name: &str) -> u32 {
+        match self.variable(name) {
+            Some(v) => v.value_reference,
+            None => panic!("model description `{}` has no variable `{name}`", self.model_identifier),
+        }
+    }
+
+    /// The variables with `causality="output"`, in index order.
+    pub fn outputs(&self) -> impl Iterator<Item = &Variable> {
+        self.variables.iter().filter(|v| v.causality == Causality::Output)
+    }
+
+    /// The ModelStructure/InitialUnknowns set for co-simulation (FMI 2.0, 2.2.8):
+    /// outputs with initial approx/calculated, and calculated parameters, in index order.
+    pub fn initial_unknowns(&self) -> impl Iterator<Item = &Variable> {
+        self.variables.iter().filter(|v| match v.causality {
+            Causality::Output => {
+                matches!(v.effective_initial(), Some(Initial::Approx | Initial::Calculated))
+            }
+            Causality::CalculatedParameter => true,
+            _ => false,
+        })
+    }
+}
+
+impl Type {
+    /// The FMI base type its value lives in (Enumeration -> Integer).
+    pub fn base_type(&self) -> BaseType {
+        match self {
+            Type::Real { .. } => BaseType::Real,
+            Type::Integer { .. } | Type::Enumeration { .. } => BaseType::Integer,
+            Type::Boolean { .. } => BaseType::Boolean,
+            Type::String { .. } => BaseType::String,
+        }
+    }
+
+    /// Whether a start value is given.
+    pub fn has_start(&self) -> bool {
+        match self {
+            Type::Real { start, .. } => start.is_some(),
+            Type::Integer { start, .. } | Type::Enumeration { start, .. } => start.is_some(),
+            Type::Boolean { start } => start.is_some(),
+            Type::String { start } => start.is_some(),
+        }
+    }
+}
+
+impl Variable {
+    /// The FMI base type of this variable.
+    pub fn base_type(&self) -> BaseType {
+        self.ty.base_type()
+    }
+
+    /// `initial` as given, or the standard's default for the (causality,
+    /// variability) pair (FMI 2.0, table in 2.2.7); `None` where `initial` is
+    /// not allowed (inputs, independent) or the pair is illegal.
+    pub fn effective_initial(&self) -> Option<Initial> {
+        self.initial.or_else(|| validate::default_initial(self.causality, self.variability))
+    }
+}
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,224 @@
+//! Short methods that append variables in value-reference order.
+//!
+//! ```
+//! use model_description::{Builder, Variability};
+//! let mut b = Builder::new("Demo", "demo", "A demo FMU");
+//! let k = b.parameter_real("k", 1.0, "1/s", "rate", Variability::Fixed);
+//! let y = b.output_real("y", "m", "the output");
+//! let md = b.build();
+//! assert_eq!((md.vr("k"), md.vr("y")), (k, y));
+//! ```
+use crate::{
+    si_unit, standard_log_categories, Causality, CoSimCapabilities, DefaultExperiment, EnumType,
+    Initial, LogCategory, ModelDescription, Type, Unit, Variability, Variable,
+};
+
+/// Builds a [`ModelDescription`]; each variable method returns the new
+/// variable's value reference (= its index). Units used by a Real are declared
+/// automatically when [`si_unit`] knows them; others need [`Builder::unit`].
+pub struct Builder {
+    md: ModelDescription,
+}
+
+impl Builder {
+    /// A description with the standard log categories, the layer's default
+    /// capabilities, author/version of the project and no variables.
+    pub fn new(model_name: &'static str, model_identifier: &'static str, description: &'static str) -> Self {
+        Builder {
+            md: ModelDescription {
+                model_name,
+                model_identifier,
+                description,
+                author: "rdmv-fmu",
+                version: env!("CARGO_PKG_VERSION"),
+                generation_tool: concat!("rdmv-fmu model-description ", env!("CARGO_PKG_VERSION")),
+                units: Vec::new(),
+                enum_types: Vec::new(),
+                log_categories: standard_log_categories(),
+                capabilities: CoSimCapabilities::default(),
+                default_experiment: DefaultExperiment::default(),
+                variables: Vec::new(),
+            },
+        }
+    }
+
+    pub fn author(&mut self, author: &'static str) -> &mut Self {
+        self.md.author = author;
+        self
+    }
+
+    pub fn version(&mut self, version: &'static str) -> &mut Self {
+        self.md.version = version;
+        self
+    }
+
+    pub fn capabilities(&mut self, c: CoSimCapabilities) -> &mut Self {
+        self.md.capabilities = c;
+        self
+    }
+
+    /// DefaultExperiment: start, optional stop, communication step size.
+    pub fn default_experiment(&mut self, start: f64, stop: Option<f64>, step: f64) -> &mut Self {
+        self.md.default_experiment = DefaultExperiment { start_time: start, stop_time: stop, tolerance: None, step_size: step };
+        self
+    }
+
+    /// An extra log category, e.g. `("logSolver", "QP solver diagnostics")`.
+    pub fn log_category(&mut self, name: &'static str, description: &'static str) -> &mut Self {
+        self.md.log_categories.push(LogCategory { name, description });
+        self
+    }
+
+    /// A unit `si_unit` does not know (or with another factor/offset).
+    pub fn unit(&mut self, unit: Unit) -> &mut Self {
+        self.md.units.retain(|u| u.name != unit.name);
+        self.md.units.push(unit);
+        self
+    }
+
+    /// An Enumeration type: items (name, value, description).
+    pub fn enumeration(&mut self, name: &'static str, items: &[(&'static str, i32, &'static str)]) -> &mut Self {
+        self.md.enum_types.push(EnumType { name, items: items.to_vec() });
+        self
+    }
+
+    /// Appends any variable; its value reference is set to its index.
+    pub fn add(&mut self, name: &str, description: &str, causality: Causality, variability: Variability, initial: Option<Initial>, ty: Type) -> u32 {
+        if let Type::Real { unit: Some(u), .. } = &ty {
+            self.declare_unit(u);
+        }
+        let vr = self.md.variables.len() as u32;
+        self.md.variables.push(Variable {
+            name: name.to_string(),
+            value_reference: vr,
+            description: description.to_string(),
+            causality,
+            variability,
+            initial,
+            ty,
+        });
+        vr
+    }
+
+    fn declare_unit(&mut self, name: &'static str) {
+        if !self.md.units.iter().any(|u| u.name == name) {
+            if let Some(u) = si_unit(name) {
+                self.md.units.push(u);
+            }
+        }
+    }
+
+    /// Sets min and max of a Real variable added before.
+    pub fn range(&mut self, vr: u32, lo: f64, hi: f64) -> &mut Self {
+        match &mut self.md.variables[vr as usize].ty {
+            Type::Real { min, max, .. } => {
+                *min = Some(lo);
+                *max = Some(hi);
+            }
+            _ => panic!("range() on a non-Real variable"),
+        }
+        self
+    }
+
+    /// Sets min and max of an Integer variable added before.
+    pub fn range_integer(&mut self, vr: u32, lo: i32, hi: i32) -> &mut Self {
+        match &mut self.md.variables[vr as usize].ty {
+            Type::Integer { min, max, .. } => {
+                *min = Some(lo);
+                *max = Some(hi);
+            }
+            _ => panic!("range_integer() on a non-Integer variable"),
+        }
+        self
+    }
+
+    /// A Real parameter (initial exact). `unit` "" for none.
+    pub fn parameter_real(&mut self, name: &str, start: f64, unit: &'static str, description: &str, variability: Variability) -> u32 {
+        self.add(name, description, Causality::Parameter, variability, None, real(Some(start), unit))
+    }
+
+    pub fn parameter_integer(&mut self, name: &str, start: i32, description: &str, variability: Variability) -> u32 {
+        self.add(name, description, Causality::Parameter, variability, None, Type::Integer { start: Some(start), min: None, max: None })
+    }
+
+    pub fn parameter_boolean(&mut self, name: &str, start: bool, description: &str, variability: Variability) -> u32 {
+        self.add(name, description, Causality::Parameter, variability, None, Type::Boolean { start: Some(start) })
+    }
+
+    pub fn parameter_string(&mut self, name: &str, start: &str, description: &str, variability: Variability) -> u32 {
+        self.add(name, description, Causality::Parameter, variability, None, Type::String { start: Some(start.to_string()) })
+    }
+
+    /// A fixed Enumeration parameter of type `declared_type` (declare it with
+    /// [`Builder::enumeration`]).
+    pub fn parameter_enum(&mut self, name: &str, declared_type: &'static str, start: i32, description: &str) -> u32 {
+        self.add(name, description, Causality::Parameter, Variability::Fixed, None, Type::Enumeration { declared_type, start: Some(start) })
+    }
+
+    /// A calculated parameter (computed at initialization from parameters).
+    pub fn calculated_parameter_real(&mut self, name: &str, unit: &'static str, description: &str) -> u32 {
+        self.add(name, description, Causality::CalculatedParameter, Variability::Fixed, Some(Initial::Calculated), real(None, unit))
+    }
+
+    /// A continuous Real input with its start value.
+    pub fn input_real(&mut self, name: &str, start: f64, unit: &'static str, description: &str) -> u32 {
+        self.add(name, description, Causality::Input, Variability::Continuous, None, real(Some(start), unit))
+    }
+
+    pub fn input_integer(&mut self, name: &str, start: i32, description: &str) -> u32 {
+        self.add(name, description, Causality::Input, Variability::Discrete, None, Type::Integer { start: Some(start), min: None, max: None })
+    }
+
+    pub fn input_boolean(&mut self, name: &str, start: bool, description: &str) -> u32 {
+        self.add(name, description, Causality::Input, Variability::Discrete, None, Type::Boolean { start: Some(start) })
+    }
+
+    /// A continuous Real output, initial calculated.
+    pub fn output_real(&mut self, name: &str, unit: &'static str, description: &str) -> u32 {
+        self.add(name, description, Causality::Output, Variability::Continuous, Some(Initial::Calculated), real(None, unit))
+    }
+
+    /// A discrete Real output (changes only at communication points), initial calculated.
+    pub fn output_real_discrete(&mut self, name: &str, unit: &'static str, description: &str) -> u32 {
+        self.add(name, description, Causality::Output, Variability::Discrete, Some(Initial::Calculated), real(None, unit))
+    }
+
+    /// A discrete Integer output, initial calculated.
+    pub fn output_integer(&mut self, name: &str, description: &str) -> u32 {
+        self.add(name, description, Causality::Output, Variability::Discrete, Some(Initial::Calculated), Type::Integer { start: None, min: None, max: None })
+    }
+
+    /// A discrete Boolean output, initial calculated.
+    pub fn output_boolean(&mut self, name: &str, description: &str) -> u32 {
+        self.add(name, description, Causality::Output, Variability::Discrete, Some(Initial::Calculated), Type::Boolean { start: None })
+    }
+
+    /// A continuous Real local (internal, readable), initial calculated.
+    pub fn local_real(&mut self, name: &str, unit: &'static str, description: &str) -> u32 {
+        self.add(name, description, Causality::Local, Variability::Continuous, Some(Initial::Calculated), real(None, unit))
+    }
+
+    /// A discrete Integer local, initial calculated.
+    pub fn local_integer(&mut self, name: &str, description: &str) -> u32 {
+        self.add(name, description, Causality::Local, Variability::Discrete, Some(Initial::Calculated), Type::Integer { start: None, min: None, max: None })
+    }
+
+    /// The description; panics with every rule broken (tables are code: a
+    /// broken one is a bug that the tables' unit tests catch).
+    pub fn build(self) -> ModelDescription {
+        let id = self.md.model_identifier;
+        match self.try_build() {
+            Ok(md) => md,
+            Err(e) => panic!("model description `{id}` is invalid:\n  {}", e.join("\n  ")),
+        }
+    }
+
+    /// The description, or every rule broken.
+    pub fn try_build(self) -> Result<ModelDescription, Vec<String>> {
+        self.md.validate().map(|()| self.md)
+    }
+}
+
+fn real(start: Option<f64>, unit: &'static str) -> Type {
+    Type::Real { start, unit: (!unit.is_empty()).then_some(unit), min: None, max: None }
+}

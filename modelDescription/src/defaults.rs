@@ -1,0 +1,40 @@
+//! Defaults the project's FMUs share: log categories and capability flags.
+use crate::{CoSimCapabilities, DefaultExperiment, LogCategory};
+
+/// The standard log categories every FMU of the project declares (FMI 2.0, 2.2.4).
+pub fn standard_log_categories() -> Vec<LogCategory> {
+    vec![
+        LogCategory { name: "logStatusWarning", description: "Log messages with fmi2Warning status" },
+        LogCategory { name: "logStatusDiscard", description: "Log messages with fmi2Discard status" },
+        LogCategory { name: "logStatusError", description: "Log messages with fmi2Error status" },
+        LogCategory { name: "logStatusFatal", description: "Log messages with fmi2Fatal status" },
+        LogCategory { name: "logStatusPending", description: "Log messages with fmi2Pending status" },
+        LogCategory { name: "logAll", description: "Log all messages" },
+        LogCategory { name: "logCalls", description: "Log every FMI function call" },
+    ]
+}
+
+/// What the shared layer supports: variable steps, FMU state get/set and
+/// serialization, no interpolation, no derivatives, many instances per process.
+impl Default for CoSimCapabilities {
+    fn default() -> Self {
+        CoSimCapabilities {
+            needs_execution_tool: false,
+            can_handle_variable_communication_step_size: true,
+            can_interpolate_inputs: false,
+            max_output_derivative_order: 0,
+            can_run_asynchronuously: false,
+            can_be_instantiated_only_once_per_process: false,
+            can_not_use_memory_management_functions: true,
+            can_get_and_set_fmu_state: true,
+            can_serialize_fmu_state: true,
+            provides_directional_derivative: false,
+        }
+    }
+}
+
+impl Default for DefaultExperiment {
+    fn default() -> Self {
+        DefaultExperiment { start_time: 0.0, stop_time: Some(10.0), tolerance: None, step_size: 0.01 }
+    }
+}

@@ -1,0 +1,299 @@
+//! `modelDescription.xml` (FMI 2.0 schema, co-simulation) and the GUID derived from it.
+use crate::{BaseUnit, Causality, Initial, ModelDescription, Type, Variability};
+use std::fmt::Write;
+
+/// Namespace of the project's GUIDs (a v5 UUID of the project's name).
+fn guid_namespace() -> uuid::Uuid {
+    uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_URL, b"urn:rdmv-fmu:modelDescription")
+}
+
+impl ModelDescription {
+    /// The GUID: a v5 UUID over the canonical XML without its guid attribute,
+    /// formatted `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`. Any change of the
+    /// description changes it; the same description always gives the same one.
+    pub fn guid(&self) -> String {
+        let content = self.write_xml(None);
+        uuid::Uuid::new_v5(&guid_namespace(), content.as_bytes()).braced().to_string()
+    }
+
+    /// The `modelDescription.xml` text: deterministic (no timestamps), escaped.
+    pub fn to_xml(&self) -> String {
+        self.write_xml(Some(&self.guid()))
+    }
+
+    fn write_xml(&self, guid: Option<&str>) -> String {
+        let mut x = String::with_capacity(4096 + 300 * self.variables.len());
+        x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+        x.push_str("<fmiModelDescription");
+        attr(&mut x, "fmiVersion", "2.0");
+        attr(&mut x, "modelName", self.model_name);
+        if let Some(g) = guid {
+            attr(&mut x, "guid", g);
+        }
+        attr(&mut x, "description", self.description);
+        attr(&mut x, "author", self.author);
+        attr(&mut x, "version", self.version);
+        attr(&mut x, "generationTool", self.generation_tool);
+        attr(&mut x, "variableNamingConvention", "structured");
+        x.push_str(">\n");
+        self.write_cosim(&mut x);
+        self.write_units(&mut x);
+        self.write_types(&mut x);
+        if !self.log_categories.is_empty() {
+            x.push_str("  <LogCategories>\n");
+            for c in &self.log_categories {
+                x.push_str("    <Category");
+                attr(&mut x, "name", c.name);
+                attr(&mut x, "description", c.description);
+                x.push_str("/>\n");
+            }
+            x.push_str("  </LogCategories>\n");
+        }
+        let de = &self.default_experiment;
+        x.push_str("  <DefaultExperiment");
+        attr(&mut x, "startTime", &real(de.start_time));
+        if let Some(t) = de.stop_time {
+            attr(&mut x, "stopTime", &real(t));
+        }
+        if let Some(t) = de.tolerance {
+            attr(&mut x, "tolerance", &real(t));
+        }
+        attr(&mut x, "stepSize", &real(de.step_size));
+        x.push_str("/>\n");
+        self.write_variables(&mut x);
+        self.write_structure(&mut x);
+        x.push_str("</fmiModelDescription>\n");
+        x
+    }
+
+    fn write_cosim(&self, x: &mut String) {
+        let c = &self.capabilities;
+        x.push_str("  <CoSimulation");
+        attr(x, "modelIdentifier", self.model_identifier);
+        let flags = [
+            ("needsExecutionTool", c.needs_execution_tool),
+            ("canHandleVariableCommunicationStepSize", c.can_handle_variable_communication_step_size),
+            ("canInterpolateInputs", c.can_interpolate_inputs),
+        ];
+        for (n, v) in flags {
+            attr(x, n, bool_str(v));
+        }
+        attr(x, "maxOutputDerivativeOrder", &c.max_output_derivative_order.to_string());
+        let flags = [
+            ("canRunAsynchronuously", c.can_run_asynchronuously),
+            ("canBeInstantiatedOnlyOncePerProcess", c.can_be_instantiated_only_once_per_process),
+            ("canNotUseMemoryManagementFunctions", c.can_not_use_memory_management_functions),
+            ("canGetAndSetFMUstate", c.can_get_and_set_fmu_state),
+            ("canSerializeFMUstate", c.can_serialize_fmu_state),
+            ("providesDirectionalDerivative", c.provides_directional_derivative),
+        ];
+        for (n, v) in flags {
+            attr(x, n, bool_str(v));
+        }
+        x.push_str("/>\n");
+    }
+
+    fn write_units(&self, x: &mut String) {
+        if self.units.is_empty() {
+            return;
+        }
+        x.push_str("  <UnitDefinitions>\n");
+        for u in &self.units {
+            x.push_str("    <Unit");
+            attr(x, "name", u.name);
+            x.push_str(">\n      <BaseUnit");
+            let BaseUnit { kg, m, s, a, k, mol, cd, rad } = u.base;
+            for (n, e) in [("kg", kg), ("m", m), ("s", s), ("A", a), ("K", k), ("mol", mol), ("cd", cd), ("rad", rad)] {
+                if e != 0 {
+                    attr(x, n, &e.to_string());
+                }
+            }
+            if u.factor != 1.0 {
+                attr(x, "factor", &real(u.factor));
+            }
+            if u.offset != 0.0 {
+                attr(x, "offset", &real(u.offset));
+            }
+            x.push_str("/>\n    </Unit>\n");
+        }
+        x.push_str("  </UnitDefinitions>\n");
+    }
+
+    fn write_types(&self, x: &mut String) {
+        if self.enum_types.is_empty() {
+            return;
+        }
+        x.push_str("  <TypeDefinitions>\n");
+        for e in &self.enum_types {
+            x.push_str("    <SimpleType");
+            attr(x, "name", e.name);
+            x.push_str(">\n      <Enumeration>\n");
+            for (n, v, d) in &e.items {
+                x.push_str("        <Item");
+                attr(x, "name", n);
+                attr(x, "value", &v.to_string());
+                if !d.is_empty() {
+                    attr(x, "description", d);
+                }
+                x.push_str("/>\n");
+            }
+            x.push_str("      </Enumeration>\n    </SimpleType>\n");
+        }
+        x.push_str("  </TypeDefinitions>\n");
+    }
+
+    fn write_variables(&self, x: &mut String) {
+        x.push_str("  <ModelVariables>\n");
+        for (i, v) in self.variables.iter().enumerate() {
+            let _ = writeln!(x, "    <!-- index {} -->", i + 1);
+            x.push_str("    <ScalarVariable");
+            attr(x, "name", &v.name);
+            attr(x, "valueReference", &v.value_reference.to_string());
+            if !v.description.is_empty() {
+                attr(x, "description", &v.description);
+            }
+            attr(x, "causality", causality(v.causality));
+            attr(x, "variability", variability(v.variability));
+            if let Some(i) = v.initial {
+                attr(x, "initial", initial(i));
+            }
+            x.push_str(">\n      ");
+            match &v.ty {
+                Type::Real { start, unit, min, max } => {
+                    x.push_str("<Real");
+                    if let Some(u) = unit {
+                        attr(x, "unit", u);
+                    }
+                    opt(x, "min", min.map(real));
+                    opt(x, "max", max.map(real));
+                    opt(x, "start", start.map(real));
+                }
+                Type::Integer { start, min, max } => {
+                    x.push_str("<Integer");
+                    opt(x, "min", min.map(|v| v.to_string()));
+                    opt(x, "max", max.map(|v| v.to_string()));
+                    opt(x, "start", start.map(|v| v.to_string()));
+                }
+                Type::Boolean { start } => {
+                    x.push_str("<Boolean");
+                    opt(x, "start", start.map(|b| bool_str(b).to_string()));
+                }
+                Type::String { start } => {
+                    x.push_str("<String");
+                    opt(x, "start", start.clone());
+                }
+                Type::Enumeration { declared_type, start } => {
+                    x.push_str("<Enumeration");
+                    attr(x, "declaredType", declared_type);
+                    opt(x, "start", start.map(|v| v.to_string()));
+                }
+            }
+            x.push_str("/>\n    </ScalarVariable>\n");
+        }
+        x.push_str("  </ModelVariables>\n");
+    }
+
+    fn write_structure(&self, x: &mut String) {
+        x.push_str("  <ModelStructure>\n");
+        let index = |v: &crate::Variable| v.value_reference as usize + 1;
+        let outputs: Vec<usize> = self.outputs().map(index).collect();
+        if !outputs.is_empty() {
+            x.push_str("    <Outputs>\n");
+            for i in outputs {
+                let _ = writeln!(x, "      <Unknown index=\"{i}\"/>");
+            }
+            x.push_str("    </Outputs>\n");
+        }
+        let initial: Vec<usize> = self.initial_unknowns().map(index).collect();
+        if !initial.is_empty() {
+            x.push_str("    <InitialUnknowns>\n");
+            for i in initial {
+                let _ = writeln!(x, "      <Unknown index=\"{i}\"/>");
+            }
+            x.push_str("    </InitialUnknowns>\n");
+        }
+        x.push_str("  </ModelStructure>\n");
+    }
+}
+
+fn attr(x: &mut String, name: &str, value: &str) {
+    x.push(' ');
+    x.push_str(name);
+    x.push_str("=\"");
+    escape_into(x, value);
+    x.push('"');
+}
+
+fn opt(x: &mut String, name: &str, value: Option<String>) {
+    if let Some(v) = value {
+        attr(x, name, &v);
+    }
+}
+
+/// XML attribute escaping; control characters other than tab/newline are
+/// not representable in XML 1.0 and are dropped.
+fn escape_into(x: &mut String, s: &str) {
+    for c in s.chars() {
+        match c {
+            '&' => x.push_str("&amp;"),
+            '<' => x.push_str("&lt;"),
+            '>' => x.push_str("&gt;"),
+            '"' => x.push_str("&quot;"),
+            '\'' => x.push_str("&apos;"),
+            '\n' => x.push_str("&#10;"),
+            '\t' => x.push_str("&#9;"),
+            '\r' => x.push_str("&#13;"),
+            c if (c as u32) < 0x20 => {}
+            c => x.push(c),
+        }
+    }
+}
+
+/// An xs:double that parses back to the same f64 (shortest round-trip form).
+fn real(v: f64) -> String {
+    if v.is_nan() {
+        "NaN".into()
+    } else if v.is_infinite() {
+        if v > 0.0 { "INF".into() } else { "-INF".into() }
+    } else {
+        let a = v.abs();
+        if a != 0.0 && !(1e-5..1e16).contains(&a) {
+            format!("{v:e}")
+        } else {
+            format!("{v}")
+        }
+    }
+}
+
+fn bool_str(b: bool) -> &'static str {
+    if b { "true" } else { "false" }
+}
+
+fn causality(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+        Causality::Local => "local",
+        Causality::Independent => "independent",
+    }
+}
+
+fn variability(v: Variability) -> &'static str {
+    match v {
+        Variability::Constant => "constant",
+        Variability::Fixed => "fixed",
+        Variability::Tunable => "tunable",
+        Variability::Discrete => "discrete",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn initial(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Approx => "approx",
+        Initial::Calculated => "calculated",
+    }
+}
