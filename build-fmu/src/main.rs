@@ -1,1 +1,79 @@
-fn main() {}
+//! `cargo run --release -p build-fmu [-- [--no-build] [--out DIR] [modelIdentifier...]]`
+//!
+//! Builds every FMU's cdylib in release mode (one cargo invocation), then
+//! writes `<target>/fmu/<modelIdentifier>.fmu`: `modelDescription.xml` from the
+//! FMU's table, `binaries/linux64/<modelIdentifier>.so`, `documentation/`.
+//! `<target>` is `$CARGO_TARGET_DIR` or the workspace's `target/`.
+mod pack;
+mod registry;
+mod symbols;
+
+use std::path::PathBuf;
+use std::process::{Command, ExitCode};
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("build-fmu: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run() -> Result<(), String> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let root = root.canonicalize().map_err(|e| format!("workspace root: {e}"))?;
+    let target = match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(t) if !t.is_empty() => std::env::current_dir().map_err(|e| e.to_string())?.join(t),
+        _ => root.join("target"),
+    };
+    let mut out = target.join("fmu");
+    let mut build = true;
+    let mut only = Vec::new();
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--no-build" => build = false,
+            "--out" => out = PathBuf::from(args.next().ok_or("--out needs a directory")?),
+            "-h" | "--help" => {
+                println!("usage: build-fmu [--no-build] [--out DIR] [modelIdentifier...]");
+                return Ok(());
+            }
+            id => only.push(id.to_string()),
+        }
+    }
+    let fmus: Vec<_> = registry::FMUS
+        .iter()
+        .map(|f| ((f.description)(), f))
+        .filter(|(md, _)| only.is_empty() || only.iter().any(|o| o == md.model_identifier))
+        .collect();
+    if fmus.is_empty() {
+        return Err(format!("no FMU matches {only:?}"));
+    }
+    for (md, _) in &fmus {
+        md.validate().map_err(|e| format!("{} is invalid:\n  {}", md.model_identifier, e.join("\n  ")))?;
+    }
+    if build {
+        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+        let mut cmd = Command::new(cargo);
+        cmd.current_dir(&root).args(["build", "--release"]);
+        for (_, f) in &fmus {
+            cmd.args(["-p", f.package]);
+        }
+        eprintln!("build-fmu: {cmd:?}");
+        let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
+        if !status.success() {
+            return Err(format!("cargo build failed ({status})"));
+        }
+    }
+    std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    for (md, f) in &fmus {
+        let so = target.join("release").join(format!("lib{}.so", f.lib));
+        symbols::check_exports(&so)?;
+        let path = out.join(format!("{}.fmu", md.model_identifier));
+        pack::write_fmu(&path, md, &so, &root, f.docs)?;
+        println!("{}", path.display());
+    }
+    Ok(())
+}

@@ -285,3 +285,10 @@ fn every_table_is_valid() {
         roxmltree::Document::parse(&md.to_xml()).unwrap();
     }
 }
+
+#[test]
+fn zz_dump_sample() {
+    if let Ok(p) = std::env::var("DUMP_SAMPLE_XML") {
+        std::fs::write(p, sample().to_xml()).unwrap();
+    }
+}

@@ -1,0 +1,97 @@
+//! Writes one `.fmu` (a zip in the FMI 2.0 layout) with fixed timestamps.
+use model_description::{Causality, ModelDescription, Type};
+use std::io::Write;
+use std::path::Path;
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipWriter};
+
+pub fn write_fmu(path: &Path, md: &ModelDescription, so: &Path, root: &Path, docs: &[&str]) -> Result<(), String> {
+    let lib = std::fs::read(so).map_err(|e| format!("{}: {e} (was the cdylib built?)", so.display()))?;
+    let tmp = path.with_extension("fmu.tmp");
+    let file = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
+    let mut zip = ZipWriter::new(file);
+    let opts = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Deflated)
+        .last_modified_time(DateTime::DEFAULT)
+        .unix_permissions(0o644);
+    let z = |e: zip::result::ZipError| format!("{}: {e}", path.display());
+    let add = |zip: &mut ZipWriter<std::fs::File>, name: &str, data: &[u8], mode: u32| -> Result<(), String> {
+        zip.start_file(name, opts.unix_permissions(mode)).map_err(z)?;
+        zip.write_all(data).map_err(|e| e.to_string())
+    };
+    add(&mut zip, "modelDescription.xml", md.to_xml().as_bytes(), 0o644)?;
+    add(&mut zip, &format!("binaries/linux64/{}.so", md.model_identifier), &lib, 0o755)?;
+    let mut names = Vec::new();
+    for d in docs {
+        let src = root.join(d);
+        let data = std::fs::read(&src).map_err(|e| format!("documentation {}: {e}", src.display()))?;
+        let name = Path::new(d).file_name().unwrap().to_string_lossy().to_string();
+        add(&mut zip, &format!("documentation/{name}"), &data, 0o644)?;
+        names.push(name);
+    }
+    add(&mut zip, "documentation/index.html", index_html(md, &names).as_bytes(), 0o644)?;
+    zip.finish().map_err(z)?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// documentation/index.html: what the FMU is, its variables, its documents.
+fn index_html(md: &ModelDescription, docs: &[String]) -> String {
+    let mut h = String::new();
+    h.push_str("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>");
+    h.push_str(&esc(md.model_name));
+    h.push_str("</title></head><body>\n<h1>");
+    h.push_str(&esc(md.model_name));
+    h.push_str("</h1>\n<p>");
+    h.push_str(&esc(md.description));
+    h.push_str(&format!(
+        "</p>\n<p>FMI 2.0 co-simulation, modelIdentifier <code>{}</code>, version {}, GUID <code>{}</code>, default step {} s.</p>\n",
+        esc(md.model_identifier),
+        esc(md.version),
+        md.guid(),
+        md.default_experiment.step_size
+    ));
+    if !docs.is_empty() {
+        h.push_str("<h2>Documents</h2>\n<ul>\n");
+        for d in docs {
+            h.push_str(&format!("<li><a href=\"{0}\">{0}</a></li>\n", esc(d)));
+        }
+        h.push_str("</ul>\n");
+    }
+    for (title, causality) in [
+        ("Inputs", Causality::Input),
+        ("Outputs", Causality::Output),
+        ("Parameters", Causality::Parameter),
+        ("Calculated parameters", Causality::CalculatedParameter),
+        ("Locals", Causality::Local),
+    ] {
+        let vars: Vec<_> = md.variables.iter().filter(|v| v.causality == causality).collect();
+        if vars.is_empty() {
+            continue;
+        }
+        h.push_str(&format!("<h2>{title}</h2>\n<table border=\"1\">\n<tr><th>name</th><th>type</th><th>unit</th><th>start</th><th>description</th></tr>\n"));
+        for v in vars {
+            let (ty, unit, start) = match &v.ty {
+                Type::Real { start, unit, .. } => ("Real", unit.unwrap_or(""), start.map(|s| s.to_string())),
+                Type::Integer { start, .. } => ("Integer", "", start.map(|s| s.to_string())),
+                Type::Boolean { start } => ("Boolean", "", start.map(|s| s.to_string())),
+                Type::String { start } => ("String", "", start.clone()),
+                Type::Enumeration { declared_type, start } => (*declared_type, "", start.map(|s| s.to_string())),
+            };
+            h.push_str(&format!(
+                "<tr><td><code>{}</code></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+                esc(&v.name),
+                esc(ty),
+                esc(unit),
+                esc(&start.unwrap_or_default()),
+                esc(&v.description)
+            ));
+        }
+        h.push_str("</table>\n");
+    }
+    h.push_str("</body></html>\n");
+    h
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}

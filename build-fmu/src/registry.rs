@@ -1,0 +1,20 @@
+//! The FMUs build-fmu packs: one line each.
+#[allow(unused_imports)]
+use model_description::{tables, ModelDescription};
+
+/// One FMU: the cargo package of its cdylib, the library's file stem
+/// (`lib<stem>.so`), its description and the documents shipped with it.
+pub struct Fmu {
+    pub package: &'static str,
+    pub lib: &'static str,
+    pub description: fn() -> ModelDescription,
+    /// Repository-relative paths copied into `documentation/`.
+    pub docs: &'static [&'static str],
+}
+
+/// Every FMU of the project. Adding one is one line, e.g.
+/// `Fmu { package: "fmu-plant", lib: "rdmv_plant", description: tables::plant::description, docs: &["fmu-plant/MODEL.md"] },`
+pub const FMUS: &[Fmu] = &[
+    // enabled once the Dahlquist table lands (h1):
+    // Fmu { package: "dahlquist", lib: "dahlquist", description: tables::dahlquist::description, docs: &[] },
+];

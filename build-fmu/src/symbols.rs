@@ -1,0 +1,55 @@
+//! Checks the dynamic symbols a built library exports (`nm -D --defined-only`).
+use std::path::Path;
+use std::process::Command;
+
+/// The FMI 2.0 co-simulation API (common + CS functions): all must be exported.
+pub const FMI2_CS_FUNCTIONS: &[&str] = &[
+    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate",
+    "fmi2FreeInstance", "fmi2SetupExperiment", "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2GetReal", "fmi2GetInteger",
+    "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger", "fmi2SetBoolean",
+    "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+];
+
+/// Symbols the linker itself may define in a shared object.
+const LINKER_SYMBOLS: &[&str] = &["_init", "_fini", "_edata", "_end", "__bss_start", "_DYNAMIC", "_GLOBAL_OFFSET_TABLE_"];
+
+/// `Ok` if `so` exports every FMI 2.0 CS function and no other symbol of
+/// ours; otherwise the missing and the extra symbols.
+pub fn check_exports(so: &Path) -> Result<(), String> {
+    let out = Command::new("nm")
+        .args(["-D", "--defined-only", "--format=posix"])
+        .arg(so)
+        .output()
+        .map_err(|e| format!("cannot run `nm` (binutils) on {}: {e}", so.display()))?;
+    if !out.status.success() {
+        return Err(format!("nm failed on {}: {}", so.display(), String::from_utf8_lossy(&out.stderr)));
+    }
+    let text = String::from_utf8_lossy(&out.stdout);
+    // posix format: "name type value [size]"; type 'A' marks version definitions
+    let exported: Vec<&str> = text
+        .lines()
+        .filter_map(|l| {
+            let mut f = l.split_whitespace();
+            let name = f.next()?;
+            let ty = f.next()?;
+            (ty != "A").then_some(name)
+        })
+        .map(|n| n.split('@').next().unwrap_or(n))
+        .collect();
+    let missing: Vec<&str> = FMI2_CS_FUNCTIONS.iter().copied().filter(|f| !exported.contains(f)).collect();
+    let extra: Vec<&str> = exported
+        .iter()
+        .copied()
+        .filter(|s| !FMI2_CS_FUNCTIONS.contains(s) && !LINKER_SYMBOLS.contains(s))
+        .collect();
+    if missing.is_empty() && extra.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("{}: missing exports {missing:?}, unexpected exports {extra:?}", so.display()))
+    }
+}
