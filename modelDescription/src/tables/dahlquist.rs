@@ -1,1 +1,51 @@
-//! The Dahlquist test FMU of the layer (to be written).
+//! The Dahlquist test FMU of the FMI layer: x' = -k x + u.
+//!
+//! Not from the paper: the layer's own test model, with one variable of each
+//! base type and each settable kind, so every getter/setter and permission
+//! rule of the layer is exercised.
+use crate::{Builder, Causality, ModelDescription, Type, Variability};
+
+/// Value references, in table order (the builder checks `vr == index`).
+pub mod vr {
+    pub const TIME: u32 = 0;
+    pub const X: u32 = 1;
+    pub const X0: u32 = 2;
+    pub const K: u32 = 3;
+    pub const U: u32 = 4;
+    pub const STEPS: u32 = 5;
+    pub const PANIC_ON_STEP: u32 = 6;
+    pub const LABEL: u32 = 7;
+}
+
+/// The description of `dahlquist`.
+pub fn description() -> ModelDescription {
+    let mut b = Builder::new("Dahlquist", "dahlquist", "Dahlquist test equation x' = -k*x + u, solved exactly per step");
+    b.log_category("logSolver", "Solver diagnostics (one line per step)");
+    b.default_experiment(0.0, Some(10.0), 0.1);
+    let vrs = [
+        b.add("time", "Simulation time", Causality::Independent, Variability::Continuous, None, Type::Real { start: None, unit: Some("s"), min: None, max: None }),
+        b.output_real("x", "", "State x, the output"),
+        b.parameter_real("x0", 1.0, "", "Initial value of x", Variability::Fixed),
+        b.parameter_real("k", 1.0, "1/s", "Decay rate k (tunable)", Variability::Tunable),
+        b.input_real("u", 0.0, "1/s", "Input u, held over a step"),
+        b.output_integer("steps", "Number of completed steps"),
+        b.parameter_boolean("panicOnStep", false, "Panic in the next step (tests the layer's panic containment)", Variability::Tunable),
+        b.parameter_string("label", "dahlquist", "Label shown in the solver log", Variability::Fixed),
+    ];
+    assert_eq!(vrs, [vr::TIME, vr::X, vr::X0, vr::K, vr::U, vr::STEPS, vr::PANIC_ON_STEP, vr::LABEL]);
+    b.build()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_is_valid_and_numbered_in_order() {
+        let md = description();
+        assert_eq!(md.vr("x"), vr::X);
+        assert_eq!(md.vr("label"), vr::LABEL);
+        assert!(md.log_categories.iter().any(|c| c.name == "logSolver"));
+        assert_eq!(md.outputs().count(), 2);
+    }
+}

@@ -1,0 +1,507 @@
+//! The FMI 2.0 functions, written once, generic over the model. The
+//! [`export_fmi2!`](crate::export_fmi2) macro exports each as a thin
+//! `extern "C"` wrapper; these functions are the whole behaviour.
+//!
+//! # Safety
+//! Every function here is `unsafe`: its pointer arguments must satisfy the FMI
+//! 2.0 standard (NULL where the layer checks for it is handled, anything else
+//! must be valid for the documented length).
+
+#![allow(clippy::missing_safety_doc)] // the contract is the module doc
+
+use crate::access::{lookup, may_set};
+use crate::ffi::*;
+use crate::instance::{fnv1a, guard, instance, panic_message, retire, slice, slice_mut, Instance};
+use crate::logging::{cstring, log_without_instance, Logger};
+use crate::model::{Model, Severity, StepOutcome};
+use crate::state::{self, State};
+use model_description::{BaseType, Causality};
+use std::ffi::CStr;
+use std::os::raw::{c_char, c_int};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+/// A communication point is "the last one" if it differs from it by at most
+/// this times (1 + |t|): far above rounding of t + h, far below any real step.
+pub const COMMUNICATION_POINT_RTOL: f64 = 1e-12;
+
+pub fn get_types_platform() -> *const c_char {
+    TYPES_PLATFORM.as_ptr()
+}
+
+pub fn get_version() -> *const c_char {
+    VERSION.as_ptr()
+}
+
+/// fmi2Instantiate: NULL (with a log line where a logger exists) on missing
+/// callbacks, a NULL/empty name, a wrong GUID or an interface type other than
+/// co-simulation.
+pub unsafe fn instantiate<M: Model>(
+    instance_name: fmi2String,
+    fmu_type: c_int,
+    fmu_guid: fmi2String,
+    _fmu_resource_location: fmi2String,
+    functions: *const fmi2CallbackFunctions,
+    _visible: fmi2Boolean,
+    logging_on: fmi2Boolean,
+) -> fmi2Component {
+    if functions.is_null() {
+        return std::ptr::null_mut();
+    }
+    let f = *functions;
+    let Some(logger) = f.logger else {
+        return std::ptr::null_mut();
+    };
+    let env = f.componentEnvironment;
+    let refuse = |msg: String| {
+        log_without_instance(logger, env, instance_name, &format!("fmi2Instantiate: {msg}"));
+        std::ptr::null_mut()
+    };
+    let result = catch_unwind(AssertUnwindSafe(|| {
+        if instance_name.is_null() || *instance_name == 0 {
+            return Err("instanceName is NULL or empty".to_string());
+        }
+        let md = M::description();
+        let expected = md.guid();
+        if fmu_guid.is_null() {
+            return Err(format!("fmuGUID is NULL, expected {expected}"));
+        }
+        let given = CStr::from_ptr(fmu_guid).to_string_lossy();
+        if given != expected {
+            return Err(format!(
+                "wrong GUID {given}: this is {} with GUID {expected} (modelDescription.xml and binary differ?)",
+                md.model_identifier
+            ));
+        }
+        match fmi2Type::from_c(fmu_type) {
+            Some(fmi2Type::fmi2CoSimulation) => {}
+            Some(fmi2Type::fmi2ModelExchange) => {
+                return Err(format!("{} supports co-simulation only, not model exchange", md.model_identifier))
+            }
+            None => return Err(format!("unknown fmuType {fmu_type}")),
+        }
+        let name = CStr::from_ptr(instance_name);
+        let log = Logger::new(logger, env, name, md, logging_on != fmi2False);
+        let mut inst = Box::new(Instance::<M>::new(log, fnv1a(expected.as_bytes())));
+        inst.log.call(|| format!("fmi2Instantiate: {} GUID {expected}", md.model_identifier));
+        Ok(Box::into_raw(inst) as fmi2Component)
+    }));
+    match result {
+        Ok(Ok(c)) => c,
+        Ok(Err(msg)) => refuse(msg),
+        Err(p) => refuse(format!("internal error (panic: {})", panic_message(&*p))),
+    }
+}
+
+/// fmi2FreeInstance: frees everything the instance owns.
+pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
+    let Some(inst) = instance::<M>(c) else { return };
+    if !state::FREE_INSTANCE.contains(inst.state) {
+        inst.log.error(&format!("fmi2FreeInstance: not allowed in state {}", inst.state.name()));
+        return;
+    }
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        inst.log.call(|| "fmi2FreeInstance".to_string());
+        retire(inst);
+        drop(Box::from_raw(c as *mut Instance<M>));
+    }));
+}
+
+pub unsafe fn set_debug_logging<M: Model>(
+    c: fmi2Component,
+    logging_on: fmi2Boolean,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    guard::<M>(c, "fmi2SetDebugLogging", state::SET_DEBUG_LOGGING, |inst| {
+        let ptrs = slice(categories, n, "categories")?;
+        let mut names = Vec::with_capacity(n);
+        for (i, p) in ptrs.iter().enumerate() {
+            if p.is_null() {
+                return Err(format!("categories[{i}] is NULL"));
+            }
+            names.push(CStr::from_ptr(*p).to_string_lossy().into_owned());
+        }
+        inst.log.set_debug_logging(logging_on != fmi2False, &names)?;
+        inst.log.call(|| format!("fmi2SetDebugLogging(loggingOn={logging_on}, categories={names:?})"));
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
+pub unsafe fn setup_experiment<M: Model>(
+    c: fmi2Component,
+    tolerance_defined: fmi2Boolean,
+    tolerance: fmi2Real,
+    start_time: fmi2Real,
+    stop_time_defined: fmi2Boolean,
+    stop_time: fmi2Real,
+) -> fmi2Status {
+    guard::<M>(c, "fmi2SetupExperiment", state::SETUP_EXPERIMENT, |inst| {
+        inst.log.call(|| {
+            format!(
+                "fmi2SetupExperiment(toleranceDefined={tolerance_defined}, tolerance={tolerance}, \
+                 startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time})"
+            )
+        });
+        if !start_time.is_finite() {
+            return Err(format!("startTime = {start_time} is not finite"));
+        }
+        // nothing depends on the stop time (importers often leave it undefined)
+        inst.start_time = start_time;
+        inst.time = start_time;
+        inst.last_successful_time = start_time;
+        inst.sync_time();
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
+pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    guard::<M>(c, "fmi2EnterInitializationMode", state::ENTER_INITIALIZATION_MODE, |inst| {
+        inst.log.call(|| "fmi2EnterInitializationMode".to_string());
+        inst.state = State::InitializationMode;
+        inst.dirty = true;
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
+pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    guard::<M>(c, "fmi2ExitInitializationMode", state::EXIT_INITIALIZATION_MODE, |inst| {
+        inst.log.call(|| "fmi2ExitInitializationMode".to_string());
+        let t0 = inst.start_time;
+        inst.model.exit_initialization(&mut inst.values, t0, &mut inst.log)?;
+        inst.time = t0;
+        inst.last_successful_time = t0;
+        inst.dirty = false;
+        inst.sync_time();
+        inst.state = State::StepComplete;
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
+pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
+    guard::<M>(c, "fmi2Terminate", state::TERMINATE, |inst| {
+        inst.log.call(|| "fmi2Terminate".to_string());
+        inst.state = State::Terminated;
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
+pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
+    guard::<M>(c, "fmi2Reset", state::RESET, |inst| {
+        inst.log.call(|| "fmi2Reset".to_string());
+        inst.reset();
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
+/// Checks every value reference of a get for existence and base type.
+fn check_vrs<M: Model>(inst: &Instance<M>, vrs: &[fmi2ValueReference], ty: BaseType) -> Result<(), String> {
+    for (k, vr) in vrs.iter().enumerate() {
+        lookup(inst.md, *vr, ty).map_err(|e| format!("vr[{k}]: {e}"))?;
+    }
+    Ok(())
+}
+
+/// Checks every value reference of a set: existence, base type, permission.
+fn check_set<M: Model>(inst: &Instance<M>, vrs: &[fmi2ValueReference], ty: BaseType) -> Result<(), String> {
+    for (k, vr) in vrs.iter().enumerate() {
+        let v = lookup(inst.md, *vr, ty).map_err(|e| format!("vr[{k}]: {e}"))?;
+        may_set(v, inst.state).map_err(|e| format!("vr[{k}]: {e}"))?;
+    }
+    Ok(())
+}
+
+macro_rules! getter {
+    ($name:ident, $fname:literal, $cty:ty, $base:ident, $field:ident, $conv:expr) => {
+        pub unsafe fn $name<M: Model>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *mut $cty,
+        ) -> fmi2Status {
+            guard::<M>(c, $fname, state::GET, |inst| {
+                inst.log.call(|| format!("{}(nvr={nvr})", $fname));
+                let vrs = slice(vr, nvr, "vr")?;
+                let out = slice_mut(value, nvr, "value")?;
+                check_vrs(inst, vrs, BaseType::$base)?;
+                inst.refresh()?;
+                for (o, r) in out.iter_mut().zip(vrs) {
+                    *o = $conv(&inst.values.$field[*r as usize]);
+                }
+                Ok(fmi2Status::fmi2OK)
+            })
+        }
+    };
+}
+
+getter!(get_real, "fmi2GetReal", fmi2Real, Real, real, |v: &f64| *v);
+getter!(get_integer, "fmi2GetInteger", fmi2Integer, Integer, integer, |v: &i32| *v);
+getter!(get_boolean, "fmi2GetBoolean", fmi2Boolean, Boolean, boolean, |v: &bool| *v as fmi2Boolean);
+
+/// fmi2GetString: the returned pointers stay valid until the next
+/// fmi2GetString (or fmi2Reset/fmi2FreeInstance) of this instance.
+pub unsafe fn get_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
+    guard::<M>(c, "fmi2GetString", state::GET, |inst| {
+        inst.log.call(|| format!("fmi2GetString(nvr={nvr})"));
+        let vrs = slice(vr, nvr, "vr")?;
+        let out = slice_mut(value, nvr, "value")?;
+        check_vrs(inst, vrs, BaseType::String)?;
+        inst.refresh()?;
+        inst.strings = vrs.iter().map(|r| cstring(&inst.values.string[*r as usize])).collect();
+        for (o, s) in out.iter_mut().zip(&inst.strings) {
+            *o = s.as_ptr();
+        }
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
+pub unsafe fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    guard::<M>(c, "fmi2SetReal", state::SET, |inst| {
+        inst.log.call(|| format!("fmi2SetReal(nvr={nvr})"));
+        let vrs = slice(vr, nvr, "vr")?;
+        let vals = slice(value, nvr, "value")?;
+        check_set(inst, vrs, BaseType::Real)?;
+        for (k, (r, x)) in vrs.iter().zip(vals).enumerate() {
+            if !x.is_finite() {
+                let name = &inst.md.variables[*r as usize].name;
+                return Err(format!("value[{k}] = {x} for \"{name}\" (vr {r}) is not finite; value unchanged"));
+            }
+        }
+        for (r, x) in vrs.iter().zip(vals) {
+            inst.values.real[*r as usize] = *x;
+        }
+        inst.dirty = true;
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
+pub unsafe fn set_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    guard::<M>(c, "fmi2SetInteger", state::SET, |inst| {
+        inst.log.call(|| format!("fmi2SetInteger(nvr={nvr})"));
+        let vrs = slice(vr, nvr, "vr")?;
+        let vals = slice(value, nvr, "value")?;
+        check_set(inst, vrs, BaseType::Integer)?;
+        for (r, x) in vrs.iter().zip(vals) {
+            inst.values.integer[*r as usize] = *x;
+        }
+        inst.dirty = true;
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
+pub unsafe fn set_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    guard::<M>(c, "fmi2SetBoolean", state::SET, |inst| {
+        inst.log.call(|| format!("fmi2SetBoolean(nvr={nvr})"));
+        let vrs = slice(vr, nvr, "vr")?;
+        let vals = slice(value, nvr, "value")?;
+        check_set(inst, vrs, BaseType::Boolean)?;
+        for (r, x) in vrs.iter().zip(vals) {
+            inst.values.boolean[*r as usize] = *x != fmi2False;
+        }
+        inst.dirty = true;
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
+pub unsafe fn set_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
+    guard::<M>(c, "fmi2SetString", state::SET, |inst| {
+        inst.log.call(|| format!("fmi2SetString(nvr={nvr})"));
+        let vrs = slice(vr, nvr, "vr")?;
+        let ptrs = slice(value, nvr, "value")?;
+        check_set(inst, vrs, BaseType::String)?;
+        let mut texts = Vec::with_capacity(nvr);
+        for (k, p) in ptrs.iter().enumerate() {
+            if p.is_null() {
+                return Err(format!("value[{k}] is NULL"));
+            }
+            match CStr::from_ptr(*p).to_str() {
+                Ok(s) => texts.push(s.to_string()),
+                Err(_) => return Err(format!("value[{k}] is not valid UTF-8")),
+            }
+        }
+        for (r, s) in vrs.iter().zip(texts) {
+            inst.values.string[*r as usize] = s;
+        }
+        inst.dirty = true;
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
+pub unsafe fn do_step<M: Model>(
+    c: fmi2Component,
+    current: fmi2Real,
+    h: fmi2Real,
+    no_set_prior: fmi2Boolean,
+) -> fmi2Status {
+    guard::<M>(c, "fmi2DoStep", state::DO_STEP, |inst| {
+        inst.log.call(|| {
+            format!(
+                "fmi2DoStep(currentCommunicationPoint={current}, communicationStepSize={h}, \
+                 noSetFMUStatePriorToCurrentPoint={no_set_prior})"
+            )
+        });
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(format!("communicationStepSize = {h} must be positive and finite"));
+        }
+        let tol = COMMUNICATION_POINT_RTOL * (1.0 + inst.time.abs());
+        if !current.is_finite() || (current - inst.time).abs() > tol {
+            return Err(format!(
+                "currentCommunicationPoint = {current:.17} but the last communication point is {:.17}: \
+                 steps must follow each other",
+                inst.time
+            ));
+        }
+        let outcome = inst.model.do_step(&mut inst.values, current, h, &mut inst.log);
+        let outcome = match outcome {
+            StepOutcome::Ok | StepOutcome::Warning => match non_finite_output(inst) {
+                Some(name) => StepOutcome::Discard(format!("the model produced a non-finite output \"{name}\"")),
+                None => outcome,
+            },
+            other => other,
+        };
+        match outcome {
+            StepOutcome::Ok | StepOutcome::Warning => {
+                inst.time = current + h;
+                inst.last_successful_time = inst.time;
+                inst.sync_time();
+                Ok(if outcome == StepOutcome::Ok { fmi2Status::fmi2OK } else { fmi2Status::fmi2Warning })
+            }
+            StepOutcome::Discard(why) => {
+                inst.log.discard(&format!("fmi2DoStep: step from t = {current} by h = {h} discarded: {why}"));
+                inst.last_successful_time = inst.time;
+                inst.state = State::StepFailed;
+                Ok(fmi2Status::fmi2Discard)
+            }
+            StepOutcome::Error(why) => Err(format!("step from t = {current} by h = {h} failed: {why}")),
+        }
+    })
+}
+
+/// The name of the first Real output that is NaN or infinite, if any.
+fn non_finite_output<M: Model>(inst: &Instance<M>) -> Option<&'static str> {
+    inst.md.variables.iter().enumerate().find_map(|(i, v)| {
+        (v.causality == Causality::Output && v.base_type() == BaseType::Real && !inst.values.real[i].is_finite())
+            .then_some(v.name.as_str())
+    })
+}
+
+pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
+    // CANCEL_STEP holds only StepInProgress, which is never reached
+    // (canRunAsynchronuously = false): the guard always refuses and logs.
+    guard::<M>(c, "fmi2CancelStep", state::CANCEL_STEP, |_| {
+        Err("no asynchronous step to cancel (canRunAsynchronuously = false)".to_string())
+    })
+}
+
+/// A status kind the function cannot answer: fmi2Discard (standard, 4.2.3)
+/// with a log line; an unknown kind: fmi2Error.
+fn unavailable<M: Model>(inst: &mut Instance<M>, fname: &str, kind: c_int) -> Result<fmi2Status, String> {
+    match fmi2StatusKind::from_c(kind) {
+        None => Err(format!("unknown fmi2StatusKind {kind}")),
+        Some(k) => {
+            inst.log.emit(
+                Severity::Discard,
+                crate::logging::LOG_STATUS_DISCARD,
+                &format!("{fname}: status {k:?} is not available (no asynchronous steps, no such status of this type)"),
+            );
+            Ok(fmi2Status::fmi2Discard)
+        }
+    }
+}
+
+pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Status) -> fmi2Status {
+    guard::<M>(c, "fmi2GetStatus", state::GET_STATUS, |inst| {
+        if value.is_null() {
+            return Err("argument value is NULL".to_string());
+        }
+        unavailable(inst, "fmi2GetStatus", kind)
+    })
+}
+
+pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Real) -> fmi2Status {
+    guard::<M>(c, "fmi2GetRealStatus", state::GET_STATUS, |inst| {
+        if value.is_null() {
+            return Err("argument value is NULL".to_string());
+        }
+        if fmi2StatusKind::from_c(kind) == Some(fmi2StatusKind::fmi2LastSuccessfulTime) {
+            *value = inst.last_successful_time;
+            return Ok(fmi2Status::fmi2OK);
+        }
+        unavailable(inst, "fmi2GetRealStatus", kind)
+    })
+}
+
+pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Integer) -> fmi2Status {
+    guard::<M>(c, "fmi2GetIntegerStatus", state::GET_STATUS, |inst| {
+        if value.is_null() {
+            return Err("argument value is NULL".to_string());
+        }
+        unavailable(inst, "fmi2GetIntegerStatus", kind)
+    })
+}
+
+pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Boolean) -> fmi2Status {
+    guard::<M>(c, "fmi2GetBooleanStatus", state::GET_STATUS, |inst| {
+        if value.is_null() {
+            return Err("argument value is NULL".to_string());
+        }
+        if fmi2StatusKind::from_c(kind) == Some(fmi2StatusKind::fmi2Terminated) {
+            *value = inst.terminated as fmi2Boolean;
+            return Ok(fmi2Status::fmi2OK);
+        }
+        unavailable(inst, "fmi2GetBooleanStatus", kind)
+    })
+}
+
+pub unsafe fn get_string_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2String) -> fmi2Status {
+    guard::<M>(c, "fmi2GetStringStatus", state::GET_STATUS, |inst| {
+        if value.is_null() {
+            return Err("argument value is NULL".to_string());
+        }
+        unavailable(inst, "fmi2GetStringStatus", kind)
+    })
+}
+
+/// The functions behind capability flags that are false: state-checked, then
+/// fmi2Error with the reason.
+pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
+    guard::<M>(c, "fmi2GetDirectionalDerivative", state::GET_DIRECTIONAL_DERIVATIVE, |_| {
+        Err("not supported (providesDirectionalDerivative = false)".to_string())
+    })
+}
+
+pub unsafe fn set_real_input_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
+    guard::<M>(c, "fmi2SetRealInputDerivatives", state::SET_REAL_INPUT_DERIVATIVES, |_| {
+        Err("not supported (canInterpolateInputs = false)".to_string())
+    })
+}
+
+pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
+    guard::<M>(c, "fmi2GetRealOutputDerivatives", state::GET_REAL_OUTPUT_DERIVATIVES, |_| {
+        Err("not supported (maxOutputDerivativeOrder = 0)".to_string())
+    })
+}

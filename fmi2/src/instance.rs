@@ -1,0 +1,229 @@
+//! One FMU instance (everything per instance, no globals) and the guard every
+//! entry point runs through: null/foreign component check, state mask, panic
+//! containment, error -> state Error.
+
+use crate::access;
+use crate::ffi::{fmi2Component, fmi2Status};
+use crate::logging::Logger;
+use crate::model::{Model, Values};
+use crate::state::{Mask, State};
+use model_description::{BaseType, Causality, ModelDescription};
+use std::any::Any;
+use std::ffi::CString;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+/// First word of every live instance ("rdmvINST"): a cheap guard against a
+/// pointer that is not one of our instances (e.g. an fmi2FMUstate).
+pub(crate) const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"rdmvINST");
+
+/// What an `fmi2Component` points to.
+#[repr(C)]
+pub struct Instance<M: Model> {
+    magic: u64,
+    pub(crate) md: &'static ModelDescription,
+    /// Hash of the description's GUID, for the FMU-state header.
+    pub(crate) guid_hash: u64,
+    pub(crate) log: Logger,
+    pub(crate) state: State,
+    pub(crate) values: Values,
+    pub(crate) model: M,
+    pub(crate) start_time: f64,
+    /// The current communication point.
+    pub(crate) time: f64,
+    pub(crate) last_successful_time: f64,
+    /// fmi2Terminated status: the model asked to end the simulation (never set
+    /// by the layer itself).
+    pub(crate) terminated: bool,
+    /// Parameters/inputs changed since the last `Model::calculate`.
+    pub(crate) dirty: bool,
+    /// The strings last returned by fmi2GetString, alive until its next call.
+    pub(crate) strings: Vec<CString>,
+}
+
+impl<M: Model> Instance<M> {
+    pub(crate) fn new(log: Logger, guid_hash: u64) -> Self {
+        let md = M::description();
+        let values = access::start_values(md);
+        let model = M::new(&values);
+        let mut inst = Instance {
+            magic: INSTANCE_MAGIC,
+            md,
+            guid_hash,
+            log,
+            state: State::Instantiated,
+            values,
+            model,
+            start_time: 0.0,
+            time: 0.0,
+            last_successful_time: 0.0,
+            terminated: false,
+            dirty: true,
+            strings: Vec::new(),
+        };
+        inst.sync_time();
+        inst
+    }
+
+    /// Back to Instantiated with start values and a fresh model (fmi2Reset).
+    pub(crate) fn reset(&mut self) {
+        self.values = access::start_values(self.md);
+        self.model = M::new(&self.values);
+        self.state = State::Instantiated;
+        self.start_time = 0.0;
+        self.time = 0.0;
+        self.last_successful_time = 0.0;
+        self.terminated = false;
+        self.dirty = true;
+        self.strings.clear();
+        self.sync_time();
+    }
+
+    /// Writes the current time into the independent variable, if any.
+    pub(crate) fn sync_time(&mut self) {
+        for (i, v) in self.md.variables.iter().enumerate() {
+            if v.causality == Causality::Independent && v.base_type() == BaseType::Real {
+                self.values.real[i] = self.time;
+            }
+        }
+    }
+
+    /// Lets the model compute calculated values before a read in
+    /// initialization mode, if anything changed since.
+    pub(crate) fn refresh(&mut self) -> Result<(), String> {
+        if self.state == State::InitializationMode && self.dirty {
+            self.model.calculate(&mut self.values, &mut self.log)?;
+            self.dirty = false;
+        }
+        Ok(())
+    }
+
+    /// Moves to Error after a failed call (Fatal stays Fatal).
+    pub(crate) fn fail(&mut self) {
+        if self.state != State::Fatal {
+            self.state = State::Error;
+        }
+    }
+}
+
+/// The text of a panic payload.
+pub(crate) fn panic_message(p: &(dyn Any + Send)) -> String {
+    if let Some(s) = p.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = p.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "(non-text panic payload)".to_string()
+    }
+}
+
+/// The instance behind `c`, or `None` for NULL or a foreign pointer.
+///
+/// # Safety
+/// `c` must be NULL or a pointer returned by our fmi2Instantiate for `M` and
+/// not yet freed.
+pub(crate) unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
+    if c.is_null() {
+        return None;
+    }
+    let inst = &mut *(c as *mut Instance<M>);
+    (inst.magic == INSTANCE_MAGIC).then_some(inst)
+}
+
+/// Runs `body` for the function `fname` on the instance behind `c`.
+///
+/// NULL or foreign `c` -> fmi2Error without a log (there is nobody to log to);
+/// a state outside `mask` -> fmi2Error with a log naming the function, the
+/// state and the allowed states; `Err(msg)` from `body` -> log
+/// "fname: msg", state Error, fmi2Error; a panic in `body` -> log, state
+/// Error, fmi2Error (a panic stays inside its instance, which fmi2Reset or
+/// fmi2SetFMUstate can recover, so it is an instance error, not fmi2Fatal).
+///
+/// # Safety
+/// As [`instance`].
+pub(crate) unsafe fn guard<M: Model>(
+    c: fmi2Component,
+    fname: &'static str,
+    mask: Mask,
+    body: impl FnOnce(&mut Instance<M>) -> Result<fmi2Status, String>,
+) -> fmi2Status {
+    let Some(inst) = instance::<M>(c) else {
+        return fmi2Status::fmi2Error;
+    };
+    if !mask.contains(inst.state) {
+        let msg = format!(
+            "{fname}: not allowed in state {} (allowed in: {}); illegal call sequence",
+            inst.state.name(),
+            mask.names()
+        );
+        inst.log.error(&msg);
+        inst.fail();
+        return fmi2Status::fmi2Error;
+    }
+    let result = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));
+    // re-borrow: the closure's borrow ended with the unwind
+    let inst = &mut *(c as *mut Instance<M>);
+    match result {
+        Ok(Ok(status)) => status,
+        Ok(Err(msg)) => {
+            inst.log.error(&format!("{fname}: {msg}"));
+            inst.fail();
+            fmi2Status::fmi2Error
+        }
+        Err(payload) => {
+            let msg = panic_message(&*payload);
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                inst.log.error(&format!(
+                    "{fname}: internal error (panic: {msg}); the instance is now in state Error, \
+                     fmi2Reset or fmi2SetFMUstate recovers it"
+                ))
+            }));
+            inst.fail();
+            fmi2Status::fmi2Error
+        }
+    }
+}
+
+/// A slice from a C array; NULL is refused unless `n == 0`.
+///
+/// # Safety
+/// A non-NULL `p` must point to `n` valid elements.
+pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
+    if n == 0 {
+        Ok(&[])
+    } else if p.is_null() {
+        Err(format!("argument {what} is NULL but nvr = {n}"))
+    } else {
+        Ok(std::slice::from_raw_parts(p, n))
+    }
+}
+
+/// As [`slice`], mutable.
+///
+/// # Safety
+/// A non-NULL `p` must point to `n` valid, writable elements.
+pub(crate) unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
+    if n == 0 {
+        Ok(&mut [])
+    } else if p.is_null() {
+        Err(format!("argument {what} is NULL but nvr = {n}"))
+    } else {
+        Ok(std::slice::from_raw_parts_mut(p, n))
+    }
+}
+
+/// 64-bit FNV-1a: a stable hash (same in every process and Rust version) for
+/// the FMU-state header and its checksum.
+pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// Clears the magic before an instance is dropped (a stale pointer used
+/// afterwards then fails the check while the memory is not reused).
+pub(crate) fn retire<M: Model>(inst: &mut Instance<M>) {
+    inst.magic = 0;
+}

@@ -1,0 +1,206 @@
+//! Per-instance logging through the importer's callback, filtered by the
+//! description's log categories and `fmi2SetDebugLogging`.
+//!
+//! Convention (after the Reference FMUs, which report errors even with
+//! `loggingOn = false`): at `fmi2Instantiate` the problem categories
+//! `logStatusWarning`, `logStatusDiscard`, `logStatusError` and
+//! `logStatusFatal` are on whatever `loggingOn` says; every other category
+//! (`logAll`, `logCalls`, `logEvents`, `logStatusPending`, a model's own such as
+//! `logSolver`) starts as `loggingOn`. `fmi2SetDebugLogging(on, 0, NULL)` sets
+//! all categories (problems included) to `on`; with a list it sets only those.
+//! A message is passed to the callback if its category is on or `logAll` is on.
+//! Messages of the layer with status Warning/Discard/Error/Fatal use the status
+//! categories; a model's message under an undeclared category counts as the
+//! status category of its severity.
+
+use crate::ffi::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
+use crate::model::{Log, Severity};
+use model_description::ModelDescription;
+use std::ffi::{CStr, CString};
+
+pub const LOG_ALL: &str = "logAll";
+pub const LOG_CALLS: &str = "logCalls";
+pub const LOG_EVENTS: &str = "logEvents";
+pub const LOG_STATUS_WARNING: &str = "logStatusWarning";
+pub const LOG_STATUS_DISCARD: &str = "logStatusDiscard";
+pub const LOG_STATUS_ERROR: &str = "logStatusError";
+pub const LOG_STATUS_FATAL: &str = "logStatusFatal";
+pub const LOG_STATUS_PENDING: &str = "logStatusPending";
+
+/// The categories the layer itself needs in every description.
+pub const REQUIRED_CATEGORIES: [&str; 7] = [
+    LOG_ALL,
+    LOG_CALLS,
+    LOG_STATUS_WARNING,
+    LOG_STATUS_DISCARD,
+    LOG_STATUS_ERROR,
+    LOG_STATUS_FATAL,
+    LOG_STATUS_PENDING,
+];
+
+fn is_problem_category(name: &str) -> bool {
+    matches!(name, LOG_STATUS_WARNING | LOG_STATUS_DISCARD | LOG_STATUS_ERROR | LOG_STATUS_FATAL)
+}
+
+/// The status category of a severity (`None` for Ok: only `logAll` shows it).
+fn status_category(s: Severity) -> Option<&'static str> {
+    match s {
+        Severity::Ok => None,
+        Severity::Warning => Some(LOG_STATUS_WARNING),
+        Severity::Discard => Some(LOG_STATUS_DISCARD),
+        Severity::Error => Some(LOG_STATUS_ERROR),
+        Severity::Fatal => Some(LOG_STATUS_FATAL),
+    }
+}
+
+pub fn to_status(s: Severity) -> fmi2Status {
+    match s {
+        Severity::Ok => fmi2Status::fmi2OK,
+        Severity::Warning => fmi2Status::fmi2Warning,
+        Severity::Discard => fmi2Status::fmi2Discard,
+        Severity::Error => fmi2Status::fmi2Error,
+        Severity::Fatal => fmi2Status::fmi2Fatal,
+    }
+}
+
+/// The logging half of an instance: callback, environment, own name copy and
+/// the per-category switches. Implements the models' [`Log`].
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    name: CString,
+    /// Category names (from the description) and whether each is on.
+    names: &'static [model_description::LogCategory],
+    cnames: Vec<CString>,
+    on: Vec<bool>,
+    all: Option<usize>,
+    /// The `loggingOn` flag last given (fmi2Instantiate / fmi2SetDebugLogging).
+    pub logging_on: bool,
+}
+
+// The environment pointer is only handed back to the importer; an instance is
+// used by one thread at a time (FMI 2.0, 2.1.4), so moving it is sound.
+unsafe impl Send for Logger {}
+
+impl Logger {
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        env: fmi2ComponentEnvironment,
+        name: &CStr,
+        md: &'static ModelDescription,
+        logging_on: bool,
+    ) -> Self {
+        let names = &md.log_categories[..];
+        let cnames = names.iter().map(|c| cstring(c.name)).collect();
+        let on = names.iter().map(|c| logging_on || is_problem_category(c.name)).collect();
+        let all = names.iter().position(|c| c.name == LOG_ALL);
+        Logger { callback, env, name: name.to_owned(), names, cnames, on, all, logging_on }
+    }
+
+    pub fn instance_name(&self) -> &CStr {
+        &self.name
+    }
+
+    fn index(&self, category: &str) -> Option<usize> {
+        self.names.iter().position(|c| c.name == category)
+    }
+
+    /// Whether a message of `category` and `severity` would be passed on.
+    pub fn enabled(&self, severity: Severity, category: &str) -> bool {
+        if self.all.is_some_and(|i| self.on[i]) {
+            return true;
+        }
+        match self.index(category) {
+            Some(i) => self.on[i],
+            None => match status_category(severity).and_then(|c| self.index(c)) {
+                Some(i) => self.on[i],
+                // undeclared and no status category: problems always shown
+                None => severity >= Severity::Warning,
+            },
+        }
+    }
+
+    /// fmi2SetDebugLogging. Unknown categories are refused before anything changes.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Result<(), String> {
+        let mut idx = Vec::with_capacity(categories.len());
+        for c in categories {
+            match self.index(c) {
+                Some(i) => idx.push(i),
+                None => {
+                    let known: Vec<&str> = self.names.iter().map(|c| c.name).collect();
+                    return Err(format!("unknown log category \"{c}\" (declared: {})", known.join(", ")));
+                }
+            }
+        }
+        self.logging_on = on;
+        if idx.is_empty() {
+            self.on.iter_mut().for_each(|b| *b = on);
+        } else {
+            idx.into_iter().for_each(|i| self.on[i] = on);
+        }
+        Ok(())
+    }
+
+    /// Passes `message` to the callback if its category is on.
+    pub fn emit(&mut self, severity: Severity, category: &str, message: &str) {
+        if !self.enabled(severity, category) {
+            return;
+        }
+        let cat = match self.index(category) {
+            Some(i) => self.cnames[i].clone(),
+            None => cstring(category),
+        };
+        let msg = cstring(message);
+        // SAFETY: the callback came from the importer; every pointer passed
+        // lives until it returns; the format is "%s" with one C string.
+        unsafe {
+            (self.callback)(self.env, self.name.as_ptr(), to_status(severity), cat.as_ptr(), c"%s".as_ptr(), msg.as_ptr());
+        }
+    }
+
+    pub fn error(&mut self, message: &str) {
+        self.emit(Severity::Error, LOG_STATUS_ERROR, message);
+    }
+
+    pub fn warning(&mut self, message: &str) {
+        self.emit(Severity::Warning, LOG_STATUS_WARNING, message);
+    }
+
+    pub fn discard(&mut self, message: &str) {
+        self.emit(Severity::Discard, LOG_STATUS_DISCARD, message);
+    }
+
+    /// A `logCalls` line, formatted only when that category is on.
+    pub fn call(&mut self, f: impl FnOnce() -> String) {
+        if self.enabled(Severity::Ok, LOG_CALLS) {
+            let m = f();
+            self.emit(Severity::Ok, LOG_CALLS, &m);
+        }
+    }
+}
+
+impl Log for Logger {
+    fn log(&mut self, severity: Severity, category: &str, message: &str) {
+        self.emit(severity, category, message);
+    }
+}
+
+/// A C string of `s`, interior NULs replaced by '?'.
+pub fn cstring(s: &str) -> CString {
+    CString::new(s).unwrap_or_else(|_| CString::new(s.replace('\0', "?")).expect("no NUL left"))
+}
+
+/// Logs once through a bare callback (before an instance exists).
+///
+/// # Safety
+/// `callback` must be a valid logger; `name` NULL or a C string.
+pub unsafe fn log_without_instance(
+    callback: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    name: *const std::os::raw::c_char,
+    message: &str,
+) {
+    let msg = cstring(message);
+    let name = if name.is_null() { c"?".as_ptr() } else { name };
+    callback(env, name, fmi2Status::fmi2Error, c"logStatusError".as_ptr(), c"%s".as_ptr(), msg.as_ptr());
+}

@@ -1,0 +1,141 @@
+//! The co-simulation state machine of FMI 2.0 (section 4.2.4): the states and,
+//! per function, the set of states in which it may be called.
+//!
+//! The masks follow the standard's table of allowed calls (as the Reference
+//! FMUs' `fmi2Functions.c` does). One deliberate deviation: `fmi2FreeInstance`
+//! is also accepted in `Fatal`, since refusing it would only leak the instance
+//! (our memory is never corrupted: a panic is caught before it unwinds out).
+
+use serde::{Deserialize, Serialize};
+
+/// One state of the co-simulation state machine. `StartAndEnd` has no
+/// instance; `StepInProgress`/`StepCanceled` are never reached (no
+/// asynchronous steps) but are kept so the masks read like the table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[repr(u16)]
+pub enum State {
+    StartAndEnd = 1 << 0,
+    Instantiated = 1 << 1,
+    InitializationMode = 1 << 2,
+    StepComplete = 1 << 3,
+    StepInProgress = 1 << 4,
+    StepFailed = 1 << 5,
+    StepCanceled = 1 << 6,
+    Terminated = 1 << 7,
+    Error = 1 << 8,
+    Fatal = 1 << 9,
+}
+
+/// All states, in the order of the standard's table.
+pub const ALL_STATES: [State; 10] = [
+    State::StartAndEnd,
+    State::Instantiated,
+    State::InitializationMode,
+    State::StepComplete,
+    State::StepInProgress,
+    State::StepFailed,
+    State::StepCanceled,
+    State::Terminated,
+    State::Error,
+    State::Fatal,
+];
+
+impl State {
+    pub fn bit(self) -> u16 {
+        self as u16
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            State::StartAndEnd => "StartAndEnd",
+            State::Instantiated => "Instantiated",
+            State::InitializationMode => "InitializationMode",
+            State::StepComplete => "StepComplete",
+            State::StepInProgress => "StepInProgress",
+            State::StepFailed => "StepFailed",
+            State::StepCanceled => "StepCanceled",
+            State::Terminated => "Terminated",
+            State::Error => "Error",
+            State::Fatal => "Fatal",
+        }
+    }
+}
+
+/// A set of states (bit mask).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Mask(pub u16);
+
+impl Mask {
+    pub fn contains(self, s: State) -> bool {
+        self.0 & s.bit() != 0
+    }
+
+    /// The names of the states in the mask, e.g. "StepComplete, StepFailed".
+    pub fn names(self) -> String {
+        let v: Vec<&str> = ALL_STATES.iter().filter(|s| self.contains(**s)).map(|s| s.name()).collect();
+        if v.is_empty() {
+            "no state".to_string()
+        } else {
+            v.join(", ")
+        }
+    }
+}
+
+const fn m(states: &[State]) -> Mask {
+    let mut bits = 0u16;
+    let mut i = 0;
+    while i < states.len() {
+        bits |= states[i] as u16;
+        i += 1;
+    }
+    Mask(bits)
+}
+
+use State::*;
+
+/// Every state in which an instance exists and is not fatal.
+const ALIVE: Mask = m(&[
+    Instantiated, InitializationMode, StepComplete, StepInProgress, StepFailed, StepCanceled, Terminated, Error,
+]);
+/// fmi2FreeInstance, fmi2Reset and the FMU-state functions.
+const FREE_LIKE: Mask = m(&[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+/// The getters (values in StepFailed/StepCanceled/Error are for debugging only).
+const GET_LIKE: Mask = m(&[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+
+pub const SET_DEBUG_LOGGING: Mask = ALIVE;
+/// Our deviation: FREE_LIKE plus Fatal (see the module doc).
+pub const FREE_INSTANCE: Mask = Mask(FREE_LIKE.0 | Fatal as u16);
+pub const SETUP_EXPERIMENT: Mask = m(&[Instantiated]);
+pub const ENTER_INITIALIZATION_MODE: Mask = m(&[Instantiated]);
+pub const EXIT_INITIALIZATION_MODE: Mask = m(&[InitializationMode]);
+pub const TERMINATE: Mask = m(&[StepComplete, StepFailed]);
+pub const RESET: Mask = FREE_LIKE;
+pub const GET: Mask = GET_LIKE;
+/// Which variables may be set in which of these states is decided per
+/// variable by [`crate::access::may_set`].
+pub const SET: Mask = m(&[Instantiated, InitializationMode, StepComplete]);
+pub const GET_FMU_STATE: Mask = FREE_LIKE;
+pub const SET_FMU_STATE: Mask = FREE_LIKE;
+pub const FREE_FMU_STATE: Mask = FREE_LIKE;
+pub const SERIALIZED_FMU_STATE_SIZE: Mask = FREE_LIKE;
+pub const SERIALIZE_FMU_STATE: Mask = FREE_LIKE;
+pub const DESERIALIZE_FMU_STATE: Mask = FREE_LIKE;
+pub const GET_DIRECTIONAL_DERIVATIVE: Mask = GET_LIKE;
+pub const SET_REAL_INPUT_DERIVATIVES: Mask = m(&[Instantiated, InitializationMode, StepComplete]);
+pub const GET_REAL_OUTPUT_DERIVATIVES: Mask = m(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+pub const DO_STEP: Mask = m(&[StepComplete]);
+pub const CANCEL_STEP: Mask = m(&[StepInProgress]);
+pub const GET_STATUS: Mask = m(&[StepComplete, StepInProgress, StepFailed, Terminated]);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_list_the_states_in_table_order() {
+        assert_eq!(TERMINATE.names(), "StepComplete, StepFailed");
+        assert_eq!(Mask(0).names(), "no state");
+        assert!(FREE_INSTANCE.contains(Fatal) && !RESET.contains(Fatal));
+        assert!(!DO_STEP.contains(StepFailed));
+    }
+}
