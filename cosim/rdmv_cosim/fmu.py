@@ -1,0 +1,280 @@
+"""One FMU instance, addressed by variable names.
+
+A thin layer over fmpy's `FMU2Slave`: it reads the model description once,
+resolves names to value references and types, converts parameter values by
+the variable's declared type, captures the FMU's log messages, turns any
+failed FMI call into a `CosimError` that names the FMU, the call, the time
+and the FMU's last log lines, and frees the instance in every case.
+"""
+from __future__ import annotations
+
+import collections
+import ctypes
+import difflib
+import math
+import shutil
+
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+from fmpy import calloc, free
+
+_STATUS = ["OK", "Warning", "Discard", "Error", "Fatal", "Pending"]
+#: causalities whose start value a master may set before initialization
+SETTABLE = ("parameter", "input")
+
+
+class CosimError(RuntimeError):
+    """A co-simulation failed: bad parameter, bad wiring or an FMU error."""
+
+
+def _status_label(status: int) -> str:
+    return _STATUS[status] if 0 <= status < len(_STATUS) else f"illegal status {status}"
+
+
+class Description:
+    """The variables of one FMU, by name (read from its modelDescription.xml)."""
+
+    def __init__(self, path):
+        self.path = str(path)
+        self.md = read_model_description(self.path, validate=False)
+        if self.md.coSimulation is None:
+            raise CosimError(f"{self.path}: not a co-simulation FMU")
+        if self.md.fmiVersion != "2.0":
+            raise CosimError(f"{self.path}: FMI {self.md.fmiVersion}, expected 2.0")
+        self.model_identifier = self.md.coSimulation.modelIdentifier
+        self.variables = {v.name: v for v in self.md.modelVariables}
+
+    def names(self, causality: str) -> list[str]:
+        """Names of the variables with `causality`, in description order."""
+        return [v.name for v in self.md.modelVariables if v.causality == causality]
+
+    @property
+    def inputs(self) -> list[str]:
+        return self.names("input")
+
+    @property
+    def outputs(self) -> list[str]:
+        return self.names("output")
+
+    @property
+    def default_step(self) -> float | None:
+        de = self.md.defaultExperiment
+        return float(de.stepSize) if de is not None and de.stepSize is not None else None
+
+    def variable(self, name: str):
+        try:
+            return self.variables[name]
+        except KeyError:
+            close = difflib.get_close_matches(name, self.variables, n=3)
+            hint = f" (did you mean {', '.join(close)}?)" if close else ""
+            raise CosimError(f"{self.model_identifier} has no variable '{name}'{hint}") from None
+
+    def start(self, name: str):
+        """The declared start value of `name`, converted to its type, or None."""
+        v = self.variable(name)
+        return None if v.start is None else convert(v, v.start)
+
+
+def base_type(v) -> str:
+    """The FMI base type a variable is accessed as (Enumeration -> Integer)."""
+    return "Integer" if v.type == "Enumeration" else v.type
+
+
+def convert(v, value):
+    """`value` (a Python value or the text of a command line) as the type of
+    variable `v`: float for Real, int for Integer and Enumeration (an item's
+    name accepted), bool for Boolean, str for String. Raises CosimError."""
+    t = v.type
+    try:
+        if t == "Real":
+            x = float(value)
+            if not math.isfinite(x):
+                raise ValueError("not finite")
+            return x
+        if t == "Integer":
+            return _to_int(value)
+        if t == "Enumeration":
+            items = v.declaredType.items if v.declaredType is not None else []
+            if isinstance(value, str):
+                for it in items:
+                    if it.name == value or it.name.lower() == value.lower():
+                        return int(it.value)
+            x = _to_int(value)
+            if items and x not in [int(it.value) for it in items]:
+                raise ValueError(f"not one of {[(it.name, int(it.value)) for it in items]}")
+            return x
+        if t == "Boolean":
+            if isinstance(value, bool):
+                return value
+            s = str(value).strip().lower()
+            if s in ("1", "true", "yes", "on"):
+                return True
+            if s in ("0", "false", "no", "off"):
+                return False
+            raise ValueError("expected true/false/1/0")
+        if t == "String":
+            return str(value)
+    except (TypeError, ValueError) as e:
+        raise CosimError(f"variable '{v.name}' ({t}): cannot use {value!r}: {e}") from None
+    raise CosimError(f"variable '{v.name}': unsupported type {t}")
+
+
+def _to_int(value) -> int:
+    if isinstance(value, bool):
+        return int(value)
+    if isinstance(value, int):
+        return value
+    if isinstance(value, float):
+        if value != int(value):
+            raise ValueError("not an integer")
+        return int(value)
+    s = str(value).strip()
+    try:
+        return int(s)
+    except ValueError:
+        f = float(s)
+        if f != int(f):
+            raise ValueError("not an integer") from None
+        return int(f)
+
+
+class Instance:
+    """One instantiated FMU. Use `close()` (or `with`) to free it in any case.
+
+    `role` ("plant", "controller") names it in errors and logs."""
+
+    def __init__(self, desc: Description, role: str, unzipdir=None, log_lines: int = 40):
+        self.desc = desc
+        self.role = role
+        self.log = collections.deque(maxlen=log_lines)
+        self.warnings = 0
+        self.time = None
+        self._own_unzip = unzipdir is None
+        self.unzipdir = extract(desc.path) if unzipdir is None else unzipdir
+        self._broken = None  # status of the failed call (Error, Fatal) if any
+        self._initialized = False
+        self.fmu = None
+        try:
+            self.fmu = FMU2Slave(
+                guid=desc.md.guid,
+                modelIdentifier=desc.model_identifier,
+                unzipDirectory=self.unzipdir,
+                instanceName=role,
+            )
+            self._callbacks = self._make_callbacks()
+            self.fmu.instantiate(callbacks=self._callbacks, loggingOn=False)
+        except Exception as e:
+            self._release()
+            if isinstance(e, CosimError):
+                raise
+            raise CosimError(f"{role} FMU {desc.model_identifier}: cannot load/instantiate: {e}"
+                             + self._log_tail()) from e
+
+    # -- logging -----------------------------------------------------------
+    def _make_callbacks(self):
+        cb = fmi2CallbackFunctions()
+
+        def logger(env, instance, status, category, message):
+            text = message.decode("utf-8", "replace") if message else ""
+            cat = category.decode("utf-8", "replace") if category else ""
+            if status >= 1:
+                self.warnings += 1
+            self.log.append(f"[{_status_label(status)}] {cat}: {text}")
+
+        self._logger = fmi2CallbackLoggerTYPE(logger)  # kept alive with the instance
+        cb.logger = self._logger
+        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        try:  # format printf-style messages natively, as fmpy itself does
+            from fmpy.logging import addLoggerProxy
+            addLoggerProxy(ctypes.byref(cb))
+        except Exception:  # pragma: no cover - platform without the proxy
+            pass
+        return cb
+
+    def _log_tail(self, n: int = 8) -> str:
+        if not self.log:
+            return ""
+        return "\n  last log lines of the FMU:\n    " + "\n    ".join(list(self.log)[-n:])
+
+    # -- calls ---------------------------------------------------------------
+    def call(self, what: str, fn, *args):
+        """Call `fn(*args)`; a failed FMI status becomes a CosimError."""
+        try:
+            return fn(*args)
+        except FMICallException as e:
+            self._broken = e.status
+            at = "" if self.time is None else f" at t={self.time:.6g} s"
+            raise CosimError(
+                f"{self.role} FMU {self.desc.model_identifier}: {e.function} returned "
+                f"{_status_label(e.status)}{at} ({what})" + self._log_tail()) from e
+
+    def set(self, name: str, value):
+        """Set variable `name` to `value`, converted by its declared type."""
+        v = self.desc.variable(name)
+        x = convert(v, value)
+        vr = [v.valueReference]
+        t = base_type(v)
+        setter = {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger,
+                  "Boolean": self.fmu.setBoolean, "String": self.fmu.setString}[t]
+        self.call(f"set {name}={x!r}", setter, vr, [x])
+
+    def setup(self, start_time: float):
+        self.time = start_time
+        self.call("setupExperiment", self.fmu.setupExperiment, None, start_time)
+
+    def enter_init(self):
+        self.call("enterInitializationMode", self.fmu.enterInitializationMode)
+        self._initialized = True
+
+    def exit_init(self):
+        self.call("exitInitializationMode", self.fmu.exitInitializationMode)
+
+    def do_step(self, t: float, h: float):
+        self.time = t
+        self.call(f"doStep({t:.6g}, {h:.6g})", self.fmu.doStep, t, h)
+        self.time = t + h
+
+    # -- freeing -------------------------------------------------------------
+    def close(self):
+        """Terminate (when the instance is in a state that allows it) and free
+        the instance, unload the library and remove the extracted files. Never
+        raises: it runs in `finally` blocks after failures."""
+        if self.fmu is not None and self.fmu.component is not None:
+            if self._initialized and self._broken is None:
+                try:
+                    self.fmu.terminate()
+                except Exception:
+                    pass
+            if self._broken != 4:  # after fmi2Fatal no call into the FMU is allowed
+                try:
+                    self.fmu.fmi2FreeInstance(self.fmu.component)
+                except Exception:
+                    pass
+            self.fmu.component = None
+        self._release()
+
+    def _release(self):
+        if self.fmu is not None:
+            try:
+                self.fmu.freeLibrary()
+            except Exception:
+                pass
+            self.fmu = None
+        if self._own_unzip and self.unzipdir is not None:
+            shutil.rmtree(self.unzipdir, ignore_errors=True)
+            self.unzipdir = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+        return False

@@ -1,0 +1,166 @@
+"""The paper's scenario (Section 4) on our FMUs: which FMU files, which
+parameters a case, a seed and the path parameters set, and one call that runs it.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+from . import metrics as _m
+from .fmu import CosimError, Description
+from .master import Coupling
+from .result import Result
+
+CONTROLLERS = ("lmpc", "mpc")
+#: the disturbance cases of Fig. 7, in the order of the plant's `case` values 0..3
+CASES = ("NoOcdRan", "Ocd", "OcdRan", "OcdRanGs")
+#: the paper's scenario: 150 s (past both extremes of y_r = 5 sin(0.05 t)), T = 0.05 s
+PAPER_DURATION = 150.0
+PAPER_STEP = 0.05
+
+#: candidate FMU parameter names of the path of eq. 77 (the first one an FMU
+#: declares is set, in every FMU that declares one)
+PATH_PARAMS = {
+    "amplitude": ("path.amplitude", "ref.amplitude", "amplitude", "path.A", "A"),
+    "omega": ("path.omega", "ref.omega", "omega", "path.w"),
+    "speed": ("path.speed", "ref.speed", "speed", "u_r", "ref.u"),
+}
+SINKAGE_REF_PARAMS = ("ref.sinkage_ref", "path.sinkage", "ref.dz", "dz_r", "sinkage_ref")
+CASE_PARAM = "case"
+SEED_PARAM = "seed"
+
+
+def fmu_dirs() -> list[Path]:
+    """Where the FMUs are looked for, in order: $RDMV_FMU_DIR, $CARGO_TARGET_DIR/fmu,
+    the repository's target/fmu (this package sits in <repo>/cosim), ./target/fmu."""
+    dirs = []
+    if os.environ.get("RDMV_FMU_DIR"):
+        dirs.append(Path(os.environ["RDMV_FMU_DIR"]))
+    if os.environ.get("CARGO_TARGET_DIR"):
+        dirs.append(Path(os.environ["CARGO_TARGET_DIR"]) / "fmu")
+    dirs.append(Path(__file__).resolve().parents[2] / "target" / "fmu")
+    dirs.append(Path.cwd() / "target" / "fmu")
+    return dirs
+
+
+def find_fmu(name: str, fmu_dir=None) -> Path:
+    """The path of `<name>.fmu` (e.g. "rdmv_plant"); CosimError if absent."""
+    dirs = [Path(fmu_dir)] if fmu_dir else fmu_dirs()
+    for d in dirs:
+        p = d / f"{name}.fmu"
+        if p.is_file():
+            return p
+    raise CosimError(f"{name}.fmu not found in {', '.join(map(str, dirs))}: "
+                     "build the FMUs with `cargo run --release -p build-fmu`")
+
+
+def fmus_present(fmu_dir=None) -> bool:
+    try:
+        for n in ("rdmv_plant", "rdmv_lmpc", "rdmv_mpc"):
+            find_fmu(n, fmu_dir)
+        return True
+    except CosimError:
+        return False
+
+
+@dataclass
+class Scenario:
+    """One run of the paper's scenario or a variation of it. `None` path
+    parameters keep the FMUs' defaults (the paper's values)."""
+
+    controller: str = "lmpc"
+    case: str = "OcdRan"
+    seed: int = 1
+    duration: float = PAPER_DURATION
+    step: float = PAPER_STEP
+    master: str = "gauss-seidel"
+    amplitude: float | None = None
+    omega: float | None = None
+    speed: float | None = None
+    plant_params: dict = field(default_factory=dict)
+    ctrl_params: dict = field(default_factory=dict)
+
+    def label(self) -> str:
+        s = f"{self.controller} {self.case} seed={self.seed}"
+        for k in ("amplitude", "omega", "speed"):
+            if getattr(self, k) is not None:
+                s += f" {k}={getattr(self, k)}"
+        return s + ("" if self.master == "gauss-seidel" else f" {self.master}")
+
+
+def _first_declared(desc: Description, candidates) -> str | None:
+    for n in candidates:
+        if n in desc.variables and desc.variables[n].causality == "parameter":
+            return n
+    return None
+
+
+def case_value(desc: Description, case: str):
+    """The plant's `case` parameter value for a case name (Enumeration item
+    name, or its index in CASES for an Integer)."""
+    if case not in CASES:
+        raise CosimError(f"unknown case {case!r}: one of {', '.join(CASES)}")
+    v = desc.variable(CASE_PARAM)
+    if v.type == "Enumeration" and v.declaredType is not None:
+        for it in v.declaredType.items:
+            if it.name.lower() == case.lower():
+                return int(it.value)
+    return CASES.index(case)
+
+
+def resolve(sc: Scenario, coupling: Coupling) -> tuple[dict, dict, dict]:
+    """(plant parameters, controller parameters, metric settings) of a scenario."""
+    if sc.controller not in CONTROLLERS:
+        raise CosimError(f"controller must be one of {CONTROLLERS}, not {sc.controller!r}")
+    plant, ctrl = coupling.plant, coupling.controller
+    pp = {CASE_PARAM: case_value(plant, sc.case)}
+    cp = {}
+    for desc, params in ((plant, pp), (ctrl, cp)):
+        if SEED_PARAM in desc.variables and desc.variables[SEED_PARAM].causality == "parameter":
+            params[SEED_PARAM] = int(sc.seed)
+    if SEED_PARAM not in pp:
+        raise CosimError(f"{plant.model_identifier} has no parameter '{SEED_PARAM}'")
+    settings = {}
+    for key, cands in PATH_PARAMS.items():
+        value = getattr(sc, key)
+        found = False
+        for desc, params in ((plant, pp), (ctrl, cp)):
+            name = _first_declared(desc, cands)
+            if name is not None:
+                found = True
+                if value is not None:
+                    params[name] = float(value)
+                elif key not in settings:
+                    settings[key] = desc.start(name)
+        if value is not None:
+            if not found:
+                raise CosimError(f"no FMU declares a {key} parameter (looked for {cands})")
+            settings[key] = float(value)
+    settings.setdefault("amplitude", _m.AMPLITUDE)
+    settings.setdefault("omega", _m.OMEGA)
+    name = _first_declared(ctrl, SINKAGE_REF_PARAMS)
+    settings["sinkage_ref"] = _m.SINKAGE_REF
+    # user overrides last: they win over the scenario's own settings
+    pp.update(sc.plant_params)
+    cp.update(sc.ctrl_params)
+    if name is not None:
+        settings["sinkage_ref"] = float(cp.get(name, ctrl.start(name)))
+    for key, cands in PATH_PARAMS.items():
+        for params in (cp, pp):
+            for n in cands:
+                if n in params and key in ("amplitude", "omega"):
+                    settings[key] = float(params[n])
+    return pp, cp, settings
+
+
+def run_scenario(sc: Scenario, *, fmu_dir=None, plant_fmu=None, controller_fmu=None,
+                 progress: bool = False) -> Result:
+    """Run one scenario on the plant FMU and the chosen controller FMU."""
+    plant_fmu = plant_fmu or find_fmu("rdmv_plant", fmu_dir)
+    controller_fmu = controller_fmu or find_fmu(f"rdmv_{sc.controller}", fmu_dir)
+    coupling = Coupling(str(plant_fmu), str(controller_fmu))
+    pp, cp, settings = resolve(sc, coupling)
+    meta = {"scenario": asdict(sc), "label": sc.label(), **settings}
+    return coupling.run(sc.duration, sc.step, master=sc.master, plant_params=pp,
+                        ctrl_params=cp, progress=progress, meta=meta)
