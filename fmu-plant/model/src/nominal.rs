@@ -1,0 +1,103 @@
+//! The nominal model the controllers use: A, B of eqs. 28-29 read as explicit Euler at period t,
+//! and the nominal g2, g3 of eqs. 31, 33 (no mismatch, no current, no noise; eq. 78).
+
+use crate::params::PlantParams;
+use crate::{hrov, soil, trov};
+use nalgebra::{SMatrix, SVector};
+
+/// Everything the controller measures (= the plant's FMU outputs it needs).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Measured {
+    pub u2: f64,
+    pub v2: f64,
+    pub w2: f64,
+    pub delta: f64,
+    pub psi1: f64,
+    pub u1: f64,
+    pub u3: f64,
+    pub v3: f64,
+    pub w3: f64,
+    pub w: f64,
+    pub z: f64,
+    pub psi3: f64,
+    pub phi: f64,
+    pub theta: f64,
+    pub t_link: f64,
+    pub sinkage: f64,
+}
+
+/// Eq. 28 (explicit Euler reading): A2 = I + t M2^-1 D2_lin with delta(k+1) = delta(k) + t w2,
+/// B2 = t M2^-1 [I3; 0]. State (u2, v2, w2, delta), input (FX2, FY2, TN2).
+pub fn trov_ab(p: &PlantParams, t: f64) -> (SMatrix<f64, 4, 4>, SMatrix<f64, 4, 3>) {
+    let m = trov::mass(p);
+    let d = trov::linear_damping(p);
+    let mut a = SMatrix::<f64, 4, 4>::identity();
+    let mut b = SMatrix::<f64, 4, 3>::zeros();
+    for i in 0..3 {
+        a[(i, i)] = 1.0 + t * d[i] / m[i];
+        b[(i, i)] = t / m[i];
+    }
+    a[(3, 2)] = t;
+    (a, b)
+}
+
+/// Eq. 29 (explicit Euler reading): A3 = I + t M3^-1 D3_lin with z(k+1) = z(k) + t w,
+/// B3 = t M3^-1 mapping (FX3, FY3, FZ, TN3) onto the rows (u3, v3, w, w3).
+/// State (u3, v3, w3, w, z), input (FX3, FY3, FZ, TN3).
+pub fn hrov_ab(p: &PlantParams, t: f64) -> (SMatrix<f64, 5, 5>, SMatrix<f64, 5, 4>) {
+    let m = hrov::mass(p);
+    let d = hrov::linear_damping(p);
+    let mut a = SMatrix::<f64, 5, 5>::identity();
+    let mut b = SMatrix::<f64, 5, 4>::zeros();
+    for i in 0..4 {
+        a[(i, i)] = 1.0 + t * d[i] / m[i];
+    }
+    a[(4, 3)] = t;
+    // input columns: 0 FX3 -> u3, 1 FY3 -> v3, 2 FZ -> w (row 3), 3 TN3 -> w3 (row 2)
+    b[(0, 0)] = t / m[0];
+    b[(1, 1)] = t / m[1];
+    b[(3, 2)] = t / m[3];
+    b[(2, 3)] = t / m[2];
+    (a, b)
+}
+
+/// Nominal TROV forces from a measurement.
+pub fn trov_forces(p: &PlantParams, m: &Measured) -> trov::TrovForces {
+    trov::forces(p, m.u2, m.v2, m.w2, m.delta, m.sinkage, m.t_link, m.phi, m.theta, m.psi1)
+}
+
+/// Nominal HROV forces from a measurement.
+pub fn hrov_forces(p: &PlantParams, m: &Measured) -> hrov::HrovForces {
+    hrov::forces(p, m.u3, m.v3, m.w3, m.w, m.t_link, m.phi, m.theta, m.psi3)
+}
+
+/// Eq. 31: nominal g2 (forces, N and N m) on (u2, v2, w2, delta); the delta row is 0.
+pub fn trov_g(p: &PlantParams, m: &Measured) -> SVector<f64, 4> {
+    let g = trov_forces(p, m).g(1.0);
+    SVector::<f64, 4>::new(g[0], g[1], g[2], 0.0)
+}
+
+/// Eq. 33: nominal g3 (forces) on (u3, v3, w3, w, z); the z row is 0.
+pub fn hrov_g(p: &PlantParams, m: &Measured) -> SVector<f64, 5> {
+    let g = hrov_forces(p, m).g(1.0);
+    SVector::<f64, 5>::new(g[0], g[1], g[2], g[3], 0.0)
+}
+
+/// The nominal discrete increment t [M2^-1; 0] g2 (eq. 30 without mismatch and current).
+pub fn trov_f_nominal(p: &PlantParams, m: &Measured, t: f64) -> SVector<f64, 4> {
+    let mass = trov::mass(p);
+    let g = trov_g(p, m);
+    SVector::<f64, 4>::from_fn(|i, _| if i < 3 { t * g[i] / mass[i] } else { 0.0 })
+}
+
+/// The nominal discrete increment t [M3^-1; 0] g3 (eq. 32 without mismatch and current).
+pub fn hrov_f_nominal(p: &PlantParams, m: &Measured, t: f64) -> SVector<f64, 5> {
+    let mass = hrov::mass(p);
+    let g = hrov_g(p, m);
+    SVector::<f64, 5>::from_fn(|i, _| if i < 4 { t * g[i] / mass[i] } else { 0.0 })
+}
+
+/// Support force of the soil on the MRT at a measured state (N): W - T cos(phi) cos(theta).
+pub fn support_force(p: &PlantParams, m: &Measured) -> f64 {
+    soil::support_from_tension(p, m.t_link, m.phi, m.theta)
+}
