@@ -1,0 +1,436 @@
+//! The cooperative controller of Fig. 3: DMPC (OCP 43, 44) -> virtual speed laws (eqs. 45, 46)
+//! -> LMPC (OCP 55, 58) with the KI-learned f_hat (eq. 52), or the nominal MPC (eq. 78).
+
+use crate::dmpc::{kinematic_step, trov_virtual_law, virtual_speed, Chi, PlanarDmpc};
+use crate::kinky_inference::{measured_f, DistanceNpl, KiWindow, Learner, Npl, Sample};
+use crate::lmpc::{fallback_input, Lmpc, LmpcSpec};
+use crate::measured::Measured;
+use crate::params::{ControlParams, Variant};
+use crate::qp::status_usable;
+use crate::reference::{wrap_angle, Reference};
+use nalgebra::DMatrix;
+use rdmv_plant::params::PlantParams;
+use serde::{Deserialize, Serialize};
+
+/// One control sample's result.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Output {
+    /// TROV input (FX2, FY2, TN2).
+    pub tau2: [f64; 3],
+    /// HROV input (FX3, FY3, FZ, TN3).
+    pub tau3: [f64; 4],
+    pub ref_x: f64,
+    pub ref_y: f64,
+    pub ref_psi: f64,
+    pub ref_sinkage: f64,
+    /// MRT virtual speed law (u1, v1, w1) (eq. 45).
+    pub nu1_bar: [f64; 3],
+    /// TROV virtual law (u2, v2, delta) (eq. 46).
+    pub nu2_bar: [f64; 3],
+    /// HROV virtual speed law (u3, v3, w3) (eq. 45).
+    pub nu3_bar: [f64; 3],
+    /// f_hat of the TROV and the HROV (eq. 48), or the nominal increment (eq. 78) for the MPC.
+    pub f_hat2: [f64; 4],
+    pub f_hat3: [f64; 5],
+    /// Solve time in s of OCP 43, 44, 55, 58.
+    pub solve_time: [f64; 4],
+    /// Status code (qp::status_code) of OCP 43, 44, 55, 58.
+    pub status: [i32; 4],
+    /// KI window sizes (TROV, HROV).
+    pub ki_window: [usize; 2],
+    /// Total fallbacks so far.
+    pub fallbacks: u64,
+    /// Warnings of this sample (for the caller to log).
+    pub warnings: Vec<String>,
+}
+
+/// A step refused.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ControlError {
+    NonFinite(String),
+}
+
+impl std::fmt::Display for ControlError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ControlError::NonFinite(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+impl std::error::Error for ControlError {}
+
+/// The dynamic state (everything a snapshot needs).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct State {
+    k: u64,
+    tau2_last: Option<[f64; 3]>,
+    tau3_last: Option<[f64; 4]>,
+    x2_prev: Option<[f64; 4]>,
+    x3_prev: Option<[f64; 5]>,
+    plan1: Option<Vec<[f64; 3]>>,
+    plan3d: Option<Vec<[f64; 3]>>,
+    plan2: Option<Vec<Vec<f64>>>,
+    plan3: Option<Vec<Vec<f64>>>,
+    learner2: Learner,
+    learner3: Learner,
+    fallbacks: u64,
+}
+
+/// Derived objects (QP solvers, model matrices); rebuilt lazily, never serialized.
+struct Cache {
+    dmpc1: PlanarDmpc,
+    dmpc3: PlanarDmpc,
+    lmpc2: Lmpc,
+    lmpc3: Lmpc,
+}
+
+/// The cooperative controller (LMPC or nominal MPC variant).
+#[derive(Serialize, Deserialize)]
+pub struct Controller {
+    variant: Variant,
+    params: ControlParams,
+    plant: PlantParams,
+    reference: Reference,
+    state: State,
+    #[serde(skip)]
+    cache: Option<Box<Cache>>,
+}
+
+impl Clone for Controller {
+    fn clone(&self) -> Self {
+        Self {
+            variant: self.variant,
+            params: self.params.clone(),
+            plant: self.plant.clone(),
+            reference: self.reference,
+            state: self.state.clone(),
+            cache: None,
+        }
+    }
+}
+
+fn learner(p: &ControlParams, cap: usize, l: f64, e_bar: f64) -> Learner {
+    if p.ki_method == 1 {
+        Learner::Distance(DistanceNpl::new(p.ki_dist_cap, p.ki_dist_eps, l, e_bar))
+    } else {
+        Learner::Window(KiWindow::new(cap, l, e_bar))
+    }
+}
+
+fn to_dm<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> DMatrix<f64> {
+    DMatrix::from_fn(R, C, |i, j| m[(i, j)])
+}
+
+fn select(rows: &[usize], nx: usize) -> DMatrix<f64> {
+    let mut c = DMatrix::zeros(rows.len(), nx);
+    for (i, &r) in rows.iter().enumerate() {
+        c[(i, r)] = 1.0;
+    }
+    c
+}
+
+impl Controller {
+    /// A controller of the given variant; Err names the invalid parameter.
+    pub fn new(variant: Variant, params: ControlParams, plant_params: PlantParams) -> Result<Self, String> {
+        params.validate()?;
+        plant_params.validate()?;
+        let reference = Reference {
+            amplitude: params.ref_amplitude,
+            omega: params.ref_omega,
+            speed: params.ref_speed,
+            u_from_path: params.ref_u_from_path,
+            sinkage: params.ref_sinkage,
+        };
+        let state = State {
+            k: 0,
+            tau2_last: None,
+            tau3_last: None,
+            x2_prev: None,
+            x3_prev: None,
+            plan1: None,
+            plan3d: None,
+            plan2: None,
+            plan3: None,
+            learner2: learner(&params, params.n_ki2, params.l_n2, params.e_bar2),
+            learner3: learner(&params, params.n_ki3, params.l_n3, params.e_bar3),
+            fallbacks: 0,
+        };
+        Ok(Self { variant, params, plant: plant_params, reference, state, cache: None })
+    }
+
+    pub fn variant(&self) -> Variant {
+        self.variant
+    }
+
+    pub fn params(&self) -> &ControlParams {
+        &self.params
+    }
+
+    pub fn reference(&self) -> &Reference {
+        &self.reference
+    }
+
+    /// Total fallbacks so far.
+    pub fn fallbacks(&self) -> u64 {
+        self.state.fallbacks
+    }
+
+    /// The TROV's and HROV's model matrices (eqs. 28, 29) used by the LMPC.
+    pub fn trov_hrov_ab(&self) -> ((DMatrix<f64>, DMatrix<f64>), (DMatrix<f64>, DMatrix<f64>)) {
+        let (a2, b2) = rdmv_plant::nominal::trov_ab(&self.plant, self.params.t_n);
+        let (a3, b3) = rdmv_plant::nominal::hrov_ab(&self.plant, self.params.t_n);
+        ((to_dm(&a2), to_dm(&b2)), (to_dm(&a3), to_dm(&b3)))
+    }
+
+    fn build_cache(&self) -> Cache {
+        let p = &self.params;
+        let dmpc1 = PlanarDmpc::new(p.n_l, p.t_l, p.q_l1, p.p_l1, p.r_l1, p.dnu1_max, p.qp_max_iter);
+        let dmpc3 = PlanarDmpc::new(p.n_l, p.t_l, p.q_l3, p.p_l3, p.r_l3, p.dnu3_max, p.qp_max_iter);
+        let ((a2, b2), (a3, b3)) = self.trov_hrov_ab();
+        let lmpc2 = Lmpc::new(LmpcSpec {
+            n: p.n_n,
+            a: a2,
+            b: b2,
+            c: select(&[0, 1, 3], 4),
+            q: p.q_n2.to_vec(),
+            p: p.p_n2.to_vec(),
+            r: p.r_n2.to_vec(),
+            r_speed_units: p.r_speed_units,
+            u_min: p.tau2_min.to_vec(),
+            u_max: p.tau2_max.to_vec(),
+            du_max: p.dtau2_max.to_vec(),
+            max_iter: p.qp_max_iter,
+        });
+        let lmpc3 = Lmpc::new(LmpcSpec {
+            n: p.n_n,
+            a: a3,
+            b: b3,
+            c: select(&[0, 1, 2, 4], 5),
+            q: vec![p.q_n3[0], p.q_n3[1], p.q_n3[2], p.q_z],
+            p: vec![p.p_n3[0], p.p_n3[1], p.p_n3[2], p.p_z],
+            r: p.r_n3.to_vec(),
+            r_speed_units: p.r_speed_units,
+            u_min: p.tau3_min.to_vec(),
+            u_max: p.tau3_max.to_vec(),
+            du_max: p.dtau3_max.to_vec(),
+            max_iter: p.qp_max_iter,
+        });
+        Cache { dmpc1, dmpc3, lmpc2, lmpc3 }
+    }
+
+    /// The z reference z_r = L1 + h - dz_r (Section 3.1).
+    pub fn z_ref(&self) -> f64 {
+        self.reference.z_ref(self.plant.l1, self.plant.h)
+    }
+
+    /// One control sample at time t with the measurement m.
+    pub fn step(&mut self, t: f64, m: &Measured) -> Result<Output, ControlError> {
+        if !t.is_finite() {
+            return Err(ControlError::NonFinite(format!("time {t} is not finite")));
+        }
+        m.check_finite().map_err(ControlError::NonFinite)?;
+        if self.cache.is_none() {
+            self.cache = Some(Box::new(self.build_cache()));
+        }
+        let p = self.params.clone();
+        let mut cache = self.cache.take().expect("built above");
+        let mut out = Output::default();
+        let mut warn = Vec::new();
+
+        // ---- reference (eq. 77)
+        let r0 = self.reference.at(t);
+        out.ref_x = r0.x;
+        out.ref_y = r0.y;
+        out.ref_psi = r0.psi;
+        out.ref_sinkage = r0.sinkage;
+
+        // ---- DMPC, OCP 43 (MRT)
+        let chi1: Chi = [m.mrt_x, m.mrt_y, m.mrt_psi, m.mrt_u, m.mrt_v, m.mrt_r];
+        let psi_off = m.mrt_psi - wrap_angle(m.mrt_psi - r0.psi) - r0.psi; // multiple of 2 pi
+        let refs1: Vec<[f64; 4]> = (1..=p.n_l)
+            .map(|i| {
+                let r = self.reference.at(t + i as f64 * p.t_l);
+                [r.x, r.y, r.psi + psi_off, r.u]
+            })
+            .collect();
+        let (plan1, sol1) = cache.dmpc1.solve(&chi1, &refs1);
+        out.solve_time[0] = sol1.seconds;
+        out.status[0] = sol1.status;
+        let plan1 = if status_usable(sol1.status) {
+            plan1
+        } else {
+            warn.push(format!("OCP 43 (DMPC MRT) failed with status {}: shifted previous plan used", sol1.status));
+            self.state.fallbacks += 1;
+            shifted_increments(self.state.plan1.as_deref(), p.n_l, &p.dnu1_max)
+        };
+        let nu1 = [m.mrt_u, m.mrt_v, m.mrt_r];
+        let nu1_bar = virtual_speed(&plan1[0], &nu1);
+
+        // ---- DMPC, OCP 44 (HROV): MRT predicted by chi1(i+1) = A1 chi1(i) (+ B1 U1* if shared)
+        let chi3: Chi = [m.hrov_x, m.hrov_y, m.hrov_psi, m.hrov_u, m.hrov_v, m.hrov_r];
+        let mut c1 = chi1;
+        let psi_off3 = m.hrov_psi - wrap_angle(m.hrov_psi - m.mrt_psi) - m.mrt_psi;
+        let refs3: Vec<[f64; 4]> = (0..p.n_l)
+            .map(|i| {
+                let du = if p.dmpc_share_mrt_plan { plan1[i] } else { [0.0; 3] };
+                c1 = kinematic_step(&c1, &du, chi1[2], p.t_l);
+                let dpsi = c1[2] - (m.hrov_psi - psi_off3);
+                // MRT velocity in the HROV's surge direction (synchronization speed)
+                let u3r = c1[3] * dpsi.cos() - c1[4] * dpsi.sin();
+                [c1[0], c1[1], c1[2] + psi_off3, u3r]
+            })
+            .collect();
+        let (plan3d, sol3) = cache.dmpc3.solve(&chi3, &refs3);
+        out.solve_time[1] = sol3.seconds;
+        out.status[1] = sol3.status;
+        let plan3d = if status_usable(sol3.status) {
+            plan3d
+        } else {
+            warn.push(format!("OCP 44 (DMPC HROV) failed with status {}: shifted previous plan used", sol3.status));
+            self.state.fallbacks += 1;
+            shifted_increments(self.state.plan3d.as_deref(), p.n_l, &p.dnu3_max)
+        };
+        let nu3 = [m.hrov_u, m.hrov_v, m.hrov_r];
+        let nu3_bar = virtual_speed(&plan3d[0], &nu3);
+
+        // ---- eq. 46
+        let nu2_bar = trov_virtual_law(&nu1_bar, m.trov_delta, self.plant.l2, p.u1_min, p.delta_max);
+        out.nu1_bar = nu1_bar;
+        out.nu2_bar = nu2_bar;
+        out.nu3_bar = nu3_bar;
+
+        // ---- previous inputs (first sample: zero, the HROV's heave balancing the link force)
+        let tau2_last = self.state.tau2_last.unwrap_or([0.0; 3]);
+        let tau3_last = self.state.tau3_last.unwrap_or_else(|| {
+            let fz = if p.init_balance_link { m.link_tension * m.link_phi.cos() * m.link_theta.cos() } else { 0.0 };
+            [0.0, 0.0, fz.clamp(p.tau3_min[2], p.tau3_max[2]), 0.0]
+        });
+        let x2 = m.x2();
+        let x3 = m.x3();
+
+        // ---- f_hat: KI (eqs. 47-52) or the nominal g (eq. 78)
+        let mut f2 = [0.0; 4];
+        let mut f3 = [0.0; 5];
+        match self.variant {
+            Variant::Lmpc => {
+                if let (Some(x2p), Some(t2p)) = (self.state.x2_prev, self.state.tau2_last) {
+                    let (ax, bu) = (cache.lmpc2.spec.a.clone() * nalgebra::DVector::from_row_slice(&x2p), cache.lmpc2.spec.b.clone() * nalgebra::DVector::from_row_slice(&t2p));
+                    let f = measured_f(&x2, ax.as_slice(), bu.as_slice());
+                    self.state.learner2.record(Sample { s: [&x2p[..], &t2p[..]].concat(), f });
+                }
+                if let (Some(x3p), Some(t3p)) = (self.state.x3_prev, self.state.tau3_last) {
+                    let (ax, bu) = (cache.lmpc3.spec.a.clone() * nalgebra::DVector::from_row_slice(&x3p), cache.lmpc3.spec.b.clone() * nalgebra::DVector::from_row_slice(&t3p));
+                    let f = measured_f(&x3, ax.as_slice(), bu.as_slice());
+                    self.state.learner3.record(Sample { s: [&x3p[..], &t3p[..]].concat(), f });
+                }
+                // query at s(k) = (X(k), U(k-1)): U(k) is the decision, the last input stands in
+                self.state.learner2.predict(&[&x2[..], &tau2_last[..]].concat(), &mut f2);
+                self.state.learner3.predict(&[&x3[..], &tau3_last[..]].concat(), &mut f3);
+            }
+            Variant::Mpc => {
+                let nm = m.to_nominal();
+                let g2 = rdmv_plant::nominal::trov_f_nominal(&self.plant, &nm, p.t_n);
+                let g3 = rdmv_plant::nominal::hrov_f_nominal(&self.plant, &nm, p.t_n);
+                f2.copy_from_slice(g2.as_slice());
+                f3.copy_from_slice(g3.as_slice());
+            }
+        }
+        if f2.iter().chain(f3.iter()).any(|v| !v.is_finite()) {
+            warn.push("f_hat not finite: replaced by 0".into());
+            f2 = [0.0; 4];
+            f3 = [0.0; 5];
+        }
+        out.f_hat2 = f2;
+        out.f_hat3 = f3;
+        out.ki_window = [self.state.learner2.len(), self.state.learner3.len()];
+
+        // ---- LMPC, OCP 55 (TROV)
+        let (plan2, sol2) = cache.lmpc2.solve(&x2, &f2, &nu2_bar, &tau2_last);
+        out.solve_time[2] = sol2.seconds;
+        out.status[2] = sol2.status;
+        let tau2: Vec<f64> = if status_usable(sol2.status) && plan2[0].iter().all(|v| v.is_finite()) {
+            self.state.plan2 = Some(plan2);
+            clamp_input(&self.state.plan2.as_ref().unwrap()[0], &tau2_last, &p.tau2_min, &p.tau2_max, &p.dtau2_max)
+        } else {
+            warn.push(format!("OCP 55 (TROV) failed with status {}: fallback input", sol2.status));
+            self.state.fallbacks += 1;
+            let u = fallback_input(self.state.plan2.as_deref(), &tau2_last, &p.tau2_min, &p.tau2_max, &p.dtau2_max);
+            self.state.plan2 = self.state.plan2.take().map(|pl| shift_plan(pl));
+            u
+        };
+        // ---- LMPC, OCP 58 (HROV)
+        let zr = self.z_ref();
+        let y3 = [nu3_bar[0], nu3_bar[1], nu3_bar[2], zr];
+        let (plan3, sol3l) = cache.lmpc3.solve(&x3, &f3, &y3, &tau3_last);
+        out.solve_time[3] = sol3l.seconds;
+        out.status[3] = sol3l.status;
+        let tau3: Vec<f64> = if status_usable(sol3l.status) && plan3[0].iter().all(|v| v.is_finite()) {
+            self.state.plan3 = Some(plan3);
+            clamp_input(&self.state.plan3.as_ref().unwrap()[0], &tau3_last, &p.tau3_min, &p.tau3_max, &p.dtau3_max)
+        } else {
+            warn.push(format!("OCP 58 (HROV) failed with status {}: fallback input", sol3l.status));
+            self.state.fallbacks += 1;
+            let u = fallback_input(self.state.plan3.as_deref(), &tau3_last, &p.tau3_min, &p.tau3_max, &p.dtau3_max);
+            self.state.plan3 = self.state.plan3.take().map(|pl| shift_plan(pl));
+            u
+        };
+
+        out.tau2.copy_from_slice(&tau2);
+        out.tau3.copy_from_slice(&tau3);
+        self.state.plan1 = Some(plan1);
+        self.state.plan3d = Some(plan3d);
+        self.state.tau2_last = Some(out.tau2);
+        self.state.tau3_last = Some(out.tau3);
+        self.state.x2_prev = Some(x2);
+        self.state.x3_prev = Some(x3);
+        self.state.k += 1;
+        out.fallbacks = self.state.fallbacks;
+        out.warnings = warn;
+        self.cache = Some(cache);
+        Ok(out)
+    }
+
+    /// Force the next solves to fail (tests of the fallback path): rebuilds the QPs with the
+    /// given iteration limit.
+    pub fn set_qp_max_iter(&mut self, max_iter: u32) {
+        self.params.qp_max_iter = max_iter.max(1);
+        self.cache = None;
+    }
+}
+
+/// The solver output clamped to the box and to the increment bound around the last input
+/// (interior-point solutions can sit a hair outside).
+fn clamp_input(u: &[f64], last: &[f64], lo: &[f64], hi: &[f64], du: &[f64]) -> Vec<f64> {
+    let lastc: Vec<f64> = last.iter().enumerate().map(|(j, v)| v.clamp(lo[j], hi[j])).collect();
+    u.iter()
+        .enumerate()
+        .map(|(j, &v)| {
+            let a = (lastc[j] - du[j]).max(lo[j]);
+            let b = (lastc[j] + du[j]).min(hi[j]);
+            v.clamp(a.min(b), b.max(a))
+        })
+        .collect()
+}
+
+fn shift_plan(mut plan: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
+    if plan.len() > 1 {
+        plan.remove(0);
+        let last = plan.last().cloned().unwrap_or_default();
+        plan.push(last);
+    }
+    plan
+}
+
+/// DMPC fallback: the previous increment plan shifted by one step (zero at the end), else zeros.
+fn shifted_increments(prev: Option<&[[f64; 3]]>, n: usize, bound: &[f64; 3]) -> Vec<[f64; 3]> {
+    let mut out = vec![[0.0; 3]; n];
+    if let Some(pv) = prev {
+        for i in 0..n {
+            if let Some(u) = pv.get(i + 1) {
+                out[i] = core::array::from_fn(|j| if u[j].is_finite() { u[j].clamp(-bound[j], bound[j]) } else { 0.0 });
+            }
+        }
+    }
+    out
+}

@@ -1,0 +1,156 @@
+//! The LMPC OCPs of Section 3.3: OCP 55 (TROV, cost 53, constraint 54) and OCP 58 (HROV,
+//! cost 56, constraint 57) with the transition model eq. 52, f_hat held over the horizon
+//! (computed once per horizon), condensed into a QP over the inputs U(0..N).
+//! The nominal MPC uses the same OCP with f_hat replaced by the nominal g of eq. 78.
+
+use crate::condense::{condense, gtwg, Condensed};
+use crate::qp::{DenseQp, QpSolution};
+use nalgebra::{DMatrix, DVector};
+
+/// Setup of one tracking OCP.
+#[derive(Clone, Debug)]
+pub struct LmpcSpec {
+    pub n: usize,
+    pub a: DMatrix<f64>,
+    pub b: DMatrix<f64>,
+    /// Selects the tracked outputs y = C X (eq. 53: (u2, v2, delta); eq. 56: (u3, v3, w3, z)).
+    pub c: DMatrix<f64>,
+    pub q: Vec<f64>,
+    pub p: Vec<f64>,
+    /// Increment weights as printed (per input channel).
+    pub r: Vec<f64>,
+    /// Apply R to the speed change T*M^-1*dU (= B dU) instead of dU (our reading of the units).
+    pub r_speed_units: bool,
+    pub u_min: Vec<f64>,
+    pub u_max: Vec<f64>,
+    pub du_max: Vec<f64>,
+    pub max_iter: u32,
+}
+
+/// One condensed LMPC QP.
+pub struct Lmpc {
+    pub spec: LmpcSpec,
+    pub r_eff: Vec<f64>,
+    cd: Condensed,
+    h: DMatrix<f64>,
+    d_pen: DMatrix<f64>,
+    g: DMatrix<f64>,
+    qp: DenseQp,
+}
+
+impl Lmpc {
+    pub fn new(spec: LmpcSpec) -> Self {
+        let (n, nu) = (spec.n, spec.b.ncols());
+        let nv = n * nu;
+        let cd = condense(&spec.a, &spec.b, &spec.c, n);
+        let r_eff: Vec<f64> = (0..nu)
+            .map(|j| if spec.r_speed_units { spec.r[j] * spec.b.column(j).norm_squared() } else { spec.r[j] })
+            .collect();
+        // rows i = 0..N-2 of dU(i) = U(i) - U(i-1), U(-1) = previous input (cost 53/56)
+        let npen = n.saturating_sub(1);
+        let mut d_pen = DMatrix::zeros(npen * nu, nv);
+        // rows i = 0..N-1 for the increment constraint (54/57)
+        let mut d_all = DMatrix::zeros(nv, nv);
+        for i in 0..n {
+            for j in 0..nu {
+                d_all[(i * nu + j, i * nu + j)] = 1.0;
+                if i > 0 {
+                    d_all[(i * nu + j, (i - 1) * nu + j)] = -1.0;
+                }
+            }
+        }
+        d_pen.copy_from(&d_all.rows(0, npen * nu));
+        let w: Vec<f64> = (0..n).flat_map(|i| if i + 1 == n { spec.p.clone() } else { spec.q.clone() }).collect();
+        let rbar: Vec<f64> = (0..npen * nu).map(|k| r_eff[k % nu]).collect();
+        let h = (gtwg(&cd.gamma, &w) + gtwg(&d_pen, &rbar)) * 2.0;
+        let mut g = DMatrix::zeros(4 * nv, nv);
+        g.view_mut((0, 0), (nv, nv)).fill_with_identity();
+        g.view_mut((nv, 0), (nv, nv)).copy_from(&(-DMatrix::<f64>::identity(nv, nv)));
+        g.view_mut((2 * nv, 0), (nv, nv)).copy_from(&d_all);
+        g.view_mut((3 * nv, 0), (nv, nv)).copy_from(&(-&d_all));
+        let qp = DenseQp::new(nv, &g, spec.max_iter);
+        Self { spec, r_eff, cd, h, d_pen, g, qp }
+    }
+
+    pub fn nu(&self) -> usize {
+        self.spec.b.ncols()
+    }
+
+    /// The previous input projected onto the input box (keeps the QP feasible: U = u_prev is).
+    pub fn project_prev(&self, u_prev: &[f64]) -> Vec<f64> {
+        u_prev.iter().enumerate().map(|(j, u)| u.clamp(self.spec.u_min[j], self.spec.u_max[j])).collect()
+    }
+
+    /// QP data (H, q, G, h) of OCP 55/58 at X(0) = x0, f_hat, output reference y_ref, previous input.
+    pub fn qp_data(&self, x0: &[f64], f_hat: &[f64], y_ref: &[f64], u_prev: &[f64]) -> (DMatrix<f64>, DVector<f64>, DMatrix<f64>, DVector<f64>) {
+        let (q, hb) = self.linear_terms(x0, f_hat, y_ref, u_prev);
+        (self.h.clone(), q, self.g.clone(), hb)
+    }
+
+    fn linear_terms(&self, x0: &[f64], f_hat: &[f64], y_ref: &[f64], u_prev: &[f64]) -> (DVector<f64>, DVector<f64>) {
+        let (n, nu) = (self.spec.n, self.nu());
+        let nv = n * nu;
+        let ny = self.spec.c.nrows();
+        let up = self.project_prev(u_prev);
+        let x0 = DVector::from_row_slice(x0);
+        let f = DVector::from_row_slice(f_hat);
+        let yr = DVector::from_fn(n * ny, |k, _| y_ref[k % ny]);
+        let mut e0 = &self.cd.phi * x0 + &self.cd.psi * f - yr;
+        for (k, v) in e0.iter_mut().enumerate() {
+            let i = k / ny;
+            *v *= if i + 1 == n { self.spec.p[k % ny] } else { self.spec.q[k % ny] };
+        }
+        let mut q = self.cd.gamma.transpose() * e0 * 2.0;
+        if n > 1 {
+            let mut rd0 = DVector::zeros((n - 1) * nu);
+            for j in 0..nu {
+                rd0[j] = self.r_eff[j] * up[j];
+            }
+            q -= self.d_pen.transpose() * rd0 * 2.0;
+        }
+        let mut hb = DVector::zeros(4 * nv);
+        for k in 0..nv {
+            let j = k % nu;
+            hb[k] = self.spec.u_max[j];
+            hb[nv + k] = -self.spec.u_min[j];
+            let d0 = if k < nu { up[j] } else { 0.0 };
+            hb[2 * nv + k] = self.spec.du_max[j] + d0;
+            hb[3 * nv + k] = self.spec.du_max[j] - d0;
+        }
+        (q, hb)
+    }
+
+    /// Solve OCP 55/58; returns the input plan U(0..N) and the raw solution.
+    pub fn solve(&mut self, x0: &[f64], f_hat: &[f64], y_ref: &[f64], u_prev: &[f64]) -> (Vec<Vec<f64>>, QpSolution) {
+        let (q, hb) = self.linear_terms(x0, f_hat, y_ref, u_prev);
+        let sol = self.qp.solve(&self.h, &self.h, &q, &hb);
+        let nu = self.nu();
+        let plan = (0..self.spec.n).map(|i| sol.x[i * nu..(i + 1) * nu].to_vec()).collect();
+        (plan, sol)
+    }
+
+    /// Predicted outputs y(1..N) of a plan (for tests and diagnostics).
+    pub fn predict(&self, x0: &[f64], f_hat: &[f64], plan: &[Vec<f64>]) -> Vec<f64> {
+        let u = DVector::from_iterator(plan.len() * self.nu(), plan.iter().flat_map(|p| p.iter().copied()));
+        let y = &self.cd.phi * DVector::from_row_slice(x0) + &self.cd.gamma * u + &self.cd.psi * DVector::from_row_slice(f_hat);
+        y.iter().copied().collect()
+    }
+}
+
+/// The safe input after a failed solve: the previous plan shifted by one step (else the last
+/// input), clamped to the box and to the increment bound around the last input.
+pub fn fallback_input(prev_plan: Option<&[Vec<f64>]>, u_last: &[f64], u_min: &[f64], u_max: &[f64], du_max: &[f64]) -> Vec<f64> {
+    let cand: Vec<f64> = match prev_plan {
+        Some(p) if p.len() > 1 => p[1].clone(),
+        _ => u_last.to_vec(),
+    };
+    cand.iter()
+        .enumerate()
+        .map(|(j, &c)| {
+            let c = if c.is_finite() { c } else { u_last[j] };
+            let lo = (u_last[j] - du_max[j]).max(u_min[j]);
+            let hi = (u_last[j] + du_max[j]).min(u_max[j]);
+            if lo <= hi { c.clamp(lo, hi) } else { u_last[j].clamp(u_min[j], u_max[j]) }
+        })
+        .collect()
+}

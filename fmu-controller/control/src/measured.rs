@@ -1,0 +1,104 @@
+//! What the controller measures: the plant's FMU outputs (the coupling contract, PLANT-API).
+
+use serde::{Deserialize, Serialize};
+
+/// The plant outputs in the order of [`MEASURED_NAMES`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Measured {
+    pub mrt_x: f64,
+    pub mrt_y: f64,
+    pub mrt_psi: f64,
+    pub mrt_u: f64,
+    pub mrt_v: f64,
+    pub mrt_r: f64,
+    pub mrt_sinkage: f64,
+    pub trov_u: f64,
+    pub trov_v: f64,
+    pub trov_r: f64,
+    pub trov_delta: f64,
+    pub hrov_x: f64,
+    pub hrov_y: f64,
+    pub hrov_z: f64,
+    pub hrov_psi: f64,
+    pub hrov_u: f64,
+    pub hrov_v: f64,
+    pub hrov_w: f64,
+    pub hrov_r: f64,
+    pub link_phi: f64,
+    pub link_theta: f64,
+    pub link_tension: f64,
+}
+
+/// FMI names of the measured values (= the plant's outputs), in field order.
+pub const MEASURED_NAMES: [&str; 22] = [
+    "mrt.x", "mrt.y", "mrt.psi", "mrt.u", "mrt.v", "mrt.r", "mrt.sinkage", "trov.u", "trov.v", "trov.r",
+    "trov.delta", "hrov.x", "hrov.y", "hrov.z", "hrov.psi", "hrov.u", "hrov.v", "hrov.w", "hrov.r", "link.phi",
+    "link.theta", "link.tension",
+];
+
+impl Measured {
+    pub fn to_array(&self) -> [f64; 22] {
+        [
+            self.mrt_x, self.mrt_y, self.mrt_psi, self.mrt_u, self.mrt_v, self.mrt_r, self.mrt_sinkage, self.trov_u,
+            self.trov_v, self.trov_r, self.trov_delta, self.hrov_x, self.hrov_y, self.hrov_z, self.hrov_psi, self.hrov_u,
+            self.hrov_v, self.hrov_w, self.hrov_r, self.link_phi, self.link_theta, self.link_tension,
+        ]
+    }
+
+    pub fn from_array(a: &[f64; 22]) -> Self {
+        Self {
+            mrt_x: a[0], mrt_y: a[1], mrt_psi: a[2], mrt_u: a[3], mrt_v: a[4], mrt_r: a[5], mrt_sinkage: a[6],
+            trov_u: a[7], trov_v: a[8], trov_r: a[9], trov_delta: a[10], hrov_x: a[11], hrov_y: a[12], hrov_z: a[13],
+            hrov_psi: a[14], hrov_u: a[15], hrov_v: a[16], hrov_w: a[17], hrov_r: a[18], link_phi: a[19],
+            link_theta: a[20], link_tension: a[21],
+        }
+    }
+
+    /// Read by FMI name.
+    pub fn from_fn(get: impl Fn(&str) -> f64) -> Self {
+        let a: [f64; 22] = core::array::from_fn(|i| get(MEASURED_NAMES[i]));
+        Self::from_array(&a)
+    }
+
+    /// Err with the first non-finite value's name.
+    pub fn check_finite(&self) -> Result<(), String> {
+        for (n, v) in MEASURED_NAMES.iter().zip(self.to_array()) {
+            if !v.is_finite() {
+                return Err(format!("measured {n} is not finite ({v})"));
+            }
+        }
+        Ok(())
+    }
+
+    /// TROV state X2 = (u2, v2, w2, delta) (eq. 27).
+    pub fn x2(&self) -> [f64; 4] {
+        [self.trov_u, self.trov_v, self.trov_r, self.trov_delta]
+    }
+
+    /// HROV state X3 = (u3, v3, w3, w, z) (eq. 27).
+    pub fn x3(&self) -> [f64; 5] {
+        [self.hrov_u, self.hrov_v, self.hrov_r, self.hrov_w, self.hrov_z]
+    }
+
+    /// The plant crate's measurement struct for the nominal g (eq. 78).
+    pub fn to_nominal(&self) -> rdmv_plant::nominal::Measured {
+        rdmv_plant::nominal::Measured {
+            u2: self.trov_u,
+            v2: self.trov_v,
+            w2: self.trov_r,
+            delta: self.trov_delta,
+            psi1: self.mrt_psi,
+            u1: self.mrt_u,
+            u3: self.hrov_u,
+            v3: self.hrov_v,
+            w3: self.hrov_r,
+            w: self.hrov_w,
+            z: self.hrov_z,
+            psi3: self.hrov_psi,
+            phi: self.link_phi,
+            theta: self.link_theta,
+            t_link: self.link_tension,
+            sinkage: self.mrt_sinkage,
+        }
+    }
+}

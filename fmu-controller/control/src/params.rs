@@ -1,0 +1,333 @@
+//! The controller's parameters: ONE documented table (Table 4 for the LMPC, Table 6 where the
+//! nominal MPC differs), names in the FMI structured grammar, and the typed struct read from it.
+
+pub use rdmv_plant::params::Param;
+use serde::{Deserialize, Serialize};
+
+/// Which controller: the paper's LMPC (learned f, Table 4) or the nominal MPC baseline (eq. 78, Table 6).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Variant {
+    Lmpc,
+    Mpc,
+}
+
+const fn p(
+    name: &'static str,
+    symbol: &'static str,
+    unit: &'static str,
+    default: f64,
+    description: &'static str,
+    source: &'static str,
+) -> Param {
+    Param { name, symbol, unit, default, description, source }
+}
+
+const T4: &str = "Table 4";
+const T6: &str = "Table 6";
+const NOTE_BOUND: &str = "Table 4, our reading (NOTES): the printed signs are garbled, read as |U| <= value per step";
+
+/// Every controller parameter with its LMPC default (Table 4 and our documented readings).
+pub const CONTROL_PARAMS: &[Param] = &[
+    // sampling and horizons
+    p("T_l", "T_l", "s", 0.05, "sampling period of the DMPC (eq. 37)", T4),
+    p("T_n", "T_n", "s", 0.05, "sampling period of the LMPC and of its model (eqs. 28, 29, 52)", T4),
+    p("N_l", "N_l", "1", 6.0, "DMPC prediction horizon (eqs. 41, 42)", T4),
+    p("N_n", "N_n", "1", 7.0, "LMPC prediction horizon (eqs. 53, 56)", T4),
+    // DMPC MRT (OCP 43): e_eta1 = (e_x1, e_y1, e_psi1, e_u1)
+    p("Q_l1[1]", "Q_l1", "1/m2", 44.0, "DMPC MRT stage weight on e_x1 (eq. 41)", T4),
+    p("Q_l1[2]", "Q_l1", "1/m2", 112.0, "DMPC MRT stage weight on e_y1 (eq. 41)", T4),
+    p("Q_l1[3]", "Q_l1", "1/rad2", 1595.0, "DMPC MRT stage weight on e_psi1 (eq. 41)", T4),
+    p("Q_l1[4]", "Q_l1", "s2/m2", 305.0, "DMPC MRT stage weight on e_u1 (eq. 41)", T4),
+    p("P_l1[1]", "P_l1", "1/m2", 84.0, "DMPC MRT terminal weight on e_x1 (eq. 41)", T4),
+    p("P_l1[2]", "P_l1", "1/m2", 272.0, "DMPC MRT terminal weight on e_y1 (eq. 41)", T4),
+    p("P_l1[3]", "P_l1", "1/rad2", 1895.0, "DMPC MRT terminal weight on e_psi1 (eq. 41)", T4),
+    p("P_l1[4]", "P_l1", "s2/m2", 355.0, "DMPC MRT terminal weight on e_u1 (eq. 41)", T4),
+    p("R_l1[1]", "R_l1", "s2/m2", 500.0, "DMPC MRT weight on du1 (eq. 41)", T4),
+    p("R_l1[2]", "R_l1", "s2/m2", 400.0, "DMPC MRT weight on dv1 (eq. 41)", T4),
+    p("R_l1[3]", "R_l1", "s2/rad2", 100.0, "DMPC MRT weight on dw1 (eq. 41)", T4),
+    // DMPC HROV (OCP 44): e_eta3 = (e_x3, e_y3, e_psi3, e_u3) w.r.t. the MRT
+    p("Q_l3[1]", "Q_l3", "1/m2", 384.0, "DMPC HROV stage weight on e_x3 (eq. 42)", "Table 4 (printed as Q_l2, NOTES)"),
+    p("Q_l3[2]", "Q_l3", "1/m2", 252.0, "DMPC HROV stage weight on e_y3 (eq. 42)", "Table 4 (printed as Q_l2, NOTES)"),
+    p("Q_l3[3]", "Q_l3", "1/rad2", 5595.0, "DMPC HROV stage weight on e_psi3 (eq. 42)", "Table 4 (printed as Q_l2, NOTES)"),
+    p("Q_l3[4]", "Q_l3", "s2/m2", 8005.0, "DMPC HROV stage weight on e_u3 (eq. 42)", "Table 4 (printed as Q_l2, NOTES)"),
+    p("P_l3[1]", "P_l3", "1/m2", 564.0, "DMPC HROV terminal weight on e_x3 (eq. 42)", "Table 4 (printed as P_l2, NOTES)"),
+    p("P_l3[2]", "P_l3", "1/m2", 472.0, "DMPC HROV terminal weight on e_y3 (eq. 42)", "Table 4 (printed as P_l2, NOTES)"),
+    p("P_l3[3]", "P_l3", "1/rad2", 7895.0, "DMPC HROV terminal weight on e_psi3 (eq. 42)", "Table 4 (printed as P_l2, NOTES)"),
+    p("P_l3[4]", "P_l3", "s2/m2", 9355.0, "DMPC HROV terminal weight on e_u3 (eq. 42)", "Table 4 (printed as P_l2, NOTES)"),
+    p("R_l3[1]", "R_l3", "s2/m2", 500.0, "DMPC HROV weight on du3 (eq. 42)", "our choice: missing in Table 4; = R_l1 (same increment smoothing as the MRT)"),
+    p("R_l3[2]", "R_l3", "s2/m2", 400.0, "DMPC HROV weight on dv3 (eq. 42)", "our choice: missing in Table 4; = R_l1"),
+    p("R_l3[3]", "R_l3", "s2/rad2", 100.0, "DMPC HROV weight on dw3 (eq. 42)", "our choice: missing in Table 4; = R_l1"),
+    // DMPC speed-increment bounds (eq. 35)
+    p("dnu1_max[1]", "U_1max", "m/s", 0.05, "bound |du1| per step (eq. 35)", NOTE_BOUND),
+    p("dnu1_max[2]", "U_1max", "m/s", 0.01, "bound |dv1| per step (eq. 35)", NOTE_BOUND),
+    p("dnu1_max[3]", "U_1max", "rad/s", 0.002, "bound |dw1| per step (eq. 35)", NOTE_BOUND),
+    p("dnu3_max[1]", "U_3max", "m/s", 0.01, "bound |du3| per step (eq. 35)", NOTE_BOUND),
+    p("dnu3_max[2]", "U_3max", "m/s", 0.03, "bound |dv3| per step (eq. 35)", NOTE_BOUND),
+    p("dnu3_max[3]", "U_3max", "rad/s", 0.005, "bound |dw3| per step (eq. 35)", NOTE_BOUND),
+    // LMPC TROV (OCP 55): e_nu2 = (u2 - u2_bar, v2 - v2_bar, delta - delta_bar)
+    p("Q_n2[1]", "Q_n2", "s2/m2", 61.0, "TROV LMPC stage weight on e_u2 (eq. 53)", T4),
+    p("Q_n2[2]", "Q_n2", "s2/m2", 90.0, "TROV LMPC stage weight on e_v2 (eq. 53)", T4),
+    p("Q_n2[3]", "Q_n2", "1/rad2", 355.0, "TROV LMPC stage weight on e_delta (eq. 53)", T4),
+    p("P_n2[1]", "P_n2", "s2/m2", 81.0, "TROV LMPC terminal weight on e_u2 (eq. 53)", T4),
+    p("P_n2[2]", "P_n2", "s2/m2", 98.0, "TROV LMPC terminal weight on e_v2 (eq. 53)", T4),
+    p("P_n2[3]", "P_n2", "1/rad2", 443.0, "TROV LMPC terminal weight on e_delta (eq. 53)", T4),
+    p("R_n2[1]", "R_n2", "1", 61.0, "TROV LMPC weight on dFX2 (eq. 53), applied to the speed change T*M2^-1*dU (see lmpc.R_speed_units)", T4),
+    p("R_n2[2]", "R_n2", "1", 200.0, "TROV LMPC weight on dFY2 (eq. 53), see lmpc.R_speed_units", T4),
+    p("R_n2[3]", "R_n2", "1", 150.0, "TROV LMPC weight on dTN2 (eq. 53), see lmpc.R_speed_units", T4),
+    // LMPC HROV (OCP 58): e_nu3 = (u3 - u3_bar, v3 - v3_bar, w3 - w3_bar), e_z = z - z_r
+    p("Q_n3[1]", "Q_n3", "s2/m2", 610.0, "HROV LMPC stage weight on e_u3 (eq. 56)", "Table 4 (second Q_n2 row, NOTES)"),
+    p("Q_n3[2]", "Q_n3", "s2/m2", 900.0, "HROV LMPC stage weight on e_v3 (eq. 56)", "Table 4 (second Q_n2 row, NOTES)"),
+    p("Q_n3[3]", "Q_n3", "s2/rad2", 3555.0, "HROV LMPC stage weight on e_w3 (yaw rate) (eq. 56)", "Table 4 (second Q_n2 row, NOTES)"),
+    p("P_n3[1]", "P_n3", "s2/m2", 810.0, "HROV LMPC terminal weight on e_u3 (eq. 56)", "Table 4 (second P_n2 row, NOTES)"),
+    p("P_n3[2]", "P_n3", "s2/m2", 985.0, "HROV LMPC terminal weight on e_v3 (eq. 56)", "Table 4 (second P_n2 row, NOTES)"),
+    p("P_n3[3]", "P_n3", "s2/rad2", 4435.0, "HROV LMPC terminal weight on e_w3 (eq. 56)", "Table 4 (second P_n2 row, NOTES)"),
+    p("Q_z", "Q_z", "1/m2", 310.0, "HROV LMPC stage weight on e_z = z - z_r (eq. 56)", T4),
+    p("P_z", "P_z", "1/m2", 510.0, "HROV LMPC terminal weight on e_z (eq. 56)", T4),
+    p("R_n3[1]", "R_n3", "1", 61.0, "HROV LMPC weight on dFX3 (eq. 56), see lmpc.R_speed_units", "our choice: missing in Table 4; = R_n2 surge (HROV hydrodynamics = TROV's)"),
+    p("R_n3[2]", "R_n3", "1", 200.0, "HROV LMPC weight on dFY3 (eq. 56)", "our choice: missing in Table 4; = R_n2 sway"),
+    p("R_n3[3]", "R_n3", "1", 200.0, "HROV LMPC weight on dFZ (eq. 56)", "our choice: missing in Table 4; heave thruster weighted like sway"),
+    p("R_n3[4]", "R_n3", "1", 150.0, "HROV LMPC weight on dTN3 (eq. 56)", "our choice: missing in Table 4; = R_n2 yaw"),
+    p("lmpc.R_speed_units", "-", "1", 1.0, "1: the increment weights R_n2, R_n3 act on the speed change the increment commands in one period, ||T*M^-1*dU||_R (same units as Q on the speeds); 0: on dU in N, N.m as printed", "our reading (NOTES: the printed R does not fit the units of Q)"),
+    // input and increment bounds (eqs. 54, 57)
+    p("tau2_min[1]", "U_2min", "N", -40.0, "lower bound FX2 (eq. 54)", T4),
+    p("tau2_min[2]", "U_2min", "N", -80.0, "lower bound FY2 (eq. 54)", T4),
+    p("tau2_min[3]", "U_2min", "N.m", -85.0, "lower bound TN2 (eq. 54)", T4),
+    p("tau2_max[1]", "U_2max", "N", 30.0, "upper bound FX2 (eq. 54)", T4),
+    p("tau2_max[2]", "U_2max", "N", 80.0, "upper bound FY2 (eq. 54)", T4),
+    p("tau2_max[3]", "U_2max", "N.m", 85.0, "upper bound TN2 (eq. 54)", T4),
+    p("dtau2_max[1]", "dU_2max", "N", 10.0, "bound |dFX2| per step (eq. 54)", T4),
+    p("dtau2_max[2]", "dU_2max", "N", 3.0, "bound |dFY2| per step (eq. 54)", T4),
+    p("dtau2_max[3]", "dU_2max", "N.m", 5.0, "bound |dTN2| per step (eq. 54)", T4),
+    p("tau3_min[1]", "U_3min", "N", -40.0, "lower bound FX3 (eq. 57)", T4),
+    p("tau3_min[2]", "U_3min", "N", -80.0, "lower bound FY3 (eq. 57)", T4),
+    p("tau3_min[3]", "U_3min", "N", -85.0, "lower bound FZ (eq. 57)", T4),
+    p("tau3_min[4]", "U_3min", "N.m", -80.0, "lower bound TN3 (eq. 57)", T4),
+    p("tau3_max[1]", "U_3max", "N", 30.0, "upper bound FX3 (eq. 57)", T4),
+    p("tau3_max[2]", "U_3max", "N", 70.0, "upper bound FY3 (eq. 57)", T4),
+    p("tau3_max[3]", "U_3max", "N", 85.0, "upper bound FZ (eq. 57)", T4),
+    p("tau3_max[4]", "U_3max", "N.m", 80.0, "upper bound TN3 (eq. 57)", T4),
+    p("dtau3_max[1]", "dU_3max", "N", 10.0, "bound |dFX3| per step (eq. 57)", T4),
+    p("dtau3_max[2]", "dU_3max", "N", 2.0, "bound |dFY3| per step (eq. 57)", T4),
+    p("dtau3_max[3]", "dU_3max", "N", 3.0, "bound |dFZ| per step (eq. 57)", T4),
+    p("dtau3_max[4]", "dU_3max", "N.m", 15.0, "bound |dTN3| per step (eq. 57)", T4),
+    // Kinky Inference (eqs. 47-51)
+    p("ki.method", "-", "1", 0.0, "0: the paper's sliding window of the latest N samples (eq. 51); 1: the comparative NPL with distance-based data selection ([18])", "Section 3.2"),
+    p("N_ki2", "N_S2", "1", 5.0, "KI window size of the TROV (eq. 51)", "Section 4.2"),
+    p("N_ki3", "N_S3", "1", 5.0, "KI window size of the HROV (eq. 51)", "Section 4.2"),
+    p("L_n2", "L_n2", "1", 0.5578, "Lipschitz constant of the TROV's KI (eqs. 49, 50)", "Section 4.2"),
+    p("L_n3", "L_n3", "1", 0.7957, "Lipschitz constant of the HROV's KI (eqs. 49, 50)", "Section 4.2"),
+    p("e_bar2", "e_bar", "1", 0.0025, "KI noise bound of the TROV (eqs. 49, 50)", "our reading (NOTES): T*0.05 per step, the uniform noise bound of eq. 76"),
+    p("e_bar3", "e_bar", "1", 0.0025, "KI noise bound of the HROV (eqs. 49, 50)", "our reading (NOTES): T*0.05"),
+    p("ki.dist_eps", "epsilon", "1", 0.05, "comparative NPL: a new sample is stored when its inf-norm distance to every stored one exceeds this, else it replaces the nearest", "our choice ([18] distance rule)"),
+    p("ki.dist_cap", "-", "1", 13.0, "comparative NPL: maximum number of stored samples", "our choice (Table 5 reports 13 samples)"),
+    // reference path (eq. 77)
+    p("ref.amplitude", "-", "m", 5.0, "sine amplitude of y_r (eq. 77)", "eq. 77"),
+    p("ref.omega", "-", "rad/s", 0.05, "angular frequency of y_r (eq. 77)", "eq. 77"),
+    p("ref.speed", "u_r", "m/s", 1.0, "speed of x_r = speed*t (eq. 77)", "eq. 77"),
+    p("ref.u_from_path", "-", "1", 1.0, "1: u_r = |d(x_r, y_r)/dt| (fits the path); 0: u_r = ref.speed as printed", "our reading (NOTES: u_r = 1 alone leaves ~0.3 m path error)"),
+    p("ref.sinkage", "dz_r", "m", 0.04, "reference body sinkage of the MRT (eq. 77); z_r = L1 + h - dz_r (Section 3.1)", "eq. 77"),
+    // guards and solver
+    p("u1_min", "-", "m/s", 0.05, "guard of eq. 46: |u1_bar| below this is replaced by this (with its sign)", "our choice"),
+    p("delta_max", "-", "rad", 0.5, "clamp of delta_bar from eq. 46", "our choice"),
+    p("dmpc.share_mrt_plan", "-", "1", 0.0, "0: OCP 44 predicts the MRT with zero increments (chi1(i+1) = A1 chi1(i), as printed); 1: with OCP 43's optimal plan", "eq. 44"),
+    p("qp.max_iter", "-", "1", 100.0, "clarabel iteration limit per QP", "our choice"),
+    p("init.balance_link", "-", "1", 1.0, "1: the first previous HROV input is the static balance of the measured link force (FZ = T_link cos(phi) cos(theta)); 0: zero", "our choice (the scenario starts at the heave equilibrium)"),
+];
+
+/// Rows of Table 6 (nominal MPC) that differ from Table 4.
+pub const MPC_OVERRIDES: &[Param] = &[
+    p("Q_n2[1]", "Q_n2", "s2/m2", 43.0, "TROV MPC stage weight on e_u2 (eq. 53)", T6),
+    p("Q_n2[2]", "Q_n2", "s2/m2", 30.0, "TROV MPC stage weight on e_v2 (eq. 53)", T6),
+    p("Q_n2[3]", "Q_n2", "1/rad2", 355.0, "TROV MPC stage weight on e_delta (eq. 53)", T6),
+    p("P_n2[1]", "P_n2", "s2/m2", 34.0, "TROV MPC terminal weight on e_u2 (eq. 53)", T6),
+    p("P_n2[2]", "P_n2", "s2/m2", 58.0, "TROV MPC terminal weight on e_v2 (eq. 53)", T6),
+    p("P_n2[3]", "P_n2", "1/rad2", 843.0, "TROV MPC terminal weight on e_delta (eq. 53)", T6),
+    p("R_n2[1]", "R_n2", "1", 31.0, "TROV MPC weight on dFX2 (eq. 53)", T6),
+    p("R_n2[2]", "R_n2", "1", 100.0, "TROV MPC weight on dFY2 (eq. 53)", T6),
+    p("R_n2[3]", "R_n2", "1", 452.0, "TROV MPC weight on dTN2 (eq. 53)", T6),
+    p("Q_n3[1]", "Q_n3", "s2/m2", 513.0, "HROV MPC stage weight on e_u3 (eq. 56)", "Table 6 (second Q_n2 row)"),
+    p("Q_n3[2]", "Q_n3", "s2/m2", 700.0, "HROV MPC stage weight on e_v3 (eq. 56)", "Table 6 (second Q_n2 row)"),
+    p("Q_n3[3]", "Q_n3", "s2/rad2", 5555.0, "HROV MPC stage weight on e_w3 (eq. 56)", "Table 6 (second Q_n2 row)"),
+    p("P_n3[1]", "P_n3", "s2/m2", 412.0, "HROV MPC terminal weight on e_u3 (eq. 56)", "Table 6 (second P_n2 row)"),
+    p("P_n3[2]", "P_n3", "s2/m2", 751.0, "HROV MPC terminal weight on e_v3 (eq. 56)", "Table 6 (second P_n2 row)"),
+    p("P_n3[3]", "P_n3", "s2/rad2", 4612.0, "HROV MPC terminal weight on e_w3 (eq. 56)", "Table 6 (second P_n2 row)"),
+    p("Q_z", "Q_z", "1/m2", 610.0, "HROV MPC stage weight on e_z (eq. 56)", T6),
+    p("P_z", "P_z", "1/m2", 1010.0, "HROV MPC terminal weight on e_z (eq. 56)", T6),
+    p("R_n3[1]", "R_n3", "1", 31.0, "HROV MPC weight on dFX3 (eq. 56)", "our choice: missing in Table 6; = R_n2 surge"),
+    p("R_n3[2]", "R_n3", "1", 100.0, "HROV MPC weight on dFY3 (eq. 56)", "our choice: missing in Table 6; = R_n2 sway"),
+    p("R_n3[3]", "R_n3", "1", 100.0, "HROV MPC weight on dFZ (eq. 56)", "our choice: missing in Table 6; like sway"),
+    p("R_n3[4]", "R_n3", "1", 452.0, "HROV MPC weight on dTN3 (eq. 56)", "our choice: missing in Table 6; = R_n2 yaw"),
+];
+
+/// The full table of one variant: CONTROL_PARAMS with the variant's overrides applied.
+pub fn param_table(variant: Variant) -> Vec<Param> {
+    CONTROL_PARAMS
+        .iter()
+        .map(|row| match variant {
+            Variant::Mpc => MPC_OVERRIDES.iter().find(|o| o.name == row.name).unwrap_or(row).clone(),
+            Variant::Lmpc => row.clone(),
+        })
+        .collect()
+}
+
+/// Default value of a named parameter in a variant (None: unknown name).
+pub fn default_of(variant: Variant, name: &str) -> Option<f64> {
+    let over = match variant {
+        Variant::Mpc => MPC_OVERRIDES.iter().find(|o| o.name == name),
+        Variant::Lmpc => None,
+    };
+    over.or_else(|| CONTROL_PARAMS.iter().find(|o| o.name == name)).map(|r| r.default)
+}
+
+/// Typed controller parameters (read from the table by name).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ControlParams {
+    pub t_l: f64,
+    pub t_n: f64,
+    pub n_l: usize,
+    pub n_n: usize,
+    pub q_l1: [f64; 4],
+    pub p_l1: [f64; 4],
+    pub r_l1: [f64; 3],
+    pub q_l3: [f64; 4],
+    pub p_l3: [f64; 4],
+    pub r_l3: [f64; 3],
+    pub dnu1_max: [f64; 3],
+    pub dnu3_max: [f64; 3],
+    pub q_n2: [f64; 3],
+    pub p_n2: [f64; 3],
+    pub r_n2: [f64; 3],
+    pub q_n3: [f64; 3],
+    pub p_n3: [f64; 3],
+    pub q_z: f64,
+    pub p_z: f64,
+    pub r_n3: [f64; 4],
+    pub r_speed_units: bool,
+    pub tau2_min: [f64; 3],
+    pub tau2_max: [f64; 3],
+    pub dtau2_max: [f64; 3],
+    pub tau3_min: [f64; 4],
+    pub tau3_max: [f64; 4],
+    pub dtau3_max: [f64; 4],
+    pub ki_method: u32,
+    pub n_ki2: usize,
+    pub n_ki3: usize,
+    pub l_n2: f64,
+    pub l_n3: f64,
+    pub e_bar2: f64,
+    pub e_bar3: f64,
+    pub ki_dist_eps: f64,
+    pub ki_dist_cap: usize,
+    pub ref_amplitude: f64,
+    pub ref_omega: f64,
+    pub ref_speed: f64,
+    pub ref_u_from_path: bool,
+    pub ref_sinkage: f64,
+    pub u1_min: f64,
+    pub delta_max: f64,
+    pub dmpc_share_mrt_plan: bool,
+    pub qp_max_iter: u32,
+    pub init_balance_link: bool,
+}
+
+fn arr<const K: usize>(get: &impl Fn(&str) -> f64, base: &str) -> [f64; K] {
+    core::array::from_fn(|j| get(&format!("{base}[{}]", j + 1)))
+}
+
+impl ControlParams {
+    /// The variant's defaults (Table 4 / Table 6 and our readings).
+    pub fn defaults(variant: Variant) -> Self {
+        Self::from_fn(|n| default_of(variant, n).unwrap_or(f64::NAN))
+    }
+
+    /// Read every parameter by its table name (the caller supplies values, e.g. FMU parameters).
+    pub fn from_fn(get: impl Fn(&str) -> f64) -> Self {
+        let g = &get;
+        Self {
+            t_l: g("T_l"),
+            t_n: g("T_n"),
+            n_l: g("N_l").round().max(0.0) as usize,
+            n_n: g("N_n").round().max(0.0) as usize,
+            q_l1: arr(g, "Q_l1"),
+            p_l1: arr(g, "P_l1"),
+            r_l1: arr(g, "R_l1"),
+            q_l3: arr(g, "Q_l3"),
+            p_l3: arr(g, "P_l3"),
+            r_l3: arr(g, "R_l3"),
+            dnu1_max: arr(g, "dnu1_max"),
+            dnu3_max: arr(g, "dnu3_max"),
+            q_n2: arr(g, "Q_n2"),
+            p_n2: arr(g, "P_n2"),
+            r_n2: arr(g, "R_n2"),
+            q_n3: arr(g, "Q_n3"),
+            p_n3: arr(g, "P_n3"),
+            q_z: g("Q_z"),
+            p_z: g("P_z"),
+            r_n3: arr(g, "R_n3"),
+            r_speed_units: g("lmpc.R_speed_units") != 0.0,
+            tau2_min: arr(g, "tau2_min"),
+            tau2_max: arr(g, "tau2_max"),
+            dtau2_max: arr(g, "dtau2_max"),
+            tau3_min: arr(g, "tau3_min"),
+            tau3_max: arr(g, "tau3_max"),
+            dtau3_max: arr(g, "dtau3_max"),
+            ki_method: g("ki.method").round().max(0.0) as u32,
+            n_ki2: g("N_ki2").round().max(0.0) as usize,
+            n_ki3: g("N_ki3").round().max(0.0) as usize,
+            l_n2: g("L_n2"),
+            l_n3: g("L_n3"),
+            e_bar2: g("e_bar2"),
+            e_bar3: g("e_bar3"),
+            ki_dist_eps: g("ki.dist_eps"),
+            ki_dist_cap: g("ki.dist_cap").round().max(0.0) as usize,
+            ref_amplitude: g("ref.amplitude"),
+            ref_omega: g("ref.omega"),
+            ref_speed: g("ref.speed"),
+            ref_u_from_path: g("ref.u_from_path") != 0.0,
+            ref_sinkage: g("ref.sinkage"),
+            u1_min: g("u1_min"),
+            delta_max: g("delta_max"),
+            dmpc_share_mrt_plan: g("dmpc.share_mrt_plan") != 0.0,
+            qp_max_iter: g("qp.max_iter").round().clamp(0.0, 1e6) as u32,
+            init_balance_link: g("init.balance_link") != 0.0,
+        }
+    }
+
+    /// Check ranges; the message names the offending parameter.
+    pub fn validate(&self) -> Result<(), String> {
+        let pos = |n: &str, v: f64| if v.is_finite() && v > 0.0 { Ok(()) } else { Err(format!("{n} must be finite and > 0, got {v}")) };
+        let nonneg = |n: &str, v: &[f64]| {
+            v.iter().try_for_each(|&x| if x.is_finite() && x >= 0.0 { Ok(()) } else { Err(format!("{n} must be finite and >= 0, got {x}")) })
+        };
+        pos("T_l", self.t_l)?;
+        pos("T_n", self.t_n)?;
+        if !(1..=50).contains(&self.n_l) { return Err(format!("N_l must be in 1..=50, got {}", self.n_l)); }
+        if !(1..=50).contains(&self.n_n) { return Err(format!("N_n must be in 1..=50, got {}", self.n_n)); }
+        if !(1..=1000).contains(&self.n_ki2) || !(1..=1000).contains(&self.n_ki3) {
+            return Err("N_ki2, N_ki3 must be in 1..=1000".into());
+        }
+        for (n, v) in [("Q_l1", &self.q_l1[..]), ("P_l1", &self.p_l1), ("R_l1", &self.r_l1), ("Q_l3", &self.q_l3),
+            ("P_l3", &self.p_l3), ("R_l3", &self.r_l3), ("Q_n2", &self.q_n2), ("P_n2", &self.p_n2), ("R_n2", &self.r_n2),
+            ("Q_n3", &self.q_n3), ("P_n3", &self.p_n3), ("R_n3", &self.r_n3), ("Q_z", &[self.q_z]), ("P_z", &[self.p_z]),
+            ("dnu1_max", &self.dnu1_max), ("dnu3_max", &self.dnu3_max), ("dtau2_max", &self.dtau2_max),
+            ("dtau3_max", &self.dtau3_max), ("L_n2", &[self.l_n2]), ("L_n3", &[self.l_n3]), ("e_bar2", &[self.e_bar2]),
+            ("e_bar3", &[self.e_bar3]), ("ki.dist_eps", &[self.ki_dist_eps]), ("ref.sinkage", &[self.ref_sinkage])]
+        {
+            nonneg(n, v)?;
+        }
+        for (n, lo, hi) in [("tau2", &self.tau2_min[..], &self.tau2_max[..]), ("tau3", &self.tau3_min, &self.tau3_max)] {
+            for (a, b) in lo.iter().zip(hi) {
+                if !(a.is_finite() && b.is_finite() && a <= b) { return Err(format!("{n}_min must be <= {n}_max (finite), got {a} > {b}")); }
+            }
+        }
+        for (n, v) in [("ref.amplitude", self.ref_amplitude), ("ref.omega", self.ref_omega), ("ref.speed", self.ref_speed)] {
+            if !v.is_finite() { return Err(format!("{n} must be finite, got {v}")); }
+        }
+        pos("u1_min", self.u1_min)?;
+        pos("delta_max", self.delta_max)?;
+        if self.ki_method > 1 { return Err(format!("ki.method must be 0 or 1, got {}", self.ki_method)); }
+        if self.ki_method == 1 && self.ki_dist_cap == 0 { return Err("ki.dist_cap must be >= 1".into()); }
+        if self.qp_max_iter == 0 { return Err("qp.max_iter must be >= 1".into()); }
+        Ok(())
+    }
+}
