@@ -11,6 +11,7 @@ from __future__ import annotations
 import collections
 import ctypes
 import difflib
+import itertools
 import math
 import shutil
 
@@ -28,6 +29,32 @@ from fmpy import calloc, free
 _STATUS = ["OK", "Warning", "Discard", "Error", "Fatal", "Pending"]
 #: causalities whose start value a master may set before initialization
 SETTABLE = ("parameter", "input")
+
+
+# fmpy's native logger proxy (which formats the printf-style messages) keeps ONE
+# target function per process: every instance logs through one dispatcher that
+# finds the instance by the componentEnvironment the FMU passes back.
+_SINKS: dict = {}
+_ENV_IDS = itertools.count(1)
+
+
+def _dispatch(env, instance, status, category, message):
+    text = message.decode("utf-8", "replace") if message else ""
+    cat = category.decode("utf-8", "replace") if category else ""
+    sink = _SINKS.get(env)
+    if sink is None:  # an FMU that does not pass its environment back: by name
+        name = instance.decode("utf-8", "replace") if instance else ""
+        matches = [s for s in _SINKS.values() if s.role == name]
+        sink = matches[0] if len(matches) == 1 else None
+    if sink is not None:
+        sink._on_log(status, cat, text)
+    else:
+        print(f"[{_status_label(status)}] {cat}: {text}")
+
+
+_DISPATCH = fmi2CallbackLoggerTYPE(_dispatch)
+_ALLOC = fmi2CallbackAllocateMemoryTYPE(calloc)
+_FREE = fmi2CallbackFreeMemoryTYPE(free)
 
 
 class CosimError(RuntimeError):
@@ -180,24 +207,23 @@ class Instance:
     # -- logging -----------------------------------------------------------
     def _make_callbacks(self):
         cb = fmi2CallbackFunctions()
-
-        def logger(env, instance, status, category, message):
-            text = message.decode("utf-8", "replace") if message else ""
-            cat = category.decode("utf-8", "replace") if category else ""
-            if status >= 1:
-                self.warnings += 1
-            self.log.append(f"[{_status_label(status)}] {cat}: {text}")
-
-        self._logger = fmi2CallbackLoggerTYPE(logger)  # kept alive with the instance
-        cb.logger = self._logger
-        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        cb.logger = _DISPATCH
+        cb.allocateMemory = _ALLOC
+        cb.freeMemory = _FREE
+        self._env_id = next(_ENV_IDS)
+        _SINKS[self._env_id] = self
+        cb.componentEnvironment = ctypes.c_void_p(self._env_id)
         try:  # format printf-style messages natively, as fmpy itself does
             from fmpy.logging import addLoggerProxy
             addLoggerProxy(ctypes.byref(cb))
         except Exception:  # pragma: no cover - platform without the proxy
             pass
         return cb
+
+    def _on_log(self, status, category, message):
+        if status >= 1:
+            self.warnings += 1
+        self.log.append(f"[{_status_label(status)}] {category}: {message}")
 
     def _log_tail(self, n: int = 8) -> str:
         if not self.log:
@@ -268,6 +294,7 @@ class Instance:
             except Exception:
                 pass
             self.fmu = None
+        _SINKS.pop(getattr(self, "_env_id", None), None)
         if self._own_unzip and self.unzipdir is not None:
             shutil.rmtree(self.unzipdir, ignore_errors=True)
             self.unzipdir = None

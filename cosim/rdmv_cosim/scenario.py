@@ -157,6 +157,8 @@ def resolve(sc: Scenario, coupling: Coupling) -> tuple[dict, dict, dict]:
 def run_scenario(sc: Scenario, *, fmu_dir=None, plant_fmu=None, controller_fmu=None,
                  progress: bool = False) -> Result:
     """Run one scenario on the plant FMU and the chosen controller FMU."""
+    if sc.controller not in CONTROLLERS:
+        raise CosimError(f"controller must be one of {CONTROLLERS}, not {sc.controller!r}")
     plant_fmu = plant_fmu or find_fmu("rdmv_plant", fmu_dir)
     controller_fmu = controller_fmu or find_fmu(f"rdmv_{sc.controller}", fmu_dir)
     coupling = Coupling(str(plant_fmu), str(controller_fmu))
