@@ -54,6 +54,10 @@ impl Model for Dahlquist {
 
     fn exit_initialization(&mut self, values: &mut Values, _start_time: f64, _log: &mut dyn Log) -> Result<(), String> {
         // the layer refuses non-finite Real sets; start values are finite
+        let every = values.integer[vr::LOG_EVERY as usize];
+        if every < 1 {
+            return Err(format!("logEvery = {every} must be >= 1"));
+        }
         *self = Dahlquist { x: values.real[vr::X0 as usize], steps: 0 };
         self.write(values);
         Ok(())
@@ -63,6 +67,10 @@ impl Model for Dahlquist {
         if values.boolean[vr::PANIC_ON_STEP as usize] {
             panic!("panicOnStep is set: deliberate panic to test the layer's containment");
         }
+        let every = values.integer[vr::LOG_EVERY as usize];
+        if every < 1 {
+            return StepOutcome::Error(format!("logEvery = {every} must be >= 1"));
+        }
         let (k, u) = (values.real[vr::K as usize], values.real[vr::U as usize]);
         let x = exact_step(self.x, k, u, h);
         if !x.is_finite() {
@@ -71,11 +79,10 @@ impl Model for Dahlquist {
         self.x = x;
         self.steps = self.steps.saturating_add(1);
         self.write(values);
-        log.log(
-            Severity::Ok,
-            "logSolver",
-            &format!("[{}] t = {} -> {}: x = {x}", values.string[vr::LABEL as usize], t, t + h),
-        );
+        if self.steps % every == 0 {
+            let label = &values.string[vr::LABEL as usize];
+            log.log(Severity::Ok, "logSolver", &format!("[{label}] step {}: t = {t} -> {}, x = {x}", self.steps, t + h));
+        }
         StepOutcome::Ok
     }
 }

@@ -15,6 +15,7 @@ pub mod vr {
     pub const STEPS: u32 = 5;
     pub const PANIC_ON_STEP: u32 = 6;
     pub const LABEL: u32 = 7;
+    pub const LOG_EVERY: u32 = 8;
 }
 
 /// The description of `dahlquist`.
@@ -31,8 +32,9 @@ pub fn description() -> ModelDescription {
         b.output_integer("steps", "Number of completed steps"),
         b.parameter_boolean("panicOnStep", false, "Panic in the next step (tests the layer's panic containment)", Variability::Tunable),
         b.parameter_string("label", "dahlquist", "Label shown in the solver log", Variability::Fixed),
+        b.parameter_integer("logEvery", 1, "Write a logSolver line every logEvery steps (>= 1)", Variability::Tunable),
     ];
-    assert_eq!(vrs, [vr::TIME, vr::X, vr::X0, vr::K, vr::U, vr::STEPS, vr::PANIC_ON_STEP, vr::LABEL]);
+    assert_eq!(vrs, [vr::TIME, vr::X, vr::X0, vr::K, vr::U, vr::STEPS, vr::PANIC_ON_STEP, vr::LABEL, vr::LOG_EVERY]);
     b.build()
 }
 
