@@ -120,7 +120,7 @@ fn deserialize<M: Model>(inst: &Instance<M>, bytes: &[u8]) -> Result<Snapshot<M>
     }
     let payload = &bytes[HEADER_LEN..];
     if u64_at(20) != payload.len() as u64 {
-        return refuse(&format!("payload of {} bytes, header says {} (truncated?)", payload.len(), u64_at(20)));
+        return refuse(&format!("payload of {} bytes, header says {} (truncated or extended)", payload.len(), u64_at(20)));
     }
     if u64_at(28) != fnv1a(payload) {
         return refuse("checksum mismatch (corrupt)");
