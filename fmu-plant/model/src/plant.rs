@@ -1,0 +1,413 @@
+//! The plant: state, right-hand side (eqs. 1-33 with the disturbances of Section 4) and the two
+//! integration options. The disturbance process lives on the paper's grid t = k T: the noise of
+//! period k is drawn at t = kT and spread evenly over [kT, (k+1)T) as a constant rate w(k)/T, so
+//! that over one full period it adds exactly w(k), whatever the substeps or the caller's step.
+
+use crate::disturbance::{self, Case, NoiseSource};
+use crate::nominal::Measured;
+use crate::outputs::Outputs;
+use crate::params::{Integrator, PlantParams};
+use crate::{hrov, kinematics, soil, trov};
+use serde::{Deserialize, Serialize};
+
+/// Number of continuous states.
+pub const NX: usize = 17;
+
+/// Indices into the state vector.
+pub mod ix {
+    pub const U2: usize = 0;
+    pub const V2: usize = 1;
+    pub const W2: usize = 2;
+    pub const DELTA: usize = 3;
+    pub const X1: usize = 4;
+    pub const Y1: usize = 5;
+    pub const PSI1: usize = 6;
+    pub const U3: usize = 7;
+    pub const V3: usize = 8;
+    pub const W3: usize = 9;
+    pub const W: usize = 10;
+    pub const Z: usize = 11;
+    pub const PSI3: usize = 12;
+    pub const PHI: usize = 13;
+    pub const THETA: usize = 14;
+    pub const P: usize = 15;
+    pub const Q: usize = 16;
+}
+
+/// An error of the plant (bad input, bad parameter, non-finite or singular state).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlantError(pub String);
+
+impl std::fmt::Display for PlantError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+impl std::error::Error for PlantError {}
+
+/// Initial state (parameters `init.*`): the MRT's pose and speed, the frame angle and the
+/// sinkage; the TROV, the HROV and the link follow consistently (HROV straight above the MRT,
+/// moving with it, at the tension that holds the sinkage).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Initial {
+    pub x1: f64,
+    pub y1: f64,
+    pub psi1: f64,
+    pub u1: f64,
+    pub delta: f64,
+    pub sinkage: f64,
+}
+
+impl Initial {
+    pub fn from_params(p: &PlantParams) -> Self {
+        Initial { x1: p.init_x1, y1: p.init_y1, psi1: p.init_psi1, u1: p.init_u1, delta: p.init_delta, sinkage: p.init_sinkage }
+    }
+
+    /// The full state vector.
+    pub fn state(&self, p: &PlantParams) -> [f64; NX] {
+        let mut x = [0.0; NX];
+        let (c, s) = (self.delta.cos(), self.delta.sin());
+        // inverse of eq. 1 with v1 = 0
+        x[ix::U2] = self.u1 * c;
+        x[ix::V2] = -self.u1 * s;
+        x[ix::W2] = 0.0;
+        x[ix::DELTA] = self.delta;
+        x[ix::X1] = self.x1;
+        x[ix::Y1] = self.y1;
+        x[ix::PSI1] = self.psi1;
+        // HROV above the MRT (phi = theta = 0, p = q = 0): eq. 3 with T_m = 0, same heading
+        x[ix::U3] = self.u1;
+        x[ix::V3] = 0.0;
+        x[ix::W3] = kinematics::mrt_yaw_rate(self.u1, self.delta, p.l2);
+        x[ix::W] = 0.0;
+        x[ix::Z] = p.l1 + p.h - self.sinkage;
+        x[ix::PSI3] = self.psi1;
+        x
+    }
+}
+
+/// Quantities derived from the state (geometry, soil, forces).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Aux {
+    pub sinkage: f64,
+    pub support: f64,
+    pub t_link: f64,
+    pub u1: f64,
+    pub v1: f64,
+    pub w1: f64,
+    pub trov: trov::TrovForces,
+    pub hrov: hrov::HrovForces,
+}
+
+/// Geometry, tension closure and forces at a state.
+pub fn aux(p: &PlantParams, x: &[f64; NX]) -> Aux {
+    let (phi, theta) = (x[ix::PHI], x[ix::THETA]);
+    // eq. 2: the sinkage from geometry; pressure-sinkage law -> support -> tension
+    let sinkage = kinematics::sinkage(phi, theta, x[ix::Z], p.l1, p.h);
+    let support = soil::support_from_sinkage(p, sinkage);
+    let t_link = (p.w_mrt - support) / (phi.cos() * theta.cos());
+    let (u1, v1) = kinematics::mrt_speeds(x[ix::U2], x[ix::V2], x[ix::DELTA]);
+    let w1 = kinematics::mrt_yaw_rate(u1, x[ix::DELTA], p.l2);
+    let trov = trov::forces(p, x[ix::U2], x[ix::V2], x[ix::W2], x[ix::DELTA], sinkage, t_link, phi, theta, x[ix::PSI1]);
+    let hrov = hrov::forces(p, x[ix::U3], x[ix::V3], x[ix::W3], x[ix::W], t_link, phi, theta, x[ix::PSI3]);
+    Aux { sinkage, support, t_link, u1, v1, w1, trov, hrov }
+}
+
+/// Everything besides the state that the right-hand side needs over one segment.
+#[derive(Debug, Clone, Copy)]
+struct Drive {
+    tau2: [f64; 3],
+    tau3: [f64; 4],
+    /// noise rates w(k)/T
+    rate2: [f64; 4],
+    rate3: [f64; 5],
+    current: bool,
+}
+
+/// The continuous right-hand side dx/dt.
+fn rhs(p: &PlantParams, x: &[f64; NX], t: f64, d: &Drive) -> [f64; NX] {
+    let a = aux(p, x);
+    let fac = 1.0 + p.mismatch;
+    let mut dx = [0.0; NX];
+    // TROV (eqs. 6-11, 27-31): M2 nu2' = D_lin nu2 + g2 + g~2 + tau2; + h_e2 + noise
+    let m2 = trov::mass(p);
+    let d2 = trov::linear_damping(p);
+    let g2 = a.trov.g(fac);
+    let he2 = if d.current { disturbance::current_trov(p, x[ix::U2], x[ix::V2], x[ix::W2], t) } else { [0.0; 4] };
+    for i in 0..3 {
+        dx[ix::U2 + i] = (d2[i] * x[ix::U2 + i] + g2[i] + d.tau2[i]) / m2[i] + he2[i] + d.rate2[i];
+    }
+    dx[ix::DELTA] = x[ix::W2] + he2[3] + d.rate2[3]; // eq. 4: delta' = w2
+    // MRT pose: eq. 1 speeds rotated to the global frame, eq. 4 yaw rate
+    let (xd1, yd1) = kinematics::body_to_global(x[ix::PSI1], a.u1, a.v1);
+    dx[ix::X1] = xd1;
+    dx[ix::Y1] = yd1;
+    dx[ix::PSI1] = a.w1;
+    // HROV (eq. 23, 29, 32-33) on (u3, v3, w3, w); inputs (FX3, FY3, FZ, TN3)
+    let m3 = hrov::mass(p);
+    let d3 = hrov::linear_damping(p);
+    let g3 = a.hrov.g(fac);
+    let he3 = if d.current { disturbance::current_hrov(p, x[ix::W], t) } else { [0.0; 5] };
+    let tau3_rows = [d.tau3[0], d.tau3[1], d.tau3[3], d.tau3[2]];
+    for i in 0..4 {
+        dx[ix::U3 + i] = (d3[i] * x[ix::U3 + i] + g3[i] + tau3_rows[i]) / m3[i] + he3[i] + d.rate3[i];
+    }
+    dx[ix::Z] = x[ix::W] + he3[4] + d.rate3[4];
+    dx[ix::PSI3] = x[ix::W3];
+    // link angles (eqs. 24-26): relative global acceleration of the HROV and the MRT
+    let (du1, dv1) = kinematics::mrt_accel(x[ix::U2], x[ix::V2], x[ix::DELTA], dx[ix::U2], dx[ix::V2], dx[ix::DELTA]);
+    let (ax1, ay1) = kinematics::global_accel(x[ix::PSI1], a.u1, a.v1, a.w1, du1, dv1);
+    let (ax3, ay3) = kinematics::global_accel(x[ix::PSI3], x[ix::U3], x[ix::V3], x[ix::W3], dx[ix::U3], dx[ix::V3]);
+    let (dp, dq) = kinematics::link_angle_accel(x[ix::PHI], x[ix::THETA], x[ix::P], x[ix::Q], p.l1, ax3 - ax1, ay3 - ay1);
+    dx[ix::PHI] = x[ix::P];
+    dx[ix::THETA] = x[ix::Q];
+    dx[ix::P] = dp;
+    dx[ix::Q] = dq;
+    dx
+}
+
+fn axpy(x: &[f64; NX], h: f64, k: &[f64; NX]) -> [f64; NX] {
+    std::array::from_fn(|i| x[i] + h * k[i])
+}
+
+/// The RDMV plant.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Plant {
+    params: PlantParams,
+    case: Case,
+    seed: u64,
+    noise: NoiseSource,
+    x: [f64; NX],
+    t: f64,
+    /// index of the current paper period [kT, (k+1)T)
+    k: u64,
+    noise2: [f64; 4],
+    noise3: [f64; 5],
+}
+
+impl Plant {
+    /// A plant at `initial` (t = 0), with the noise of period 0 drawn.
+    pub fn new(params: PlantParams, case: Case, seed: u64, initial: &Initial) -> Result<Self, PlantError> {
+        params.validate().map_err(PlantError)?;
+        let x = initial.state(&params);
+        let mut noise = NoiseSource::new(seed);
+        let (noise2, noise3) = noise.draw(&params, case);
+        let plant = Plant { params, case, seed, noise, x, t: 0.0, k: 0, noise2, noise3 };
+        plant.check()?;
+        Ok(plant)
+    }
+
+    pub fn params(&self) -> &PlantParams {
+        &self.params
+    }
+    pub fn case(&self) -> Case {
+        self.case
+    }
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+    pub fn state(&self) -> &[f64; NX] {
+        &self.x
+    }
+    /// Current period's noise increments (w2, w3).
+    pub fn noise(&self) -> ([f64; 4], [f64; 5]) {
+        (self.noise2, self.noise3)
+    }
+
+    /// True if every state and every derived output is finite.
+    pub fn state_is_finite(&self) -> bool {
+        self.x.iter().all(|v| v.is_finite()) && self.outputs().values().iter().all(|v| v.is_finite())
+    }
+
+    fn check(&self) -> Result<(), PlantError> {
+        if !self.x.iter().all(|v| v.is_finite()) {
+            return Err(PlantError(format!("plant state became non-finite at t = {}", self.t)));
+        }
+        let lim = self.params.max_link_angle;
+        let (phi, theta) = (self.x[ix::PHI], self.x[ix::THETA]);
+        if phi.abs() > lim || theta.abs() > lim {
+            return Err(PlantError(format!(
+                "two-force member angle (phi = {phi:.4}, theta = {theta:.4} rad) beyond max_link_angle = {lim} at t = {:.4}",
+                self.t
+            )));
+        }
+        if !self.state_is_finite() {
+            return Err(PlantError(format!("plant outputs became non-finite at t = {}", self.t)));
+        }
+        Ok(())
+    }
+
+    /// Advance by h > 0 with constant inputs tau2 = (FX2, FY2, TN2), tau3 = (FX3, FY3, FZ, TN3).
+    /// On error the plant is left unchanged.
+    pub fn step(&mut self, tau2: [f64; 3], tau3: [f64; 4], h: f64) -> Result<(), PlantError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(PlantError(format!("step size h = {h} must be finite and > 0")));
+        }
+        if !tau2.iter().chain(tau3.iter()).all(|v| v.is_finite()) {
+            return Err(PlantError(format!("non-finite input tau2 = {tau2:?}, tau3 = {tau3:?}")));
+        }
+        let mut next = self.clone();
+        next.advance(tau2, tau3, h);
+        next.check()?;
+        *self = next;
+        Ok(())
+    }
+
+    fn advance(&mut self, tau2: [f64; 3], tau3: [f64; 4], h: f64) {
+        let tp = self.params.t_period;
+        let tol = 1e-9 * tp;
+        let mut t_end = self.t + h;
+        loop {
+            let boundary = (self.k + 1) as f64 * tp;
+            if (t_end - boundary).abs() <= tol {
+                t_end = boundary;
+            }
+            let seg_end = t_end.min(boundary);
+            if seg_end > self.t {
+                self.integrate(tau2, tau3, seg_end);
+            }
+            if seg_end >= boundary {
+                // start of period k + 1: draw its noise
+                self.t = boundary;
+                self.k += 1;
+                let (w2, w3) = self.noise.draw(&self.params, self.case);
+                self.noise2 = w2;
+                self.noise3 = w3;
+            }
+            if seg_end >= t_end {
+                self.t = t_end;
+                break;
+            }
+        }
+    }
+
+    /// Integrate from self.t to t1 (inside one period) in equal substeps <= `substep`.
+    fn integrate(&mut self, tau2: [f64; 3], tau3: [f64; 4], t1: f64) {
+        let p = &self.params;
+        let span = t1 - self.t;
+        let n = ((span / p.substep) - 1e-9).ceil().max(1.0) as u64;
+        let hs = span / n as f64;
+        let tp = p.t_period;
+        let d = Drive {
+            tau2,
+            tau3,
+            rate2: self.noise2.map(|w| w / tp),
+            rate3: self.noise3.map(|w| w / tp),
+            current: self.case.has_current(),
+        };
+        let t0 = self.t;
+        for i in 0..n {
+            let t = t0 + i as f64 * hs;
+            self.x = match p.integrator {
+                // explicit Euler: X <- X + hs (M^-1 (D X + g + g~ + tau) + h_e) + (hs/T) w  (eq. 27)
+                Integrator::Discrete => axpy(&self.x, hs, &rhs(p, &self.x, t, &d)),
+                Integrator::Rk4 => {
+                    let k1 = rhs(p, &self.x, t, &d);
+                    let k2 = rhs(p, &axpy(&self.x, 0.5 * hs, &k1), t + 0.5 * hs, &d);
+                    let k3 = rhs(p, &axpy(&self.x, 0.5 * hs, &k2), t + 0.5 * hs, &d);
+                    let k4 = rhs(p, &axpy(&self.x, hs, &k3), t + hs, &d);
+                    std::array::from_fn(|j| self.x[j] + hs / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]))
+                }
+            };
+        }
+        self.t = t1;
+    }
+
+    /// Derived quantities at the current state.
+    pub fn aux(&self) -> Aux {
+        aux(&self.params, &self.x)
+    }
+
+    /// What the controller measures, in the nominal model's terms.
+    pub fn measured(&self) -> Measured {
+        let x = &self.x;
+        let a = self.aux();
+        Measured {
+            u2: x[ix::U2], v2: x[ix::V2], w2: x[ix::W2], delta: x[ix::DELTA], psi1: x[ix::PSI1], u1: a.u1,
+            u3: x[ix::U3], v3: x[ix::V3], w3: x[ix::W3], w: x[ix::W], z: x[ix::Z], psi3: x[ix::PSI3],
+            phi: x[ix::PHI], theta: x[ix::THETA], t_link: a.t_link, sinkage: a.sinkage,
+        }
+    }
+
+    /// True f2 (eq. 30) and f3 (eq. 32) at the current state and time: the increment over one
+    /// period T of the Euler-discrete model besides A X + B U and the noise:
+    /// f = T [M^-1; 0] (g + g~) + T h_e.
+    pub fn true_f(&self) -> ([f64; 4], [f64; 5]) {
+        let p = &self.params;
+        let x = &self.x;
+        let a = self.aux();
+        let fac = 1.0 + p.mismatch;
+        let tp = p.t_period;
+        let (he2, he3) = self.current();
+        let (m2, g2) = (trov::mass(p), a.trov.g(fac));
+        let (m3, g3) = (hrov::mass(p), a.hrov.g(fac));
+        let _ = x;
+        let f2 = [tp * (g2[0] / m2[0] + he2[0]), tp * (g2[1] / m2[1] + he2[1]), tp * (g2[2] / m2[2] + he2[2]), tp * he2[3]];
+        let f3 = [
+            tp * (g3[0] / m3[0] + he3[0]),
+            tp * (g3[1] / m3[1] + he3[1]),
+            tp * (g3[2] / m3[2] + he3[2]),
+            tp * (g3[3] / m3[3] + he3[3]),
+            tp * he3[4],
+        ];
+        (f2, f3)
+    }
+
+    /// Ocean current accelerations (h_e2, h_e3) of eq. 76 at the current state (0 in NoOcdRan).
+    pub fn current(&self) -> ([f64; 4], [f64; 5]) {
+        if !self.case.has_current() {
+            return ([0.0; 4], [0.0; 5]);
+        }
+        let x = &self.x;
+        (
+            disturbance::current_trov(&self.params, x[ix::U2], x[ix::V2], x[ix::W2], self.t),
+            disturbance::current_hrov(&self.params, x[ix::W], self.t),
+        )
+    }
+
+    /// Inputs that make the velocity derivatives zero at the current state without current and
+    /// noise (with the mismatch): the steady thrusts, e.g. at the reference initial state.
+    pub fn equilibrium_inputs(&self) -> ([f64; 3], [f64; 4]) {
+        let p = &self.params;
+        let x = &self.x;
+        let a = self.aux();
+        let fac = 1.0 + p.mismatch;
+        let (d2, g2) = (trov::linear_damping(p), a.trov.g(fac));
+        let (d3, g3) = (hrov::linear_damping(p), a.hrov.g(fac));
+        let tau2 = std::array::from_fn(|i| -(d2[i] * x[ix::U2 + i] + g2[i]));
+        let r3: [f64; 4] = std::array::from_fn(|i| -(d3[i] * x[ix::U3 + i] + g3[i]));
+        (tau2, [r3[0], r3[1], r3[3], r3[2]])
+    }
+
+    /// Every output (see [`crate::outputs::OUTPUTS`]).
+    pub fn outputs(&self) -> Outputs {
+        let p = &self.params;
+        let x = &self.x;
+        let a = self.aux();
+        let (dx3, dy3) = kinematics::hrov_offset(x[ix::PHI], x[ix::THETA], p.l1);
+        let (f2, f3) = self.true_f();
+        let (he2, he3) = self.current();
+        let tp = p.t_period;
+        let (w2, w3) = (self.noise2, self.noise3);
+        Outputs {
+            time: self.t,
+            mrt_x: x[ix::X1], mrt_y: x[ix::Y1], mrt_psi: x[ix::PSI1], mrt_u: a.u1, mrt_v: a.v1, mrt_r: a.w1,
+            mrt_sinkage: a.sinkage,
+            trov_u: x[ix::U2], trov_v: x[ix::V2], trov_r: x[ix::W2], trov_delta: x[ix::DELTA],
+            hrov_x: x[ix::X1] + dx3, hrov_y: x[ix::Y1] + dy3, hrov_z: x[ix::Z], hrov_psi: x[ix::PSI3],
+            hrov_u: x[ix::U3], hrov_v: x[ix::V3], hrov_w: x[ix::W], hrov_r: x[ix::W3],
+            link_phi: x[ix::PHI], link_theta: x[ix::THETA], link_tension: a.t_link, link_p: x[ix::P], link_q: x[ix::Q],
+            soil_support: a.support, soil_f_r: a.trov.f_r, soil_m_o2: a.trov.m_o2,
+            f2_1: f2[0], f2_2: f2[1], f2_3: f2[2], f2_4: f2[3],
+            f3_1: f3[0], f3_2: f3[1], f3_3: f3[2], f3_4: f3[3], f3_5: f3[4],
+            noise2_1: w2[0], noise2_2: w2[1], noise2_3: w2[2], noise2_4: w2[3],
+            noise3_1: w3[0], noise3_2: w3[1], noise3_3: w3[2], noise3_4: w3[3], noise3_5: w3[4],
+            current2_1: tp * he2[0], current2_2: tp * he2[1], current2_3: tp * he2[2], current2_4: tp * he2[3],
+            current3_1: tp * he3[0], current3_2: tp * he3[1], current3_3: tp * he3[2], current3_4: tp * he3[3],
+            current3_5: tp * he3[4],
+        }
+    }
+}
