@@ -1,5 +1,4 @@
 //! The FMUs build-fmu packs: one line each.
-#[allow(unused_imports)]
 use model_description::{tables, ModelDescription};
 
 /// One FMU: the cargo package of its cdylib, the library's file stem
@@ -15,6 +14,5 @@ pub struct Fmu {
 /// Every FMU of the project. Adding one is one line, e.g.
 /// `Fmu { package: "fmu-plant", lib: "rdmv_plant", description: tables::plant::description, docs: &["fmu-plant/MODEL.md"] },`
 pub const FMUS: &[Fmu] = &[
-    // enabled once the Dahlquist table lands (h1):
-    // Fmu { package: "dahlquist", lib: "dahlquist", description: tables::dahlquist::description, docs: &[] },
+    Fmu { package: "dahlquist", lib: "dahlquist", description: tables::dahlquist::description, docs: &[] },
 ];

@@ -3,5 +3,5 @@ pub mod dahlquist;
 
 /// Every FMU's description (the tables' unit tests validate each one).
 pub fn all() -> Vec<crate::ModelDescription> {
-    vec![]
+    vec![dahlquist::description()]
 }
