@@ -195,7 +195,7 @@ impl PlantParams {
         let non_negative = [
             ("m_delta", self.m_delta), ("c", self.c), ("N_gamma", self.n_gamma), ("N_c", self.n_c),
             ("r_s", self.r_s), ("soil.force_scale", self.soil_force_scale),
-            ("soil.compaction_scale", self.soil_compaction_scale), ("mismatch", self.mismatch),
+            ("soil.compaction_scale", self.soil_compaction_scale),
             ("current_scale", self.current_scale), ("noise_bound", self.noise_bound),
             ("noise_bound_heave", self.noise_bound_heave), ("gauss_sigma", self.gauss_sigma),
             ("init.sinkage", self.init_sinkage), ("init.u1", self.init_u1),
@@ -213,6 +213,9 @@ impl PlantParams {
         }
         if self.substep > self.t_period {
             return Err(format!("parameter substep = {} must not exceed T = {}", self.substep, self.t_period));
+        }
+        if self.mismatch <= -1.0 {
+            return Err(format!("parameter mismatch = {} must be > -1 (g + g~ = (1 + mismatch) g)", self.mismatch));
         }
         if self.gauss_mean.abs() > 1.0 {
             return Err(format!("parameter gauss_mean = {} must lie in [-1, 1] (fraction of the bound)", self.gauss_mean));
@@ -237,4 +240,9 @@ impl PlantParams {
         }
         Ok(())
     }
+}
+
+/// The row of a parameter in MODEL.md's parameter table (a test keeps the document in step).
+pub fn markdown_row(p: &Param) -> String {
+    format!("| `{}` | {} | {} | {} | {} | {} |", p.name, p.symbol, p.unit, p.default, p.description, p.source)
 }

@@ -212,6 +212,15 @@ impl Plant {
     pub fn state(&self) -> &[f64; NX] {
         &self.x
     }
+    /// Place the plant at a state (checked: finite, link angles within the limit).
+    pub fn set_state(&mut self, x: [f64; NX]) -> Result<(), PlantError> {
+        let mut next = self.clone();
+        next.x = x;
+        next.check()?;
+        *self = next;
+        Ok(())
+    }
+
     /// Current period's noise increments (w2, w3).
     pub fn noise(&self) -> ([f64; 4], [f64; 5]) {
         (self.noise2, self.noise3)

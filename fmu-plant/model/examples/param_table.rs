@@ -1,0 +1,14 @@
+//! Prints the parameter and output tables of MODEL.md (cargo run --example param_table).
+fn main() {
+    println!("| name | symbol | unit | default | description | source |");
+    println!("|---|---|---|---|---|---|");
+    for p in rdmv_plant::PLANT_PARAMS {
+        println!("{}", rdmv_plant::params::markdown_row(p));
+    }
+    println!();
+    println!("| output | unit | description |");
+    println!("|---|---|---|");
+    for o in rdmv_plant::OUTPUTS {
+        println!("| `{}` | {} | {} |", o.name, o.unit, o.description);
+    }
+}
