@@ -95,3 +95,51 @@ fn index_html(md: &ModelDescription, docs: &[String]) -> String {
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use model_description::{Builder, Variability};
+
+    fn md() -> ModelDescription {
+        let mut b = Builder::new("T", "t_fmu", "a <test>");
+        b.parameter_real("k", 1.0, "1/s", "rate & more", Variability::Fixed);
+        b.output_real("y", "m", "out");
+        b.build()
+    }
+
+    #[test]
+    fn writes_the_standard_layout_deterministically() {
+        let dir = std::env::temp_dir().join(format!("build-fmu-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let so = dir.join("libt.so");
+        std::fs::write(&so, b"not really a library").unwrap();
+        std::fs::write(dir.join("MODEL.md"), b"# model").unwrap();
+        let a = dir.join("a.fmu");
+        let b = dir.join("b.fmu");
+        write_fmu(&a, &md(), &so, &dir, &["MODEL.md"]).unwrap();
+        write_fmu(&b, &md(), &so, &dir, &["MODEL.md"]).unwrap();
+        let bytes = std::fs::read(&a).unwrap();
+        assert_eq!(bytes, std::fs::read(&b).unwrap(), "same input, same bytes");
+        let mut z = zip::ZipArchive::new(std::io::Cursor::new(bytes)).unwrap();
+        let names: Vec<String> = z.file_names().map(|n| n.unwrap().to_string()).collect();
+        for n in ["modelDescription.xml", "binaries/linux64/t_fmu.so", "documentation/index.html", "documentation/MODEL.md"] {
+            assert!(names.iter().any(|x| x == n), "{n} missing: {names:?}");
+        }
+        let mut xml = String::new();
+        std::io::Read::read_to_string(&mut z.by_name("modelDescription.xml").unwrap(), &mut xml).unwrap();
+        assert_eq!(xml, md().to_xml());
+        let so_entry = z.by_name("binaries/linux64/t_fmu.so").unwrap();
+        assert_eq!(so_entry.unix_mode().map(|m| m & 0o777), Some(0o755));
+        let missing = write_fmu(&a, &md(), &so, &dir, &["NOPE.md"]);
+        assert!(missing.unwrap_err().contains("NOPE.md"));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn index_lists_variables_escaped() {
+        let h = index_html(&md(), &["MODEL.md".into()]);
+        assert!(h.contains("a &lt;test&gt;") && h.contains("rate &amp; more") && h.contains("href=\"MODEL.md\""));
+        assert!(h.contains("<h2>Outputs</h2>") && h.contains("<code>y</code>"));
+    }
+}

@@ -29,7 +29,11 @@ pub fn check_exports(so: &Path) -> Result<(), String> {
     if !out.status.success() {
         return Err(format!("nm failed on {}: {}", so.display(), String::from_utf8_lossy(&out.stderr)));
     }
-    let text = String::from_utf8_lossy(&out.stdout);
+    check_nm_output(so, &String::from_utf8_lossy(&out.stdout))
+}
+
+/// The check on `nm -D --defined-only --format=posix` output.
+fn check_nm_output(so: &Path, text: &str) -> Result<(), String> {
     // posix format: "name type value [size]"; type 'A' marks version definitions
     let exported: Vec<&str> = text
         .lines()
@@ -51,5 +55,33 @@ pub fn check_exports(so: &Path) -> Result<(), String> {
         Ok(())
     } else {
         Err(format!("{}: missing exports {missing:?}, unexpected exports {extra:?}", so.display()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn nm(names: &[&str]) -> String {
+        names.iter().map(|n| format!("{n} T 11d70 6\n")).collect()
+    }
+
+    #[test]
+    fn accepts_exactly_the_fmi2_functions() {
+        let mut all: Vec<&str> = FMI2_CS_FUNCTIONS.to_vec();
+        all.extend(["_init", "_fini"]);
+        let text = nm(&all) + "RDMV_1.0 A 0\n";
+        assert_eq!(check_nm_output(Path::new("x.so"), &text), Ok(()));
+    }
+
+    #[test]
+    fn refuses_missing_and_extra_symbols() {
+        let some = &FMI2_CS_FUNCTIONS[1..];
+        let e = check_nm_output(Path::new("x.so"), &nm(some)).unwrap_err();
+        assert!(e.contains("fmi2GetTypesPlatform"), "{e}");
+        let mut extra = FMI2_CS_FUNCTIONS.to_vec();
+        extra.push("rust_helper");
+        let e = check_nm_output(Path::new("x.so"), &nm(&extra)).unwrap_err();
+        assert!(e.contains("rust_helper"), "{e}");
     }
 }

@@ -1,0 +1,308 @@
+//! The coupled system as an SSP 1.0 file (`.ssp`, a zip): `SystemStructure.ssd`
+//! with the plant FMU and one controller FMU under `resources/`, wired by
+//! variable names, so a user of other FMI tools (fmpy's `simulate_ssp`, ...)
+//! gets the coupling without our Python package.
+//!
+//! Wiring (the same rule as the Python master, `cosim/rdmv_cosim/master.py`):
+//! every controller input whose name is a plant output is fed from it, every
+//! controller output whose name is a plant input feeds it. Each component lists
+//! as connectors its connected inputs and all its non-String outputs (so a
+//! tool records the controller's diagnostics too); unconnected inputs are left
+//! out, so they keep their start values. SSP 1.0 has no step size: it goes in
+//! the DefaultExperiment's annotation `org.rdmv-fmu.master` (stepSize, in s).
+use model_description::{BaseType, Causality, ModelDescription, Type, Variable};
+use std::io::{self, Write};
+use std::path::Path;
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipWriter};
+
+/// Element names of the two components in the SSD.
+pub const PLANT: &str = "plant";
+pub const CONTROLLER: &str = "controller";
+
+/// One connection `start` -> `end` of a variable that has the same name on both sides.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Connection {
+    pub start_element: &'static str,
+    pub end_element: &'static str,
+    pub name: String,
+}
+
+/// Writes `out` (an `.ssp` zip): `SystemStructure.ssd` and the two FMU files,
+/// read from `plant.0` and `controller.0`, as `resources/<file name>`.
+/// The zip is deterministic (fixed timestamps). Errors: unreadable FMU, no
+/// closed loop, a type mismatch on a connection, a non-positive step.
+pub fn write_ssp(
+    out: &Path,
+    system_name: &str,
+    plant: (&Path, &ModelDescription),
+    controller: (&Path, &ModelDescription),
+    step_size: f64,
+) -> io::Result<()> {
+    let file_name = |p: &Path| -> io::Result<String> {
+        p.file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .ok_or_else(|| invalid(format!("{}: not a file path", p.display())))
+    };
+    let (pn, cn) = (file_name(plant.0)?, file_name(controller.0)?);
+    if pn == cn {
+        return Err(invalid(format!("plant and controller FMU have the same file name {pn}")));
+    }
+    let ssd = system_structure(system_name, (&pn, plant.1), (&cn, controller.1), step_size)?;
+    let read = |p: &Path| std::fs::read(p).map_err(|e| io::Error::new(e.kind(), format!("{}: {e}", p.display())));
+    let (pb, cb) = (read(plant.0)?, read(controller.0)?);
+
+    let tmp = out.with_extension("ssp.tmp");
+    let mut zip = ZipWriter::new(std::fs::File::create(&tmp)?);
+    let opts = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Deflated)
+        .last_modified_time(DateTime::DEFAULT)
+        .unix_permissions(0o644);
+    let z = |e: zip::result::ZipError| io::Error::other(format!("{}: {e}", out.display()));
+    zip.start_file("SystemStructure.ssd", opts).map_err(z)?;
+    zip.write_all(ssd.as_bytes())?;
+    // FMUs are zips already: store them
+    let stored = opts.compression_method(CompressionMethod::Stored);
+    for (name, data) in [(&pn, &pb), (&cn, &cb)] {
+        zip.start_file(format!("resources/{name}"), stored).map_err(z)?;
+        zip.write_all(data)?;
+    }
+    zip.finish().map_err(z)?;
+    std::fs::rename(&tmp, out)
+}
+
+/// The name-based wiring of a plant and a controller (see the module doc).
+pub fn connections(plant: &ModelDescription, controller: &ModelDescription) -> io::Result<Vec<Connection>> {
+    let find = |md: &ModelDescription, name: &str, c: Causality| md.variables.iter().find(|v| v.name == name && v.causality == c).cloned();
+    let mut out = Vec::new();
+    for v in controller.variables.iter().filter(|v| v.causality == Causality::Input) {
+        if let Some(p) = find(plant, &v.name, Causality::Output) {
+            same_type(&p, v)?;
+            out.push(Connection { start_element: PLANT, end_element: CONTROLLER, name: v.name.clone() });
+        }
+    }
+    for v in controller.variables.iter().filter(|v| v.causality == Causality::Output) {
+        if let Some(p) = find(plant, &v.name, Causality::Input) {
+            same_type(&p, v)?;
+            out.push(Connection { start_element: CONTROLLER, end_element: PLANT, name: v.name.clone() });
+        }
+    }
+    let to_ctrl = out.iter().any(|c| c.start_element == PLANT);
+    let to_plant = out.iter().any(|c| c.start_element == CONTROLLER);
+    if !to_ctrl || !to_plant {
+        return Err(invalid(format!(
+            "no closed loop between {} and {}: no plant output feeds a controller input of the same name, or no controller output a plant input",
+            plant.model_identifier, controller.model_identifier
+        )));
+    }
+    Ok(out)
+}
+
+/// The text of `SystemStructure.ssd` for FMU files named `plant.0` and `controller.0`.
+pub fn system_structure(
+    system_name: &str,
+    plant: (&str, &ModelDescription),
+    controller: (&str, &ModelDescription),
+    step_size: f64,
+) -> io::Result<String> {
+    if !(step_size.is_finite() && step_size > 0.0) {
+        return Err(invalid(format!("step size must be positive and finite, got {step_size}")));
+    }
+    let conns = connections(plant.1, controller.1)?;
+    let mut x = String::with_capacity(16 * 1024);
+    x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    x.push_str("<ssd:SystemStructureDescription xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\"");
+    attr(&mut x, "version", "1.0");
+    attr(&mut x, "name", system_name);
+    attr(&mut x, "generationTool", "rdmv-fmu build-fmu");
+    x.push_str(">\n  <ssd:System");
+    attr(&mut x, "name", system_name);
+    let desc = format!(
+        "{} coupled with {} by variable names",
+        plant.1.model_identifier, controller.1.model_identifier
+    );
+    attr(&mut x, "description", &desc);
+    x.push_str(">\n    <ssd:Elements>\n");
+    for (element, (file, md)) in [(PLANT, plant), (CONTROLLER, controller)] {
+        component(&mut x, element, file, md, &conns);
+    }
+    x.push_str("    </ssd:Elements>\n    <ssd:Connections>\n");
+    for c in &conns {
+        x.push_str("      <ssd:Connection");
+        attr(&mut x, "startElement", c.start_element);
+        attr(&mut x, "startConnector", &c.name);
+        attr(&mut x, "endElement", c.end_element);
+        attr(&mut x, "endConnector", &c.name);
+        x.push_str("/>\n");
+    }
+    x.push_str("    </ssd:Connections>\n  </ssd:System>\n  <ssd:DefaultExperiment");
+    let de = &plant.1.default_experiment;
+    attr(&mut x, "startTime", &de.start_time.to_string());
+    if let Some(t) = de.stop_time.or(controller.1.default_experiment.stop_time) {
+        attr(&mut x, "stopTime", &t.to_string());
+    }
+    x.push_str(">\n    <ssd:Annotations>\n      <ssc:Annotation type=\"org.rdmv-fmu.master\">\n");
+    x.push_str("        <rdmv:Master xmlns:rdmv=\"urn:rdmv-fmu:ssp\"");
+    attr(&mut x, "stepSize", &step_size.to_string());
+    attr(&mut x, "algorithm", "any fixed-step master; Gauss-Seidel (controller, then plant) or Jacobi");
+    x.push_str("/>\n      </ssc:Annotation>\n    </ssd:Annotations>\n  </ssd:DefaultExperiment>\n");
+    x.push_str("</ssd:SystemStructureDescription>\n");
+    Ok(x)
+}
+
+fn component(x: &mut String, element: &str, file: &str, md: &ModelDescription, conns: &[Connection]) {
+    x.push_str("      <ssd:Component");
+    attr(x, "name", element);
+    attr(x, "type", "application/x-fmu-sharedlibrary");
+    attr(x, "source", &format!("resources/{file}"));
+    x.push_str(">\n        <ssd:Connectors>\n");
+    for v in &md.variables {
+        let listed = match v.causality {
+            Causality::Input => conns.iter().any(|c| c.end_element == element && c.name == v.name),
+            Causality::Output => v.base_type() != BaseType::String,
+            _ => false,
+        };
+        if !listed {
+            continue;
+        }
+        x.push_str("          <ssd:Connector");
+        attr(x, "name", &v.name);
+        attr(x, "kind", if v.causality == Causality::Input { "input" } else { "output" });
+        x.push('>');
+        match &v.ty {
+            Type::Real { .. } => x.push_str("<ssc:Real/>"),
+            Type::Integer { .. } => x.push_str("<ssc:Integer/>"),
+            Type::Boolean { .. } => x.push_str("<ssc:Boolean/>"),
+            // Enumeration: the type is deduced from the FMU (SSP 1.0, Connector)
+            _ => {}
+        }
+        x.push_str("</ssd:Connector>\n");
+    }
+    x.push_str("        </ssd:Connectors>\n      </ssd:Component>\n");
+}
+
+fn same_type(a: &Variable, b: &Variable) -> io::Result<()> {
+    if a.base_type() != b.base_type() {
+        return Err(invalid(format!("connection {}: {:?} on the plant, {:?} on the controller", a.name, a.base_type(), b.base_type())));
+    }
+    Ok(())
+}
+
+fn invalid(msg: String) -> io::Error {
+    io::Error::new(io::ErrorKind::InvalidInput, msg)
+}
+
+fn attr(x: &mut String, name: &str, value: &str) {
+    x.push(' ');
+    x.push_str(name);
+    x.push_str("=\"");
+    x.push_str(&value.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;"));
+    x.push('"');
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use model_description::{Builder, Variability};
+    use std::io::Read;
+
+    fn plant() -> ModelDescription {
+        let mut b = Builder::new("Plant", "toy_plant", "toy plant");
+        b.default_experiment(0.0, Some(150.0), 0.05);
+        b.input_real("tau.FX", 0.0, "N", "thrust");
+        b.input_real("unfed", 0.0, "N", "no controller output feeds it");
+        b.output_real("mrt.x", "m", "position");
+        b.output_real("mrt.y", "m", "position");
+        b.parameter_real("m", 1.0, "kg", "mass", Variability::Fixed);
+        b.build()
+    }
+
+    fn controller() -> ModelDescription {
+        let mut b = Builder::new("Ctrl", "toy_ctrl", "toy controller");
+        b.default_experiment(0.0, None, 0.05);
+        b.input_real("mrt.x", 0.0, "m", "measured");
+        b.input_real("mrt.y", 0.0, "m", "measured");
+        b.input_real("ref.offset", 0.0, "m", "no plant output feeds it");
+        b.output_real("tau.FX", "N", "thrust");
+        b.output_real("ref.x", "m", "diagnostic");
+        b.output_integer("status", "diagnostic");
+        b.build()
+    }
+
+    #[test]
+    fn wiring_is_by_name_both_ways() {
+        let c = connections(&plant(), &controller()).unwrap();
+        let got: Vec<_> = c.iter().map(|c| (c.start_element, c.name.as_str())).collect();
+        assert_eq!(got, [(PLANT, "mrt.x"), (PLANT, "mrt.y"), (CONTROLLER, "tau.FX")]);
+    }
+
+    #[test]
+    fn no_closed_loop_is_an_error() {
+        let e = connections(&plant(), &plant()).unwrap_err();
+        assert_eq!(e.kind(), io::ErrorKind::InvalidInput);
+        assert!(e.to_string().contains("no closed loop"), "{e}");
+    }
+
+    #[test]
+    fn ssd_lists_components_connectors_connections_and_step() {
+        let x = system_structure("rdmv", ("p.fmu", &plant()), ("c.fmu", &controller()), 0.05).unwrap();
+        assert!(x.contains("version=\"1.0\" name=\"rdmv\""));
+        assert!(x.contains("<ssd:Component name=\"plant\" type=\"application/x-fmu-sharedlibrary\" source=\"resources/p.fmu\">"));
+        assert!(x.contains("source=\"resources/c.fmu\""));
+        assert!(x.contains("<ssd:Connection startElement=\"plant\" startConnector=\"mrt.x\" endElement=\"controller\" endConnector=\"mrt.x\"/>"));
+        assert!(x.contains("<ssd:Connection startElement=\"controller\" startConnector=\"tau.FX\" endElement=\"plant\" endConnector=\"tau.FX\"/>"));
+        assert_eq!(x.matches("<ssd:Connection ").count(), 3);
+        // connected inputs and every output are connectors; unconnected inputs and parameters are not
+        assert!(x.contains("<ssd:Connector name=\"tau.FX\" kind=\"input\"><ssc:Real/></ssd:Connector>"));
+        assert!(x.contains("<ssd:Connector name=\"ref.x\" kind=\"output\"><ssc:Real/></ssd:Connector>"));
+        assert!(x.contains("<ssd:Connector name=\"status\" kind=\"output\"><ssc:Integer/></ssd:Connector>"));
+        assert!(!x.contains("name=\"unfed\"") && !x.contains("name=\"ref.offset\"") && !x.contains("name=\"m\""));
+        assert!(x.contains("<ssd:DefaultExperiment startTime=\"0\" stopTime=\"150\">"));
+        assert!(x.contains("stepSize=\"0.05\""));
+        // DefaultExperiment comes after System (the SSD schema's sequence)
+        assert!(x.find("</ssd:System>").unwrap() < x.find("<ssd:DefaultExperiment").unwrap());
+    }
+
+    #[test]
+    fn bad_step_is_refused() {
+        for h in [0.0, -0.05, f64::NAN, f64::INFINITY] {
+            assert!(system_structure("s", ("p.fmu", &plant()), ("c.fmu", &controller()), h).is_err(), "{h}");
+        }
+    }
+
+    #[test]
+    fn names_are_escaped() {
+        let x = system_structure("a<b>&\"c\"", ("p.fmu", &plant()), ("c.fmu", &controller()), 0.1).unwrap();
+        assert!(x.contains("name=\"a&lt;b&gt;&amp;&quot;c&quot;\""));
+    }
+
+    #[test]
+    fn writes_a_zip_with_the_ssd_and_both_fmus() {
+        let dir = std::env::temp_dir().join(format!("ssp-test-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (pf, cf) = (dir.join("toy_plant.fmu"), dir.join("toy_ctrl.fmu"));
+        std::fs::write(&pf, b"plant bytes").unwrap();
+        std::fs::write(&cf, b"controller bytes").unwrap();
+        let out = dir.join("toy.ssp");
+        write_ssp(&out, "toy", (&pf, &plant()), (&cf, &controller()), 0.05).unwrap();
+        let first = std::fs::read(&out).unwrap();
+        let mut zip = zip::ZipArchive::new(std::fs::File::open(&out).unwrap()).unwrap();
+        let mut names: Vec<_> = (0..zip.len()).map(|i| zip.by_index(i).unwrap().name().unwrap().to_string()).collect();
+        names.sort();
+        assert_eq!(names, ["SystemStructure.ssd", "resources/toy_ctrl.fmu", "resources/toy_plant.fmu"]);
+        let mut s = String::new();
+        zip.by_name("SystemStructure.ssd").unwrap().read_to_string(&mut s).unwrap();
+        assert!(s.contains("resources/toy_plant.fmu"));
+        let mut b = Vec::new();
+        zip.by_name("resources/toy_ctrl.fmu").unwrap().read_to_end(&mut b).unwrap();
+        assert_eq!(b, b"controller bytes");
+        // deterministic: the same inputs give the same bytes
+        write_ssp(&out, "toy", (&pf, &plant()), (&cf, &controller()), 0.05).unwrap();
+        assert_eq!(std::fs::read(&out).unwrap(), first);
+        // a missing FMU is an error naming it, and leaves no file behind
+        let e = write_ssp(&dir.join("x.ssp"), "toy", (&dir.join("none.fmu"), &plant()), (&cf, &controller()), 0.05).unwrap_err();
+        assert!(e.to_string().contains("none.fmu"), "{e}");
+        assert!(!dir.join("x.ssp").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
