@@ -153,3 +153,22 @@ fn feasibility_of_the_reference_with_the_papers_limits() {
     assert!(m_o2 * (1.0 + p.mismatch) < 85.0);
     assert!(m_o2_w > 85.0, "with the full weight the TROV could not steer (NOTES)");
 }
+
+#[test]
+fn steering_budget_at_the_paths_peak_curvature() {
+    // eq. 77: peak MRT yaw rate 0.0125 rad/s at u1 = 1 m/s -> delta = w1 L2 / u1
+    let p = params();
+    let mut init = Initial::from_params(&p);
+    init.u1 = 1.0;
+    init.delta = 0.0125 * p.l2 / 1.0;
+    let pl = plant(&p, Case::NoOcdRan, 0, &init);
+    let (tau2, _) = pl.equilibrium_inputs();
+    let m2 = rdmv_plant::trov::mass(&p);
+    let current_moment = 0.1 * m2[2]; // eq. 76: 0.1 sin(0.4 t) rad/s^2 on the yaw row, at its peak
+    let noise_moment = p.noise_bound * m2[2];
+    println!(
+        "TN2 holding delta = {:.5} rad at 1 m/s: {:.2} N m (M_o2 {:.2} N m); + current peak {current_moment:.2} N m = {:.2}; noise bound adds {noise_moment:.2} N m; limit 85",
+        init.delta, tau2[2], pl.outputs().soil_m_o2, tau2[2] + current_moment
+    );
+    assert!(tau2[2] > 0.0 && tau2[2] < 85.0);
+}
