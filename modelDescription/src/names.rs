@@ -7,7 +7,8 @@
 //! nondigit      = "_" | letter
 //! arrayIndices  = unsignedInteger { "," unsignedInteger }
 //! ```
-//! Q-names (quoted) are not used by the project and are refused.
+//! Q-names (quoted) are not used by the project and are refused; array
+//! indices start at 1.
 
 /// Whether `name` is legal under the structured naming convention.
 pub fn is_structured_name(name: &str) -> bool {
@@ -22,6 +23,11 @@ pub fn is_structured_name(name: &str) -> bool {
 
 fn is_unsigned(s: &str) -> bool {
     !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit())
+}
+
+/// An array index: an unsigned integer, 1-based (FMI arrays count from 1).
+fn is_index(s: &str) -> bool {
+    is_unsigned(s) && s.bytes().any(|b| b != b'0')
 }
 
 fn identifier(s: &str) -> bool {
@@ -41,7 +47,7 @@ fn component(c: &str) -> bool {
     let first_ok = matches!(bytes.next(), Some(b) if b == b'_' || b.is_ascii_alphabetic());
     first_ok
         && bytes.all(|b| b == b'_' || b.is_ascii_alphanumeric())
-        && idx.map_or(true, |i| i.split(',').all(is_unsigned))
+        && idx.map_or(true, |i| i.split(',').all(is_index))
 }
 
 #[cfg(test)]
@@ -57,7 +63,7 @@ mod tests {
 
     #[test]
     fn illegal_names() {
-        for n in ["", "1x", "a..b", "a.", ".a", "a b", "x[]", "x[1", "x[a]", "x[1]y", "a-b", "der(x", "der(x,a)", "é", "x[-1]"] {
+        for n in ["", "1x", "a..b", "a.", ".a", "a b", "x[]", "x[1", "x[a]", "x[1]y", "a-b", "der(x", "der(x,a)", "é", "x[-1]", "x[0]", "a[1,0]"] {
             assert!(!ok(n), "{n:?} should be illegal");
         }
     }
