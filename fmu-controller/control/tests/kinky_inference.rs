@@ -1,7 +1,7 @@
 //! KI predictor (eqs. 48-50), Lemma 1, Lemma 2, LACKI, the learning rule (eq. 51), the comparative NPL.
 
 use proptest::prelude::*;
-use rand::SeedableRng;
+use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rdmv_control::kinky_inference::*;
 

@@ -1,0 +1,62 @@
+//! Closed loop plant + controller (shared by the closed-loop test and example).
+#![allow(dead_code)]
+
+use rdmv_control::{ControlParams, Controller, Measured, Variant};
+use rdmv_plant::{Case, Initial, Plant, PlantParams};
+
+/// Section 4 metrics: (avg, max) of e_p1, |e_z|, e_p3, plus fallbacks and the max step time.
+#[derive(Clone, Debug, Default)]
+pub struct Metrics {
+    pub path: (f64, f64),
+    pub sink: (f64, f64),
+    pub sync: (f64, f64),
+    pub fallbacks: u64,
+    pub steps: usize,
+    pub error: Option<String>,
+}
+
+pub fn run(variant: Variant, case: Case, seed: u64, duration: f64, cp: ControlParams) -> Metrics {
+    let pp = PlantParams::default();
+    let t = cp.t_l;
+    let mut plant = Plant::new(pp.clone(), case, seed, &Initial::from_params(&pp)).expect("plant");
+    let mut ctl = Controller::new(variant, cp, pp).expect("controller");
+    let n = (duration / t).round() as usize;
+    let mut m = Metrics::default();
+    let (mut sp, mut sz, mut ss) = (0.0, 0.0, 0.0);
+    for k in 0..=n {
+        let tk = k as f64 * t;
+        let o = plant.outputs();
+        let r = ctl.reference().at(tk);
+        let ep1 = ((o.mrt_x - r.x).powi(2) + (o.mrt_y - r.y).powi(2)).sqrt();
+        let ez = (o.mrt_sinkage - r.sinkage).abs();
+        let ep3 = ((o.hrov_x - o.mrt_x).powi(2) + (o.hrov_y - o.mrt_y).powi(2)).sqrt();
+        sp += ep1;
+        sz += ez;
+        ss += ep3;
+        m.path.1 = m.path.1.max(ep1);
+        m.sink.1 = m.sink.1.max(ez);
+        m.sync.1 = m.sync.1.max(ep3);
+        m.steps = k + 1;
+        if k == n {
+            break;
+        }
+        let meas = Measured::from_fn(|name| o.get(name).expect("plant output"));
+        let out = match ctl.step(tk, &meas) {
+            Ok(out) => out,
+            Err(e) => {
+                m.error = Some(format!("controller at t = {tk}: {e}"));
+                break;
+            }
+        };
+        m.fallbacks = out.fallbacks;
+        if let Err(e) = plant.step(out.tau2, out.tau3, t) {
+            m.error = Some(format!("plant at t = {tk}: {e}"));
+            break;
+        }
+    }
+    let c = m.steps as f64;
+    m.path.0 = sp / c;
+    m.sink.0 = sz / c;
+    m.sync.0 = ss / c;
+    m
+}
