@@ -37,9 +37,18 @@ def test_scenario_sets_case_seed_and_path_by_name(fake_dir):
     r = run_scenario(Scenario(case="Ocd", seed=3, duration=2.0, amplitude=3.0, omega=0.1),
                      fmu_dir=fake_dir)
     assert r.meta["plant_params"]["case"] == 1 and r.meta["plant_params"]["seed"] == 3
-    assert r.meta["ctrl_params"]["path.amplitude"] == 3.0
+    assert r.meta["ctrl_params"]["ref.amplitude"] == 3.0
     assert r.meta["amplitude"] == 3.0 and r.meta["omega"] == 0.1  # the metric uses them
     np.testing.assert_allclose(r["ref.y"][:-1], 3.0 * np.sin(0.1 * (r.time[:-1] + 0.05)))
+
+
+def test_path_speed_moves_the_metric_reference_too(fake_dir):
+    slow = run_scenario(Scenario(case="NoOcdRan", duration=20.0), fmu_dir=fake_dir)
+    fast = run_scenario(Scenario(case="NoOcdRan", duration=20.0, speed=2.0), fmu_dir=fake_dir)
+    assert fast.meta["speed"] == 2.0 and fast.meta["ctrl_params"]["ref.speed"] == 2.0
+    assert fast["mrt.x"][-1] > 1.9 * slow["mrt.x"][-1]
+    # the toy tracks x_r = V t either way: the metric follows the path it was given
+    assert fast.metrics()["path_avg"] < 0.2
 
 
 def test_scenario_errors(fake_dir):

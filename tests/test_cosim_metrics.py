@@ -23,6 +23,13 @@ def test_reference_is_eq77():
     assert y[2] == pytest.approx(5.0, abs=1e-8)  # the first extreme at t = pi/(2 omega)
 
 
+def test_reference_speed():
+    x, y = reference([0.0, 2.0], amplitude=5, omega=0.05, speed=1.5)
+    assert list(x) == [0.0, 3.0] and y[1] == pytest.approx(5 * math.sin(0.1))
+    x1, _ = reference([2.0])
+    assert x1[0] == 2.0  # the paper's V = 1: x_r = t
+
+
 def test_perfect_tracking_gives_zero():
     t = np.linspace(0, 150, 3001)
     x, y = reference(t)

@@ -58,6 +58,7 @@ def run_one(sc: Scenario, plant_blob: bytes, ctrl_blob: bytes) -> dict:
         row.update(r.metrics())
         row["amplitude_used"] = r.meta.get("amplitude")
         row["omega_used"] = r.meta.get("omega")
+        row["speed_used"] = r.meta.get("speed")
         row["error"] = ""
     except Exception as e:  # one failed run must not lose the batch
         row.update({k: float("nan") for k in METRICS})
@@ -115,7 +116,8 @@ def run_batch(scenarios: list[Scenario], *, fmu_dir=None, scheduler: str = "proc
 
 def write_table(rows: list[dict], path) -> str:
     """One CSV with the metrics of every run (full precision)."""
-    keys = list(GRID_KEYS) + ["master", "duration", "step", "amplitude_used", "omega_used"] \
+    keys = list(GRID_KEYS) + ["master", "duration", "step", "amplitude_used", "omega_used",
+                                                     "speed_used"] \
         + list(METRICS) + ["error"]
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")

@@ -2,7 +2,9 @@
 
 Over the whole run (every communication point, the start included):
 - e_p1 = sqrt(e_x1^2 + e_y1^2): the MRT's position against the reference of
-  eq. 77 at the same time, x_r = t, y_r = A sin(omega t) (Table 7);
+  eq. 77 at the same time, x_r = V t, y_r = A sin(omega t) (Table 7), with the
+  paper's V = 1 m/s (x_r = t) unless a run changes the path speed (the
+  controller's reference is x_r = V t too);
 - |e_z| = |dz - dz_r|: the MRT's sinkage against dz_r = 0.04 m (Table 8);
 - e_p3: the horizontal distance between the HROV and the MRT (Table 8).
 Each as its average and its maximum.
@@ -16,20 +18,21 @@ SINKAGE_REF = 0.04
 #: path parameters of eq. 77: y_r = A sin(omega t)
 AMPLITUDE = 5.0
 OMEGA = 0.05
+SPEED = 1.0
 
 METRICS = ("path_avg", "path_max", "sinkage_avg", "sinkage_max", "sync_avg", "sync_max")
 
 
-def reference(t, amplitude=AMPLITUDE, omega=OMEGA):
-    """Eq. 77: x_r = t, y_r = A sin(omega t)."""
+def reference(t, amplitude=AMPLITUDE, omega=OMEGA, speed=SPEED):
+    """Eq. 77: x_r = V t (V = 1: x_r = t), y_r = A sin(omega t)."""
     t = np.asarray(t, dtype=float)
-    return t.copy(), amplitude * np.sin(omega * t)
+    return speed * t, amplitude * np.sin(omega * t)
 
 
 def deviations(t, mrt_x, mrt_y, sinkage, hrov_x, hrov_y, *, amplitude=AMPLITUDE,
-               omega=OMEGA, sinkage_ref=SINKAGE_REF):
+               omega=OMEGA, speed=SPEED, sinkage_ref=SINKAGE_REF):
     """The three deviation signals (e_p1, |e_z|, e_p3) at every time of `t`."""
-    x_r, y_r = reference(t, amplitude, omega)
+    x_r, y_r = reference(t, amplitude, omega, speed)
     e_p1 = np.hypot(np.asarray(mrt_x) - x_r, np.asarray(mrt_y) - y_r)
     e_z = np.abs(np.asarray(sinkage) - sinkage_ref)
     e_p3 = np.hypot(np.asarray(hrov_x) - np.asarray(mrt_x), np.asarray(hrov_y) - np.asarray(mrt_y))

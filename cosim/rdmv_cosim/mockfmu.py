@@ -299,15 +299,15 @@ def _fake_ctrl(identifier: str, gain: float) -> Model:
     vs = [(n, "Real", "input", "continuous", "0") for n in PLANT_OUT]
     vs += [(n, "Real", "output", "discrete", None) for n in PLANT_IN]
     vs += [("ref.x", "Real", "output", "discrete", None), ("ref.y", "Real", "output", "discrete", None),
-           ("path.amplitude", "Real", "parameter", "fixed", "5"),
-           ("path.omega", "Real", "parameter", "fixed", "0.05"),
-           ("path.speed", "Real", "parameter", "fixed", "1"),
+           ("ref.amplitude", "Real", "parameter", "fixed", "5"),
+           ("ref.omega", "Real", "parameter", "fixed", "0.05"),
+           ("ref.speed", "Real", "parameter", "fixed", "1"),
            ("gain", "Real", "parameter", "fixed", repr(gain))]
     step = """
     double tn = t + h;
-    ${ref.x} = tn; ${ref.y} = ${path.amplitude} * sin(${path.omega} * tn);
-    ${tau2.FX} = ${path.speed} + ${gain} * (${ref.x} - ${mrt.x});
-    ${tau2.FY} = ${path.amplitude} * ${path.omega} * cos(${path.omega} * tn) + ${gain} * (${ref.y} - ${mrt.y});
+    ${ref.x} = ${ref.speed} * tn; ${ref.y} = ${ref.amplitude} * sin(${ref.omega} * tn);
+    ${tau2.FX} = ${ref.speed} + ${gain} * (${ref.x} - ${mrt.x});
+    ${tau2.FY} = ${ref.amplitude} * ${ref.omega} * cos(${ref.omega} * tn) + ${gain} * (${ref.y} - ${mrt.y});
     ${tau3.FX} = ${tau2.FX} + ${gain} * (${mrt.x} - ${hrov.x});
     ${tau3.FY} = ${tau2.FY} + ${gain} * (${mrt.y} - ${hrov.y});
     ${tau2.TN} = ${mrt.y}; ${tau3.FZ} = 0.0;

@@ -26,7 +26,7 @@ def fig6(results: dict[str, Result], path) -> str:
     first = next(iter(results.values()))
     t = first.time
     x_r, y_r = _m.reference(t, first.meta.get("amplitude", _m.AMPLITUDE),
-                            first.meta.get("omega", _m.OMEGA))
+                            first.meta.get("omega", _m.OMEGA), first.meta.get("speed", _m.SPEED))
     a = ax[0, 0]
     a.plot(x_r, y_r, "k:", lw=1.2, label="reference")
     for i, (lab, r) in enumerate(results.items()):

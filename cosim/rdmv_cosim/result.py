@@ -35,6 +35,7 @@ class Result:
             self["hrov.x"], self["hrov.y"],
             amplitude=m.get("amplitude", _metrics.AMPLITUDE),
             omega=m.get("omega", _metrics.OMEGA),
+            speed=m.get("speed", _metrics.SPEED),
             sinkage_ref=m.get("sinkage_ref", _metrics.SINKAGE_REF))
 
     def metrics(self) -> dict:

@@ -22,11 +22,11 @@ PAPER_STEP = 0.05
 #: candidate FMU parameter names of the path of eq. 77 (the first one an FMU
 #: declares is set, in every FMU that declares one)
 PATH_PARAMS = {
-    "amplitude": ("path.amplitude", "ref.amplitude", "amplitude", "path.A", "A"),
-    "omega": ("path.omega", "ref.omega", "omega", "path.w"),
-    "speed": ("path.speed", "ref.speed", "speed", "u_r", "ref.u"),
+    "amplitude": ("ref.amplitude", "path.amplitude", "amplitude"),
+    "omega": ("ref.omega", "path.omega", "omega"),
+    "speed": ("ref.speed", "path.speed", "speed"),
 }
-SINKAGE_REF_PARAMS = ("ref.sinkage_ref", "path.sinkage", "ref.dz", "dz_r", "sinkage_ref")
+SINKAGE_REF_PARAMS = ("ref.sinkage", "ref.dz_r", "path.sinkage", "dz_r")
 CASE_PARAM = "case"
 SEED_PARAM = "seed"
 
@@ -139,6 +139,7 @@ def resolve(sc: Scenario, coupling: Coupling) -> tuple[dict, dict, dict]:
             settings[key] = float(value)
     settings.setdefault("amplitude", _m.AMPLITUDE)
     settings.setdefault("omega", _m.OMEGA)
+    settings.setdefault("speed", _m.SPEED)
     name = _first_declared(ctrl, SINKAGE_REF_PARAMS)
     settings["sinkage_ref"] = _m.SINKAGE_REF
     # user overrides last: they win over the scenario's own settings
@@ -149,7 +150,7 @@ def resolve(sc: Scenario, coupling: Coupling) -> tuple[dict, dict, dict]:
     for key, cands in PATH_PARAMS.items():
         for params in (cp, pp):
             for n in cands:
-                if n in params and key in ("amplitude", "omega"):
+                if n in params:
                     settings[key] = float(params[n])
     return pp, cp, settings
 
