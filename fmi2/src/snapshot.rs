@@ -227,8 +227,12 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         }
         let bytes = slice(buf as *const u8, size, "serializedState")?;
         let snap = deserialize(inst, bytes)?;
-        // a new snapshot always (the incoming *FMUstate may be uninitialized)
-        *s = new_box(inst, snap);
+        if (*s).is_null() {
+            *s = new_box(inst, snap);
+        } else {
+            // re-use a previous state (as fmpy and the Reference FMUs do)
+            state_box(inst, *s)?.snap = snap;
+        }
         Ok(fmi2Status::fmi2OK)
     })
 }

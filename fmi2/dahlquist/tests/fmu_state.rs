@@ -74,6 +74,23 @@ fn get_state_updates_an_existing_state_in_place() {
 }
 
 #[test]
+fn deserialize_reuses_a_given_state() {
+    let f = started();
+    let s = f.get_state();
+    let bytes = f.serialize(s);
+    let later = run(&f, 1.0, 0.125, 4);
+    let mut other = f.get_state(); // a different snapshot object, taken later
+    let before = other;
+    let st = unsafe { fmi2DeSerializeFMUstate(f.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut other) };
+    assert_eq!(st, fmi2Status::fmi2OK);
+    assert_eq!(other, before, "re-used in place");
+    assert_eq!(unsafe { fmi2SetFMUstate(f.c, other) }, fmi2Status::fmi2OK);
+    assert_eq!(run(&f, 1.0, 0.125, 4), later);
+    f.free_state(s);
+    f.free_state(other);
+}
+
+#[test]
 fn set_state_recovers_from_error_and_restores_the_machine_state() {
     let f = Fmu::new(false);
     let s_inst = f.get_state(); // taken in Instantiated
