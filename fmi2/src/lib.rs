@@ -15,6 +15,7 @@ pub mod logging;
 pub mod model;
 pub mod snapshot;
 pub mod state;
+pub mod testing;
 
 pub use export::EXPORTED_FUNCTIONS;
 pub use logging::{

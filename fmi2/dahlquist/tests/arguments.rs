@@ -9,6 +9,8 @@ use std::ffi::CString;
 use std::os::raw::c_char;
 use std::ptr::{null, null_mut};
 
+type Call = fn(&Fmu) -> fmi2Status;
+
 #[test]
 fn null_component_is_refused_by_every_function() {
     use fmi2Status::fmi2Error as E;
@@ -96,7 +98,7 @@ fn a_null_string_element_is_refused() {
 
 #[test]
 fn invalid_value_references_are_refused() {
-    let cases: [(&str, fn(&Fmu) -> fmi2Status); 8] = [
+    let cases: [(&str, Call); 8] = [
         ("get real", |f| f.get_real(&[99]).unwrap_err()),
         ("get integer", |f| f.get_integer(&[vr::STEPS, 1000]).unwrap_err()),
         ("get boolean", |f| f.get_boolean(&[u32::MAX]).unwrap_err()),
@@ -118,7 +120,7 @@ fn invalid_value_references_are_refused() {
 
 #[test]
 fn value_references_of_the_wrong_type_are_refused() {
-    let cases: [(&str, fn(&Fmu) -> fmi2Status); 8] = [
+    let cases: [(&str, Call); 8] = [
         ("not Real", |f| f.get_real(&[vr::LABEL]).unwrap_err()),
         ("not Integer", |f| f.get_integer(&[vr::X]).unwrap_err()),
         ("not Boolean", |f| f.get_boolean(&[vr::STEPS]).unwrap_err()),

@@ -1,0 +1,251 @@
+//! A test driver for any [`Model`]: runs it through the whole layer (the same
+//! generic functions the exported symbols call) with a logger that records
+//! every message. For the FMU crates' own tests, e.g.
+//!
+//! ```
+//! # use fmi2::testing::Driver;
+//! # fn demo<M: fmi2::Model>() {
+//! let d = Driver::<M>::new(true).expect("instantiate");
+//! d.init(0.0);
+//! assert_eq!(d.step(0.0, 0.1), fmi2::ffi::fmi2Status::fmi2OK, "{:#?}", d.logs());
+//! # }
+//! ```
+//!
+//! The importer's logger is C-variadic, which stable Rust cannot define. The
+//! layer always calls it as `(env, name, status, category, "%s", message)`, so
+//! the recorder is a fixed 6-argument `extern "C"` function transmuted to the
+//! variadic pointer type; on the x86_64 System V and AArch64 Linux ABIs such a
+//! variadic call passes these arguments exactly as a non-variadic one.
+//! TEST-ONLY: real importers supply a true variadic function.
+//!
+//! The `fmi2FMUstate` arguments must come from the same driver's
+//! `get_state`/`deserialize` (the layer checks their magic, but reads them).
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
+
+use crate::api;
+use crate::ffi::*;
+use crate::model::Model;
+use crate::snapshot;
+use std::ffi::{c_void, CStr, CString};
+use std::marker::PhantomData;
+use std::os::raw::c_char;
+use std::sync::Mutex;
+
+/// One recorded log call.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Record {
+    pub status: fmi2Status,
+    pub category: String,
+    pub message: String,
+    /// The instance name the FMU passed.
+    pub name: String,
+    /// Whether the format was "%s" and the environment pointer the one given.
+    pub well_formed: bool,
+}
+
+struct Env {
+    recs: Mutex<Vec<Record>>,
+}
+
+unsafe extern "C" fn recorder(
+    env: *mut c_void,
+    name: *const c_char,
+    status: fmi2Status,
+    category: *const c_char,
+    format: *const c_char,
+    message: *const c_char,
+) {
+    let s = |p: *const c_char| if p.is_null() { String::new() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
+    if env.is_null() {
+        return;
+    }
+    let e = &*(env as *const Env);
+    let rec = Record {
+        status,
+        category: s(category),
+        message: s(message),
+        name: s(name),
+        well_formed: s(format) == "%s",
+    };
+    if let Ok(mut v) = e.recs.lock() {
+        v.push(rec);
+    }
+}
+
+/// The recorder as the importer's logger type (test-only, see the module doc).
+pub fn recording_logger() -> fmi2CallbackLogger {
+    type Fixed = unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char, *const c_char);
+    // SAFETY: see the module doc; the layer always passes exactly these six arguments.
+    unsafe { std::mem::transmute::<Fixed, fmi2CallbackLogger>(recorder) }
+}
+
+/// One instance of `M` driven through the layer, with its recorded log.
+pub struct Driver<M: Model> {
+    pub c: fmi2Component,
+    env: Box<Env>,
+    _functions: Box<fmi2CallbackFunctions>,
+    _m: PhantomData<M>,
+}
+
+// The layer allows an instance to move between threads (one at a time).
+unsafe impl<M: Model> Send for Driver<M> {}
+
+impl<M: Model> Driver<M> {
+    /// fmi2Instantiate with the description's GUID; `Err(log)` if it gives NULL.
+    pub fn new(logging_on: bool) -> Result<Self, Vec<Record>> {
+        let env = Box::new(Env { recs: Mutex::new(Vec::new()) });
+        let functions = Box::new(fmi2CallbackFunctions {
+            logger: Some(recording_logger()),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &*env as *const Env as *mut c_void,
+        });
+        let guid = CString::new(M::description().guid()).expect("GUID without NUL");
+        let c = unsafe {
+            api::instantiate::<M>(c"test".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &*functions, 0, logging_on as i32)
+        };
+        let recs = env.recs.lock().map(|r| r.clone()).unwrap_or_default();
+        if c.is_null() {
+            return Err(recs);
+        }
+        Ok(Driver { c, env, _functions: functions, _m: PhantomData })
+    }
+
+    pub fn logs(&self) -> Vec<Record> {
+        self.env.recs.lock().map(|r| r.clone()).unwrap_or_default()
+    }
+
+    pub fn clear_logs(&self) {
+        if let Ok(mut r) = self.env.recs.lock() {
+            r.clear();
+        }
+    }
+
+    /// Whether some message contains `text`.
+    pub fn logged(&self, text: &str) -> bool {
+        self.logs().iter().any(|r| r.message.contains(text))
+    }
+
+    /// The value reference of `name` (panics if absent).
+    pub fn vr(name: &str) -> u32 {
+        M::description().vr(name)
+    }
+
+    pub fn setup(&self, t0: f64) -> fmi2Status {
+        unsafe { api::setup_experiment::<M>(self.c, 0, 0.0, t0, 0, 0.0) }
+    }
+    pub fn enter(&self) -> fmi2Status {
+        unsafe { api::enter_initialization_mode::<M>(self.c) }
+    }
+    pub fn exit(&self) -> fmi2Status {
+        unsafe { api::exit_initialization_mode::<M>(self.c) }
+    }
+    /// Setup at `t0`, enter and exit initialization; panics with the log on failure.
+    pub fn init(&self, t0: f64) {
+        assert_eq!(self.setup(t0), fmi2Status::fmi2OK, "{:#?}", self.logs());
+        assert_eq!(self.enter(), fmi2Status::fmi2OK, "{:#?}", self.logs());
+        assert_eq!(self.exit(), fmi2Status::fmi2OK, "{:#?}", self.logs());
+    }
+    pub fn step(&self, t: f64, h: f64) -> fmi2Status {
+        unsafe { api::do_step::<M>(self.c, t, h, 0) }
+    }
+    pub fn reset(&self) -> fmi2Status {
+        unsafe { api::reset::<M>(self.c) }
+    }
+    pub fn terminate(&self) -> fmi2Status {
+        unsafe { api::terminate::<M>(self.c) }
+    }
+    pub fn set_real(&self, vrs: &[u32], vals: &[f64]) -> fmi2Status {
+        assert_eq!(vrs.len(), vals.len());
+        unsafe { api::set_real::<M>(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
+    }
+    pub fn set_integer(&self, vrs: &[u32], vals: &[i32]) -> fmi2Status {
+        assert_eq!(vrs.len(), vals.len());
+        unsafe { api::set_integer::<M>(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
+    }
+    pub fn set_boolean(&self, vrs: &[u32], vals: &[bool]) -> fmi2Status {
+        assert_eq!(vrs.len(), vals.len());
+        let v: Vec<i32> = vals.iter().map(|b| *b as i32).collect();
+        unsafe { api::set_boolean::<M>(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+    }
+    pub fn set_string(&self, vrs: &[u32], vals: &[&str]) -> fmi2Status {
+        assert_eq!(vrs.len(), vals.len());
+        let cs: Vec<CString> = vals.iter().map(|s| CString::new(*s).expect("no NUL")).collect();
+        let ps: Vec<*const c_char> = cs.iter().map(|c| c.as_ptr()).collect();
+        unsafe { api::set_string::<M>(self.c, vrs.as_ptr(), vrs.len(), ps.as_ptr()) }
+    }
+    pub fn get_real(&self, vrs: &[u32]) -> Result<Vec<f64>, fmi2Status> {
+        let mut out = vec![f64::NAN; vrs.len()];
+        match unsafe { api::get_real::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
+            fmi2Status::fmi2OK => Ok(out),
+            s => Err(s),
+        }
+    }
+    pub fn get_integer(&self, vrs: &[u32]) -> Result<Vec<i32>, fmi2Status> {
+        let mut out = vec![0; vrs.len()];
+        match unsafe { api::get_integer::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
+            fmi2Status::fmi2OK => Ok(out),
+            s => Err(s),
+        }
+    }
+    pub fn get_boolean(&self, vrs: &[u32]) -> Result<Vec<bool>, fmi2Status> {
+        let mut out = vec![0; vrs.len()];
+        match unsafe { api::get_boolean::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
+            fmi2Status::fmi2OK => Ok(out.iter().map(|b| *b != 0).collect()),
+            s => Err(s),
+        }
+    }
+    pub fn get_string(&self, vrs: &[u32]) -> Result<Vec<String>, fmi2Status> {
+        let mut out = vec![std::ptr::null(); vrs.len()];
+        match unsafe { api::get_string::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
+            fmi2Status::fmi2OK => {
+                Ok(out.iter().map(|p| unsafe { CStr::from_ptr(*p) }.to_string_lossy().into_owned()).collect())
+            }
+            s => Err(s),
+        }
+    }
+    /// fmi2GetFMUstate into a new snapshot.
+    pub fn get_state(&self) -> Result<fmi2FMUstate, fmi2Status> {
+        let mut s: fmi2FMUstate = std::ptr::null_mut();
+        match unsafe { snapshot::get_fmu_state::<M>(self.c, &mut s) } {
+            fmi2Status::fmi2OK => Ok(s),
+            st => Err(st),
+        }
+    }
+    pub fn set_state(&self, s: fmi2FMUstate) -> fmi2Status {
+        unsafe { snapshot::set_fmu_state::<M>(self.c, s) }
+    }
+    pub fn free_state(&self, mut s: fmi2FMUstate) -> fmi2Status {
+        unsafe { snapshot::free_fmu_state::<M>(self.c, &mut s) }
+    }
+    /// The serialized bytes of a snapshot.
+    pub fn serialize(&self, s: fmi2FMUstate) -> Result<Vec<u8>, fmi2Status> {
+        let mut n = 0usize;
+        let st = unsafe { snapshot::serialized_fmu_state_size::<M>(self.c, s, &mut n) };
+        if st != fmi2Status::fmi2OK {
+            return Err(st);
+        }
+        let mut buf = vec![0u8; n];
+        match unsafe { snapshot::serialize_fmu_state::<M>(self.c, s, buf.as_mut_ptr() as *mut fmi2Byte, n) } {
+            fmi2Status::fmi2OK => Ok(buf),
+            st => Err(st),
+        }
+    }
+    /// A new snapshot from serialized bytes.
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<fmi2FMUstate, fmi2Status> {
+        let mut s: fmi2FMUstate = std::ptr::null_mut();
+        match unsafe {
+            snapshot::deserialize_fmu_state::<M>(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut s)
+        } {
+            fmi2Status::fmi2OK => Ok(s),
+            st => Err(st),
+        }
+    }
+}
+
+impl<M: Model> Drop for Driver<M> {
+    fn drop(&mut self) {
+        unsafe { api::free_instance::<M>(self.c) }
+    }
+}
