@@ -50,10 +50,16 @@ pub enum StepOutcome {
     Error(String),
 }
 
-/// One FMU model. The layer creates it with `new` at fmi2Instantiate (values
-/// at their start values), calls `exit_initialization` once parameters are
-/// set, `calculate` whenever outputs are read before a step, and `do_step` for
-/// each communication step.
+/// One FMU model. The layer creates it with `new` at fmi2Instantiate and at
+/// fmi2Reset (values at their start values), calls `exit_initialization` once
+/// parameters are set, `calculate` when a value is read in initialization mode
+/// after a set (only there: in step mode outputs are those of the last step),
+/// and `do_step` for each communication step. The layer clones it for
+/// fmi2GetFMUstate and serializes it (serde, postcard) for
+/// fmi2SerializeFMUstate: everything the next step depends on must be in it.
+///
+/// A panic in any of these is caught by the layer (fmi2Error, instance state
+/// Error, logged), but models should return `Err`/`StepOutcome` instead.
 pub trait Model: Sized + Send + Clone + Serialize + DeserializeOwned + 'static {
     /// The description (built once, e.g. in a `OnceLock`).
     fn description() -> &'static ModelDescription;
