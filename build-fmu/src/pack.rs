@@ -6,7 +6,7 @@ use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
 pub fn write_fmu(path: &Path, md: &ModelDescription, so: &Path, root: &Path, docs: &[&str]) -> Result<(), String> {
-    let lib = std::fs::read(so).map_err(|e| format!("{}: {e} (was the cdylib built?)", so.display()))?;
+    let lib = stripped(so, &path.with_extension("so.tmp"))?;
     let tmp = path.with_extension("fmu.tmp");
     let file = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
     let mut zip = ZipWriter::new(file);
@@ -32,6 +32,25 @@ pub fn write_fmu(path: &Path, md: &ModelDescription, so: &Path, root: &Path, doc
     add(&mut zip, "documentation/index.html", index_html(md, &names).as_bytes(), 0o644)?;
     zip.finish().map_err(z)?;
     std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The library without its debug info (`strip --strip-debug`; the release
+/// profile keeps it for the workspace's own backtraces), or as built if
+/// `strip` is not installed.
+fn stripped(so: &Path, tmp: &Path) -> Result<Vec<u8>, String> {
+    if !so.is_file() {
+        return Err(format!("{}: not found (was the cdylib built?)", so.display()));
+    }
+    let ok = std::process::Command::new("strip")
+        .arg("--strip-debug")
+        .arg("-o")
+        .arg(tmp)
+        .arg(so)
+        .status()
+        .is_ok_and(|s| s.success());
+    let data = std::fs::read(if ok { tmp } else { so }).map_err(|e| format!("{}: {e}", so.display()));
+    let _ = std::fs::remove_file(tmp);
+    data
 }
 
 /// documentation/index.html: what the FMU is, its variables, its documents.
