@@ -74,6 +74,7 @@ pub struct Logger {
     cnames: Vec<CString>,
     on: Vec<bool>,
     all: Option<usize>,
+    calls: Option<usize>,
     /// The `loggingOn` flag last given (fmi2Instantiate / fmi2SetDebugLogging).
     pub logging_on: bool,
 }
@@ -94,7 +95,8 @@ impl Logger {
         let cnames = names.iter().map(|c| cstring(c.name)).collect();
         let on = names.iter().map(|c| logging_on || is_problem_category(c.name)).collect();
         let all = names.iter().position(|c| c.name == LOG_ALL);
-        Logger { callback, env, name: name.to_owned(), names, cnames, on, all, logging_on }
+        let calls = names.iter().position(|c| c.name == LOG_CALLS);
+        Logger { callback, env, name: name.to_owned(), names, cnames, on, all, calls, logging_on }
     }
 
     pub fn instance_name(&self) -> &CStr {
@@ -172,7 +174,8 @@ impl Logger {
 
     /// A `logCalls` line, formatted only when that category is on.
     pub fn call(&mut self, f: impl FnOnce() -> String) {
-        if self.enabled(Severity::Ok, LOG_CALLS) {
+        let on = |i: Option<usize>| i.is_some_and(|i| self.on[i]);
+        if on(self.all) || on(self.calls) {
             let m = f();
             self.emit(Severity::Ok, LOG_CALLS, &m);
         }
@@ -182,6 +185,10 @@ impl Logger {
 impl Log for Logger {
     fn log(&mut self, severity: Severity, category: &str, message: &str) {
         self.emit(severity, category, message);
+    }
+
+    fn enabled(&self, severity: Severity, category: &str) -> bool {
+        Logger::enabled(self, severity, category)
     }
 }
 

@@ -35,6 +35,12 @@ pub enum Severity {
 /// by `fmi2SetDebugLogging` and forwards it to the importer's callback.
 pub trait Log {
     fn log(&mut self, severity: Severity, category: &str, message: &str);
+
+    /// Whether a message of this severity and category would be passed on:
+    /// check it before formatting an expensive debug line. Default: true.
+    fn enabled(&self, _severity: Severity, _category: &str) -> bool {
+        true
+    }
 }
 
 /// The result of a model's step (or initialization).

@@ -79,7 +79,7 @@ impl Model for Dahlquist {
         self.x = x;
         self.steps = self.steps.saturating_add(1);
         self.write(values);
-        if self.steps % every == 0 {
+        if self.steps % every == 0 && log.enabled(Severity::Ok, "logSolver") {
             let label = &values.string[vr::LABEL as usize];
             log.log(Severity::Ok, "logSolver", &format!("[{label}] step {}: t = {t} -> {}, x = {x}", self.steps, t + h));
         }
