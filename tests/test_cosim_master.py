@@ -121,6 +121,24 @@ def test_fmu_error_raises_clearly_and_frees_both(mocks, trace):
     assert ctrl == ["instantiate", "terminate", "freeInstance"], ctrl
 
 
+def test_discard_terminates_and_frees_both(mocks, trace):
+    with pytest.raises(CosimError, match="returned Discard"):
+        Coupling(*map(str, mocks)).run(1.0, 0.1, plant_params={"fail_at": 0.2, "fail_status": 2})
+    plant = [ln.split()[1] for ln in trace() if ln.startswith("plant ") and "doStep" not in ln]
+    # after fmi2Discard the instance is in stepFailed, where fmi2Terminate is allowed
+    assert plant == ["instantiate", "terminate", "freeInstance"], plant
+
+
+def test_fatal_is_not_called_again(mocks, trace):
+    with pytest.raises(CosimError, match="returned Fatal"):
+        Coupling(*map(str, mocks)).run(1.0, 0.1, plant_params={"fail_at": 0.2, "fail_status": 4})
+    plant = [ln.split()[1] for ln in trace() if ln.startswith("plant ") and "doStep" not in ln]
+    ctrl = [ln.split()[1] for ln in trace() if ln.startswith("controller ") and "doStep" not in ln]
+    # after fmi2Fatal no FMI call is allowed on the instance: it is only unloaded
+    assert plant == ["instantiate"], plant
+    assert ctrl == ["instantiate", "terminate", "freeInstance"], ctrl
+
+
 def test_controller_error_frees_both(mocks, trace):
     with pytest.raises(CosimError, match="controller FMU mock_ctrl"):
         Coupling(*map(str, mocks)).run(1.0, 0.1, ctrl_params={"fail_at": 0.0})

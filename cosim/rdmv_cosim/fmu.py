@@ -274,7 +274,8 @@ class Instance:
         the instance, unload the library and remove the extracted files. Never
         raises: it runs in `finally` blocks after failures."""
         if self.fmu is not None and self.fmu.component is not None:
-            if self._initialized and self._broken is None:
+            # fmi2Terminate is allowed after Discard (stepFailed), not after Error or Fatal
+            if self._initialized and self._broken in (None, 2):
                 try:
                     self.fmu.terminate()
                 except Exception:

@@ -13,8 +13,8 @@ the master's mechanics without the real plant and controller.
   a P-law controller, gain 4 for "lmpc" and 0.4 for "mpc"), Integer `case`
   and `seed` parameters and path parameters: to run the CLI, plots and batch.
 
-Every model has a parameter `fail_at` (doStep at t >= fail_at >= 0 returns
-fmi2Error after logging) and appends "<instance> <call> [t]" lines to the
+Every model has parameters `fail_at` and `fail_status` (doStep at
+t >= fail_at >= 0 returns fail_status, default 3 = fmi2Error, after logging) and appends "<instance> <call> [t]" lines to the
 file named by $MOCK_TRACE (instantiate, doStep, terminate, freeInstance).
 """
 from __future__ import annotations
@@ -119,9 +119,9 @@ fmi2Status fmi2DoStep(fmi2Component c, fmi2Real t, fmi2Real h, fmi2Boolean nosp)
     Inst *m = c;
     if (${fail_at} >= 0 && t >= ${fail_at} - 1e-12) {
         trace(m, "doStep-fails", t, 1);
-        m->cb->logger(m->cb->componentEnvironment, m->name, fmi2Error, "logStatusError",
+        m->cb->logger(m->cb->componentEnvironment, m->name, (fmi2Status)${fail_status}, "logStatusError",
                       "mock failure at t = %g as asked (fail_at)", t);
-        return fmi2Error;
+        return (fmi2Status)${fail_status};
     }
     trace(m, "doStep", t, 1);
 @STEP@
@@ -139,7 +139,8 @@ class Model:
     def __init__(self, identifier, variables, step, init="", step_size=0.05):
         self.identifier = identifier
         self.guid = "{" + identifier + "-mock-0001}"
-        vs = list(variables) + [("fail_at", "Real", "parameter", "fixed", "-1")]
+        vs = list(variables) + [("fail_at", "Real", "parameter", "fixed", "-1"),
+                                ("fail_status", "Integer", "parameter", "fixed", "3")]
         order = {"Real": 0, "Integer": 1, "Enumeration": 1, "Boolean": 2}
         self.variables = sorted(vs, key=lambda v: order[v[1]])  # stable: Real, Integer, Boolean
         self.step, self.init, self.step_size = step, init, step_size
