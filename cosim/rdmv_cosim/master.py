@@ -23,6 +23,7 @@ outputs and the controller's outputs as it holds them then (no further step).
 """
 from __future__ import annotations
 
+import ctypes
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -48,6 +49,8 @@ def connections(plant: Description, ctrl: Description) -> list[Connection]:
         a, b = plant.variable(c.name), ctrl.variable(c.name)
         if base_type(a) != base_type(b):
             raise CosimError(f"connection '{c.name}': plant {a.type} vs controller {b.type}")
+        if base_type(a) == "String":
+            raise CosimError(f"connection '{c.name}': String variables are not exchanged")
     if not any(c.source == "plant" for c in conns) or not any(c.source == "controller" for c in conns):
         raise CosimError(
             f"no closed loop between {plant.model_identifier} and {ctrl.model_identifier}: "
@@ -57,7 +60,11 @@ def connections(plant: Description, ctrl: Description) -> list[Connection]:
 
 
 class _Port:
-    """Fast typed get/set of a fixed list of variables of one instance."""
+    """Fast typed get/set of a fixed list of variables of one instance: the
+    value-reference and value buffers are made once, each exchange is one
+    fmi2Get*/fmi2Set* call per base type."""
+
+    _CTYPES = {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int}
 
     def __init__(self, inst: Instance, names: list[str]):
         self.inst = inst
@@ -68,25 +75,34 @@ class _Port:
             groups.setdefault(base_type(v), []).append((i, v.valueReference))
         if "String" in groups:
             raise CosimError(f"String variables cannot be exchanged or recorded: {names}")
-        self.groups = {t: ([i for i, _ in g], [vr for _, vr in g]) for t, g in groups.items()}
+        f = inst.fmu
+        self.groups = []
+        for t, g in groups.items():
+            idx = np.array([i for i, _ in g], dtype=int)
+            vrs = (ctypes.c_uint * len(g))(*[vr for _, vr in g])
+            buf = (self._CTYPES[t] * len(g))()
+            get = {"Real": f.fmi2GetReal, "Integer": f.fmi2GetInteger, "Boolean": f.fmi2GetBoolean}[t]
+            put = {"Real": f.fmi2SetReal, "Integer": f.fmi2SetInteger, "Boolean": f.fmi2SetBoolean}[t]
+            self.groups.append((t, idx, vrs, buf, np.ctypeslib.as_array(buf), get, put))
 
     def get(self) -> np.ndarray:
         out = np.empty(len(self.names))
-        f = self.inst.fmu
-        for t, (idx, vrs) in self.groups.items():
-            getter = {"Real": f.getReal, "Integer": f.getInteger, "Boolean": f.getBoolean}[t]
-            out[idx] = self.inst.call(f"get {t}", getter, vrs)
+        c = self.inst.fmu.component
+        for t, idx, vrs, buf, view, get, _ in self.groups:
+            self.inst.call(f"get {t} outputs", get, c, vrs, len(vrs), buf)
+            out[idx] = view
         return out
 
     def set(self, values: np.ndarray):
-        f = self.inst.fmu
-        for t, (idx, vrs) in self.groups.items():
+        c = self.inst.fmu.component
+        for t, idx, vrs, buf, view, _, put in self.groups:
             if t == "Real":
-                self.inst.call("set inputs", f.setReal, vrs, [float(x) for x in values[idx]])
+                view[:] = values[idx]
             elif t == "Integer":
-                self.inst.call("set inputs", f.setInteger, vrs, [int(x) for x in values[idx]])
-            else:
-                self.inst.call("set inputs", f.setBoolean, vrs, [bool(x) for x in values[idx]])
+                view[:] = np.asarray(values[idx]).astype(int)
+            else:  # fmi2Boolean: fmi2True = 1
+                view[:] = (np.asarray(values[idx]) != 0).astype(int)
+            self.inst.call("set inputs", put, c, vrs, len(vrs), buf)
 
 
 @dataclass
@@ -136,8 +152,9 @@ class Coupling:
             raise CosimError(f"duration {duration} is not a positive multiple of the step {step}")
         self.check_parameters(plant_params, ctrl_params)
 
-        p_out = self.plant.outputs
-        c_out = [n_ for n_ in self.controller.outputs]
+        # every non-String output of both FMUs is recorded
+        p_out = [n_ for n_ in self.plant.outputs if self.plant.variable(n_).type != "String"]
+        c_out = [n_ for n_ in self.controller.outputs if self.controller.variable(n_).type != "String"]
         to_ctrl = [c.name for c in self.wiring if c.source == "plant"]
         to_plant = [c.name for c in self.wiring if c.source == "controller"]
         columns = list(p_out) + [("controller." + c if c in p_out else c) for c in c_out]
