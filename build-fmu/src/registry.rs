@@ -15,4 +15,5 @@ pub struct Fmu {
 /// `Fmu { package: "fmu-plant", lib: "rdmv_plant", description: tables::plant::description, docs: &["fmu-plant/MODEL.md"] },`
 pub const FMUS: &[Fmu] = &[
     Fmu { package: "dahlquist", lib: "dahlquist", description: tables::dahlquist::description, docs: &[] },
+    Fmu { package: "fmu-plant", lib: "rdmv_plant_fmu", description: tables::plant::description, docs: &["fmu-plant/MODEL.md"] },
 ];

@@ -1,1 +1,118 @@
-//! placeholder
+//! `rdmv_plant.fmu`: the plant crate behind the shared FMI layer. Thin glue: it
+//! maps value references (from the description table) to `rdmv_plant::Plant`.
+use fmi2::{Log, Model, Severity, StepOutcome, Values};
+use model_description::{tables::plant as table, ModelDescription};
+use rdmv_plant::{Case, Initial, Integrator, Plant, PlantParams, OUTPUTS, PLANT_PARAMS};
+use std::sync::OnceLock;
+
+/// Value references, resolved once by name from the table.
+struct Vrs {
+    inputs: [usize; 7],
+    /// In `OUTPUTS` order; `None` for outputs the FMU does not expose (`time`).
+    outputs: Vec<Option<usize>>,
+    /// In `PLANT_PARAMS` order.
+    params: Vec<usize>,
+    case: usize,
+    seed: usize,
+    integrator: usize,
+}
+
+fn vrs() -> &'static Vrs {
+    static V: OnceLock<Vrs> = OnceLock::new();
+    V.get_or_init(|| {
+        let md = PlantFmu::description();
+        let vr = |n: &str| md.vr(n) as usize;
+        Vrs {
+            inputs: table::INPUTS.map(|(n, _, _)| vr(n)),
+            outputs: OUTPUTS.iter().map(|o| md.variable(o.name).map(|v| v.value_reference as usize)).collect(),
+            params: PLANT_PARAMS.iter().map(|p| vr(p.name)).collect(),
+            case: vr("case"),
+            seed: vr("seed"),
+            integrator: vr("integrator"),
+        }
+    })
+}
+
+/// The plant FMU's model: `None` until initialization is done.
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+pub struct PlantFmu {
+    plant: Option<Plant>,
+}
+
+/// Builds the plant from the parameter values (refusing invalid ones).
+fn build(values: &Values) -> Result<Plant, String> {
+    let v = vrs();
+    let mut params = PlantParams::from_fn(|name| {
+        let i = PLANT_PARAMS.iter().position(|p| p.name == name).expect("parameter in table");
+        values.real[v.params[i]]
+    });
+    params.integrator = Integrator::from_code(values.integer[v.integrator] as i64)?;
+    let case = Case::from_code(values.integer[v.case] as i64)?;
+    let seed = values.integer[v.seed];
+    if seed < 0 {
+        return Err(format!("seed = {seed} must be >= 0"));
+    }
+    let initial = Initial::from_params(&params);
+    Plant::new(params, case, seed as u64, &initial).map_err(|e| e.0)
+}
+
+fn write_outputs(plant: &Plant, values: &mut Values) {
+    let out = plant.outputs().values();
+    for (slot, x) in vrs().outputs.iter().zip(out) {
+        if let Some(vr) = slot {
+            values.real[*vr] = x;
+        }
+    }
+}
+
+impl Model for PlantFmu {
+    fn description() -> &'static ModelDescription {
+        static MD: OnceLock<ModelDescription> = OnceLock::new();
+        MD.get_or_init(table::description)
+    }
+
+    fn new(_values: &Values) -> Self {
+        PlantFmu { plant: None }
+    }
+
+    fn calculate(&mut self, values: &mut Values, _log: &mut dyn Log) -> Result<(), String> {
+        // initial unknowns: the outputs at the initial state the parameters define
+        let plant = build(values)?;
+        write_outputs(&plant, values);
+        Ok(())
+    }
+
+    fn exit_initialization(&mut self, values: &mut Values, start_time: f64, log: &mut dyn Log) -> Result<(), String> {
+        let mut plant = build(values)?;
+        plant.start_at(start_time);
+        write_outputs(&plant, values);
+        log.log(
+            Severity::Ok,
+            "logPhysics",
+            &format!("plant ready: case {}, seed {}, integrator {:?}", plant.case().name(), plant.seed(), plant.params().integrator),
+        );
+        self.plant = Some(plant);
+        Ok(())
+    }
+
+    fn do_step(&mut self, values: &mut Values, _t: f64, h: f64, log: &mut dyn Log) -> StepOutcome {
+        let Some(plant) = self.plant.as_mut() else {
+            return StepOutcome::Error("plant not initialized".into());
+        };
+        let u = vrs().inputs.map(|vr| values.real[vr]);
+        let tau2 = [u[0], u[1], u[2]];
+        let tau3 = [u[3], u[4], u[5], u[6]];
+        match plant.step(tau2, tau3, h) {
+            Ok(()) => {
+                write_outputs(plant, values);
+                StepOutcome::Ok
+            }
+            Err(e) => {
+                log.log(Severity::Discard, "logPhysics", &format!("step refused, state kept: {e}"));
+                StepOutcome::Discard(e.0)
+            }
+        }
+    }
+}
+
+fmi2::export_fmi2!(PlantFmu);

@@ -197,6 +197,13 @@ impl Plant {
         Ok(plant)
     }
 
+    /// Move the plant's clock to `t0` (a simulation that starts at t0 != 0): the current of
+    /// eq. 76 depends on absolute time, and the noise periods stay on the grid k*T.
+    pub fn start_at(&mut self, t0: f64) {
+        self.t = t0;
+        self.k = (t0 / self.params.t_period).floor().max(0.0) as u64;
+    }
+
     pub fn params(&self) -> &PlantParams {
         &self.params
     }

@@ -1,7 +1,8 @@
 //! The variable table of each FMU of the project, one module per FMU.
 pub mod dahlquist;
+pub mod plant;
 
 /// Every FMU's description (the tables' unit tests validate each one).
 pub fn all() -> Vec<crate::ModelDescription> {
-    vec![dahlquist::description()]
+    vec![dahlquist::description(), plant::description()]
 }

@@ -1,0 +1,88 @@
+//! `rdmv_plant`: the RDMV dynamic model of Section 2 with the disturbances of Section 4.
+//!
+//! Inputs are the control inputs of eq. 27; outputs and parameters come from
+//! the plant crate's own tables (`rdmv_plant::OUTPUTS`, `rdmv_plant::PLANT_PARAMS`),
+//! the single source of truth for names, units, defaults and symbols.
+use crate::{Builder, Causality, ModelDescription, Type, Variability};
+use rdmv_plant::{Case, Integrator, OUTPUTS, PLANT_PARAMS};
+
+/// The control inputs (eq. 27): name, unit, description. The coupling contract.
+pub const INPUTS: [(&str, &str, &str); 7] = [
+    ("tau2.FX", "N", "TROV surge thrust F_X2 (U2, eq. 27)"),
+    ("tau2.FY", "N", "TROV sway thrust F_Y2 (U2, eq. 27)"),
+    ("tau2.TN", "N.m", "TROV yaw moment T_N2 (U2, eq. 27)"),
+    ("tau3.FX", "N", "HROV surge thrust F_X3 (U3, eq. 27)"),
+    ("tau3.FY", "N", "HROV sway thrust F_Y3 (U3, eq. 27)"),
+    ("tau3.FZ", "N", "HROV heave thrust F_Z, upward (U3, eq. 27)"),
+    ("tau3.TN", "N.m", "HROV yaw moment T_N3 (U3, eq. 27)"),
+];
+
+/// Default disturbance case: the paper's main scenario (Tables 7-8).
+pub const DEFAULT_CASE: Case = Case::OcdRan;
+/// Default seed of the noise stream.
+pub const DEFAULT_SEED: i32 = 1;
+
+/// The description of `rdmv_plant`.
+pub fn description() -> ModelDescription {
+    let mut b = Builder::new(
+        "rdmv_plant",
+        "rdmv_plant",
+        "RDMV plant (TROV + MRT + HROV, steel frame, two-force member, soil interaction) of Section 2, \
+         with the ocean current, parametric uncertainty and process noise of Section 4",
+    );
+    b.log_category("logPhysics", "Plant diagnostics: refused states, integration details");
+    b.enumeration(
+        "Case",
+        &[
+            ("NoOcdRan", Case::NoOcdRan.code() as i32, "no ocean current, no noise (parametric mismatch only)"),
+            ("Ocd", Case::Ocd.code() as i32, "ocean current of eq. 76"),
+            ("OcdRan", Case::OcdRan.code() as i32, "ocean current + uniform bounded process noise"),
+            ("OcdRanGs", Case::OcdRanGs.code() as i32, "ocean current + non-zero-mean Gaussian noise (clipped to the bound)"),
+        ],
+    );
+    b.enumeration(
+        "Integrator",
+        &[
+            ("discrete", Integrator::Discrete.code() as i32, "the paper's discrete model (eq. 27), explicit Euler substeps"),
+            ("rk4", Integrator::Rk4.code() as i32, "continuous-time model, fixed-step RK4 substeps"),
+        ],
+    );
+    b.default_experiment(0.0, Some(150.0), 0.05);
+    b.add("time", "Simulation time", Causality::Independent, Variability::Continuous, None, Type::Real { start: None, unit: Some("s"), min: None, max: None });
+    for (name, unit, desc) in INPUTS {
+        b.input_real(name, 0.0, unit, desc);
+    }
+    for o in OUTPUTS.iter().filter(|o| o.name != "time") {
+        b.output_real(o.name, o.unit, o.description);
+    }
+    b.parameter_enum("case", "Case", DEFAULT_CASE.code() as i32, "Disturbance case of Fig. 7");
+    b.parameter_integer("seed", DEFAULT_SEED, "Seed of the process-noise stream (ChaCha8)", Variability::Fixed);
+    b.parameter_enum("integrator", "Integrator", Integrator::Discrete.code() as i32, "Integration option");
+    for p in PLANT_PARAMS {
+        let unit = if p.unit == "1" { "" } else { p.unit };
+        b.parameter_real(p.name, p.default, unit, &format!("{} [{}; {}]", p.description, p.symbol, p.source), Variability::Fixed);
+    }
+    b.build()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn table_is_valid_and_carries_the_contract() {
+        let md = description();
+        for (name, _, _) in INPUTS {
+            let v = md.variable(name).unwrap();
+            assert_eq!(v.causality, Causality::Input);
+        }
+        for name in [
+            "mrt.x", "mrt.y", "mrt.psi", "mrt.u", "mrt.v", "mrt.r", "mrt.sinkage", "trov.u", "trov.v", "trov.r",
+            "trov.delta", "hrov.x", "hrov.y", "hrov.z", "hrov.psi", "hrov.u", "hrov.v", "hrov.w", "hrov.r",
+            "link.phi", "link.theta", "link.tension",
+        ] {
+            assert_eq!(md.variable(name).unwrap().causality, Causality::Output, "{name}");
+        }
+        assert_eq!(md.variables.iter().filter(|v| v.causality == Causality::Parameter).count(), PLANT_PARAMS.len() + 3);
+    }
+}
