@@ -95,9 +95,11 @@ def test_bad_parameters_fail_before_instantiating(mocks, trace, params, message)
 
 def test_records_every_output_of_both_fmus(mocks):
     r = Coupling(*map(str, mocks)).run(0.3, 0.1)
-    assert r.columns == ["y", "u_seen", "p_echo", "u", "y_seen", "steps"]
-    assert r.data.shape == (4, 6)
+    assert r.columns == ["y", "u_seen", "p_echo", "u", "y_seen", "steps", "count", "odd"]
+    assert r.data.shape == (4, 8)
     assert list(r["steps"]) == [1, 2, 3, 3]  # diagnostics recorded; the last row: as held at the end
+    assert list(r["count"]) == [10, 20, 30, 30]  # Integer outputs
+    assert list(r["odd"]) == [1, 0, 1, 1]  # Boolean outputs
 
 
 def test_instances_freed_after_a_run(mocks, trace):

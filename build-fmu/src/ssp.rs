@@ -71,6 +71,28 @@ pub fn write_ssp(
     std::fs::rename(&tmp, out)
 }
 
+/// For build-fmu's main: from the packed FMUs (path, description), writes one
+/// `<controller>_system.ssp` per controller (`rdmv_lmpc_system.ssp`,
+/// `rdmv_mpc_system.ssp`) into `out_dir`, each with the plant `plant_id`
+/// (`rdmv_plant`) and the controller's DefaultExperiment step size. Any other
+/// FMU that closes no loop with the plant (the Dahlquist test FMU) is skipped.
+/// Returns the written paths; nothing when the plant is not among `fmus`.
+pub fn write_systems(out_dir: &Path, plant_id: &str, fmus: &[(&Path, &ModelDescription)]) -> io::Result<Vec<std::path::PathBuf>> {
+    let Some(&(pp, pmd)) = fmus.iter().find(|(_, md)| md.model_identifier == plant_id) else {
+        return Ok(Vec::new());
+    };
+    let mut written = Vec::new();
+    for &(cp, cmd) in fmus.iter().filter(|(_, md)| md.model_identifier != plant_id) {
+        if connections(pmd, cmd).is_err() {
+            continue;
+        }
+        let out = out_dir.join(format!("{}_system.ssp", cmd.model_identifier));
+        write_ssp(&out, &format!("{}_system", cmd.model_identifier), (pp, pmd), (cp, cmd), cmd.default_experiment.step_size)?;
+        written.push(out);
+    }
+    Ok(written)
+}
+
 /// The name-based wiring of a plant and a controller (see the module doc).
 pub fn connections(plant: &ModelDescription, controller: &ModelDescription) -> io::Result<Vec<Connection>> {
     let find = |md: &ModelDescription, name: &str, c: Causality| md.variables.iter().find(|v| v.name == name && v.causality == c).cloned();
@@ -303,6 +325,25 @@ mod tests {
         let e = write_ssp(&dir.join("x.ssp"), "toy", (&dir.join("none.fmu"), &plant()), (&cf, &controller()), 0.05).unwrap_err();
         assert!(e.to_string().contains("none.fmu"), "{e}");
         assert!(!dir.join("x.ssp").exists());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn write_systems_pairs_the_plant_with_each_controller() {
+        let dir = std::env::temp_dir().join(format!("ssp-sys-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (pf, cf, of) = (dir.join("toy_plant.fmu"), dir.join("toy_ctrl.fmu"), dir.join("other.fmu"));
+        for f in [&pf, &cf, &of] {
+            std::fs::write(f, b"fmu").unwrap();
+        }
+        let (p, c) = (plant(), controller());
+        let mut b = Builder::new("Other", "other", "closes no loop with the plant");
+        b.output_real("z", "", "");
+        let o = b.build();
+        let got = write_systems(&dir, "toy_plant", &[(&pf, &p), (&cf, &c), (&of, &o)]).unwrap();
+        assert_eq!(got, [dir.join("toy_ctrl_system.ssp")]);
+        assert!(got[0].is_file());
+        assert!(write_systems(&dir, "absent", &[(&cf, &c)]).unwrap().is_empty());
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -6,7 +6,8 @@ the master's mechanics without the real plant and controller.
   (the input of its last step), `p_echo` = gain + 10*mode + 100*flag + 1000*case
   (checks typed parameters); parameters y0, gain, mode (Integer), case
   (Enumeration Alpha=1, Beta=2, Gamma=3), flag (Boolean); an input `bad` nobody drives.
-  mock_ctrl: input `y`, outputs `u` (u <- y + offset), `y_seen`, `steps`;
+  mock_ctrl: input `y`, outputs `u` (u <- y + offset), `y_seen`, `steps`, and
+  `count` = 10*steps (Integer), `odd` = steps odd (Boolean);
   parameter `offset`; an input `other` (start 7) that no plant output feeds.
 `build_fake_rdmv(dir)`: rdmv_plant.fmu, rdmv_lmpc.fmu, rdmv_mpc.fmu with the
   real coupling names (PLANT-API) but toy dynamics (a point-mass MRT and HROV,
@@ -257,7 +258,10 @@ MOCK_CTRL = Model("mock_ctrl", [
     ("offset", "Real", "parameter", "fixed", "1"),
     ("steps", "Real", "output", "discrete", None),
     ("other", "Real", "input", "continuous", "7"),
-], step="${y_seen} = ${y}; ${u} = ${y} + ${offset}; ${steps} += 1;", step_size=0.1)
+    ("count", "Integer", "output", "discrete", None),
+    ("odd", "Boolean", "output", "discrete", None),
+], step="${y_seen} = ${y}; ${u} = ${y} + ${offset}; ${steps} += 1; ${count} = 10 * (int)${steps}; "
+        "${odd} = ((int)${steps}) % 2;", step_size=0.1)
 
 
 def build_mocks(out_dir) -> tuple[Path, Path]:
