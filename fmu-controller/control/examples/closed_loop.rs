@@ -15,7 +15,9 @@ fn main() {
     let seeds: Vec<u64> = args.get(2).map(|s| s.split(',').filter_map(|c| c.parse().ok()).collect()).unwrap_or((1..=5).collect());
     let overrides: Vec<(String, f64)> = args.iter().skip(3).filter_map(|a| a.split_once('=')).map(|(k, v)| (k.to_string(), v.parse().expect("value"))).collect();
     println!("paper (Tables 7, 8): LMPC path 0.01/0.02 sink 0.01/0.02 sync <0.01/0.01 | MPC path 0.09/0.26 sink 0.02/0.04 sync 0.08/0.24");
+    let only = std::env::var("RDMV_VARIANT").unwrap_or_default();
     for variant in [Variant::Lmpc, Variant::Mpc] {
+        if (only == "lmpc" && variant != Variant::Lmpc) || (only == "mpc" && variant != Variant::Mpc) { continue; }
         let cp = ControlParams::from_fn(|n| overrides.iter().find(|(k, _)| k == n).map(|(_, v)| *v).unwrap_or_else(|| default_of(variant, n).unwrap()));
         for &c in &cases {
             let case = Case::from_code(c).unwrap();

@@ -54,9 +54,9 @@ pub const CONTROL_PARAMS: &[Param] = &[
     p("P_l3[2]", "P_l3", "1/m2", 472.0, "DMPC HROV terminal weight on e_y3 (eq. 42)", "Table 4 (printed as P_l2, NOTES)"),
     p("P_l3[3]", "P_l3", "1/rad2", 7895.0, "DMPC HROV terminal weight on e_psi3 (eq. 42)", "Table 4 (printed as P_l2, NOTES)"),
     p("P_l3[4]", "P_l3", "s2/m2", 9355.0, "DMPC HROV terminal weight on e_u3 (eq. 42)", "Table 4 (printed as P_l2, NOTES)"),
-    p("R_l3[1]", "R_l3", "s2/m2", 500.0, "DMPC HROV weight on du3 (eq. 42)", "our choice: missing in Table 4; = R_l1 (same increment smoothing as the MRT)"),
-    p("R_l3[2]", "R_l3", "s2/m2", 400.0, "DMPC HROV weight on dv3 (eq. 42)", "our choice: missing in Table 4; = R_l1"),
-    p("R_l3[3]", "R_l3", "s2/rad2", 100.0, "DMPC HROV weight on dw3 (eq. 42)", "our choice: missing in Table 4; = R_l1"),
+    p("R_l3[1]", "R_l3", "s2/m2", 125.0, "DMPC HROV weight on du3 (eq. 42)", "our choice: missing in Table 4; R_l1/4 (closed-loop study over seeds 1-5, CONTROLLER.md)"),
+    p("R_l3[2]", "R_l3", "s2/m2", 100.0, "DMPC HROV weight on dv3 (eq. 42)", "our choice: missing in Table 4; R_l1/4 (closed-loop study over seeds 1-5, CONTROLLER.md)"),
+    p("R_l3[3]", "R_l3", "s2/rad2", 25.0, "DMPC HROV weight on dw3 (eq. 42)", "our choice: missing in Table 4; R_l1/4 (closed-loop study over seeds 1-5, CONTROLLER.md)"),
     // DMPC speed-increment bounds (eq. 35)
     p("dnu1_max[1]", "U_1max", "m/s", 0.05, "bound |du1| per step (eq. 35)", NOTE_BOUND),
     p("dnu1_max[2]", "U_1max", "m/s", 0.01, "bound |dv1| per step (eq. 35)", NOTE_BOUND),
@@ -125,11 +125,11 @@ pub const CONTROL_PARAMS: &[Param] = &[
     p("ref.omega", "-", "rad/s", 0.05, "angular frequency of y_r (eq. 77)", "eq. 77"),
     p("ref.speed", "u_r", "m/s", 1.0, "speed of x_r = speed*t (eq. 77)", "eq. 77"),
     p("ref.u_from_path", "-", "1", 1.0, "1: u_r = |d(x_r, y_r)/dt| (fits the path); 0: u_r = ref.speed as printed", "our reading (NOTES: u_r = 1 alone leaves ~0.3 m path error)"),
-    p("ref.sinkage", "dz_r", "m", 0.04, "reference body sinkage of the MRT (eq. 77); z_r = L1 + h - dz_r (Section 3.1)", "eq. 77"),
+    p("ref.dz_r", "dz_r", "m", 0.04, "reference body sinkage of the MRT (eq. 77); z_r = L1 + h - dz_r (Section 3.1)", "eq. 77"),
     // guards and solver
     p("u1_min", "-", "m/s", 0.05, "guard of eq. 46: |u1_bar| below this is replaced by this (with its sign)", "our choice"),
     p("delta_max", "-", "rad", 0.5, "clamp of delta_bar from eq. 46", "our choice"),
-    p("dmpc.share_mrt_plan", "-", "1", 0.0, "0: OCP 44 predicts the MRT with zero increments (chi1(i+1) = A1 chi1(i), as printed); 1: with OCP 43's optimal plan", "eq. 44"),
+    p("dmpc.share_mrt_plan", "-", "1", 1.0, "1: OCP 44 predicts the MRT with OCP 43's optimal plan, chi1(i+1) = A1 chi1(i) + B1 U1*(i) (the distributed-MPC exchange); 0: with zero increments, chi1(i+1) = A1 chi1(i), as printed", "our reading of eq. 44 (the printed line drops B1 U1*; CONTROLLER.md)"),
     p("qp.max_iter", "-", "1", 100.0, "clarabel iteration limit per QP", "our choice"),
     p("init.balance_link", "-", "1", 1.0, "1: the first previous HROV input is the static balance of the measured link force (FZ = T_link cos(phi) cos(theta)); 0: zero", "our choice (the scenario starts at the heave equilibrium)"),
 ];
@@ -284,7 +284,7 @@ impl ControlParams {
             ref_omega: g("ref.omega"),
             ref_speed: g("ref.speed"),
             ref_u_from_path: g("ref.u_from_path") != 0.0,
-            ref_sinkage: g("ref.sinkage"),
+            ref_sinkage: g("ref.dz_r"),
             u1_min: g("u1_min"),
             delta_max: g("delta_max"),
             dmpc_share_mrt_plan: g("dmpc.share_mrt_plan") != 0.0,
@@ -311,7 +311,7 @@ impl ControlParams {
             ("Q_n3", &self.q_n3), ("P_n3", &self.p_n3), ("R_n3", &self.r_n3), ("Q_z", &[self.q_z]), ("P_z", &[self.p_z]),
             ("dnu1_max", &self.dnu1_max), ("dnu3_max", &self.dnu3_max), ("dtau2_max", &self.dtau2_max),
             ("dtau3_max", &self.dtau3_max), ("L_n2", &[self.l_n2]), ("L_n3", &[self.l_n3]), ("e_bar2", &[self.e_bar2]),
-            ("e_bar3", &[self.e_bar3]), ("ki.dist_eps", &[self.ki_dist_eps]), ("ref.sinkage", &[self.ref_sinkage])]
+            ("e_bar3", &[self.e_bar3]), ("ki.dist_eps", &[self.ki_dist_eps]), ("ref.dz_r", &[self.ref_sinkage])]
         {
             nonneg(n, v)?;
         }

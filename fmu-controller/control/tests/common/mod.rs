@@ -23,6 +23,8 @@ pub fn run(variant: Variant, case: Case, seed: u64, duration: f64, cp: ControlPa
     let n = (duration / t).round() as usize;
     let mut m = Metrics::default();
     let (mut sp, mut sz, mut ss) = (0.0, 0.0, 0.0);
+    let mut trace = std::env::var("RDMV_TRACE").ok().map(|p| std::fs::File::create(p).expect("trace file"));
+    use std::io::Write;
     for k in 0..=n {
         let tk = k as f64 * t;
         let o = plant.outputs();
@@ -48,6 +50,13 @@ pub fn run(variant: Variant, case: Case, seed: u64, duration: f64, cp: ControlPa
                 break;
             }
         };
+        if let Some(f) = trace.as_mut() {
+            let (c, s) = (o.mrt_psi.cos(), o.mrt_psi.sin());
+            let (dx, dy) = (o.hrov_x - o.mrt_x, o.hrov_y - o.mrt_y);
+            writeln!(f, "{tk},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", dx * c + dy * s, -dx * s + dy * c, o.mrt_sinkage,
+                o.hrov_u, o.hrov_v, out.nu3_bar[0], out.nu3_bar[1], o.mrt_u, o.mrt_v, out.tau3[0], out.tau3[1], out.tau3[2],
+                out.f_hat3[0], out.f_hat3[1], o.f3_1, o.f3_2, o.trov_delta, out.nu2_bar[2]).unwrap();
+        }
         m.fallbacks = out.fallbacks;
         if let Err(e) = plant.step(out.tau2, out.tau3, t) {
             m.error = Some(format!("plant at t = {tk}: {e}"));

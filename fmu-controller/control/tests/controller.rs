@@ -1,0 +1,150 @@
+//! The Controller: refuses bad input, survives forced solver failures with bounded inputs,
+//! snapshots (serde) and clones deterministically, reads its parameters from the one table.
+
+use rdmv_control::params::{default_of, param_table, ControlParams, Variant, CONTROL_PARAMS, MPC_OVERRIDES};
+use rdmv_control::{Controller, Measured, Output};
+use rdmv_plant::{Case, Initial, Plant, PlantParams};
+
+fn meas(plant: &Plant) -> Measured {
+    let o = plant.outputs();
+    Measured::from_fn(|n| o.get(n).unwrap())
+}
+
+fn same(a: &Output, b: &Output) -> bool {
+    let mut a = a.clone();
+    let mut b = b.clone();
+    a.solve_time = [0.0; 4];
+    b.solve_time = [0.0; 4];
+    a == b
+}
+
+fn setup(variant: Variant) -> (Plant, Controller) {
+    let pp = PlantParams::default();
+    let plant = Plant::new(pp.clone(), Case::OcdRan, 3, &Initial::from_params(&pp)).unwrap();
+    let c = Controller::new(variant, ControlParams::defaults(variant), pp).unwrap();
+    (plant, c)
+}
+
+#[test]
+fn non_finite_measurement_is_refused() {
+    let (plant, mut c) = setup(Variant::Lmpc);
+    let mut m = meas(&plant);
+    m.hrov_z = f64::NAN;
+    let e = c.step(0.0, &m).unwrap_err();
+    assert!(e.to_string().contains("hrov.z"), "{e}");
+    m.hrov_z = 0.86;
+    m.link_tension = f64::INFINITY;
+    assert!(c.step(0.0, &m).is_err());
+    assert!(c.step(f64::NAN, &meas(&plant)).is_err());
+    // a refused step leaves the controller usable
+    assert!(c.step(0.0, &meas(&plant)).is_ok());
+}
+
+#[test]
+fn invalid_parameters_are_refused() {
+    let mut p = ControlParams::defaults(Variant::Lmpc);
+    p.n_n = 0;
+    assert!(Controller::new(Variant::Lmpc, p, PlantParams::default()).unwrap_err().contains("N_n"));
+    let mut p = ControlParams::defaults(Variant::Lmpc);
+    p.tau2_min[0] = 50.0;
+    assert!(Controller::new(Variant::Lmpc, p, PlantParams::default()).is_err());
+    let mut p = ControlParams::defaults(Variant::Lmpc);
+    p.q_n2[1] = f64::NAN;
+    assert!(Controller::new(Variant::Lmpc, p, PlantParams::default()).is_err());
+}
+
+#[test]
+fn forced_solver_failure_falls_back_to_bounded_inputs() {
+    for variant in [Variant::Lmpc, Variant::Mpc] {
+        let (mut plant, mut c) = setup(variant);
+        let p = c.params().clone();
+        let mut last: Option<Output> = None;
+        for k in 0..60 {
+            if k == 20 {
+                c.set_qp_max_iter(1); // clarabel stops with MaxIterations
+            }
+            let out = c.step(k as f64 * 0.05, &meas(&plant)).unwrap();
+            if k >= 20 {
+                assert!(out.status.iter().all(|&s| s == 7), "{:?}", out.status);
+                assert_eq!(out.warnings.len(), 4, "{:?}", out.warnings);
+                assert!(out.warnings[2].contains("status 7"));
+            }
+            for j in 0..3 {
+                assert!(out.tau2[j] >= p.tau2_min[j] && out.tau2[j] <= p.tau2_max[j]);
+            }
+            for j in 0..4 {
+                assert!(out.tau3[j] >= p.tau3_min[j] && out.tau3[j] <= p.tau3_max[j]);
+            }
+            if let Some(l) = &last {
+                for j in 0..3 {
+                    assert!((out.tau2[j] - l.tau2[j]).abs() <= p.dtau2_max[j] + 1e-9);
+                }
+                for j in 0..4 {
+                    assert!((out.tau3[j] - l.tau3[j]).abs() <= p.dtau3_max[j] + 1e-9);
+                }
+            }
+            assert!(out.tau2.iter().chain(out.tau3.iter()).chain(out.nu1_bar.iter()).all(|v| v.is_finite()));
+            plant.step(out.tau2, out.tau3, 0.05).unwrap();
+            last = Some(out);
+        }
+        assert_eq!(c.fallbacks(), 40 * 4);
+        assert_eq!(last.unwrap().fallbacks, 160);
+    }
+}
+
+#[test]
+fn snapshot_and_clone_replay_bit_for_bit() {
+    for variant in [Variant::Lmpc, Variant::Mpc] {
+        let (mut plant, mut c) = setup(variant);
+        for k in 0..80 {
+            let out = c.step(k as f64 * 0.05, &meas(&plant)).unwrap();
+            plant.step(out.tau2, out.tau3, 0.05).unwrap();
+        }
+        let bytes = postcard::to_allocvec(&c).unwrap();
+        let mut restored: Controller = postcard::from_bytes(&bytes).unwrap();
+        let mut cloned = c.clone();
+        let mut plant2 = plant.clone();
+        for k in 80..160 {
+            let t = k as f64 * 0.05;
+            let m = meas(&plant);
+            let a = c.step(t, &m).unwrap();
+            let b = restored.step(t, &m).unwrap();
+            let d = cloned.step(t, &m).unwrap();
+            assert!(same(&a, &b) && same(&a, &d), "{variant:?} diverged at step {k}");
+            plant.step(a.tau2, a.tau3, 0.05).unwrap();
+            plant2.step(a.tau2, a.tau3, 0.05).unwrap();
+        }
+        assert!(c.params() == restored.params());
+    }
+}
+
+#[test]
+fn parameter_table_is_the_single_source() {
+    // names unique; every name the typed struct reads is in the table (from_fn panics otherwise)
+    let mut names: Vec<&str> = CONTROL_PARAMS.iter().map(|p| p.name).collect();
+    names.sort();
+    let n = names.len();
+    names.dedup();
+    assert_eq!(n, names.len(), "duplicate parameter names");
+    for v in [Variant::Lmpc, Variant::Mpc] {
+        let p = ControlParams::from_fn(|name| default_of(v, name).unwrap_or_else(|| panic!("{name} missing from the table")));
+        assert_eq!(p, ControlParams::defaults(v));
+        p.validate().unwrap();
+        assert_eq!(param_table(v).len(), CONTROL_PARAMS.len());
+    }
+    for o in MPC_OVERRIDES {
+        assert!(CONTROL_PARAMS.iter().any(|p| p.name == o.name), "{} overrides nothing", o.name);
+    }
+    // paper values
+    let l = ControlParams::defaults(Variant::Lmpc);
+    let m = ControlParams::defaults(Variant::Mpc);
+    assert_eq!((l.n_l, l.n_n, l.t_l, l.t_n), (6, 7, 0.05, 0.05));
+    assert_eq!(l.q_n2, [61.0, 90.0, 355.0]);
+    assert_eq!(l.q_n3, [610.0, 900.0, 3555.0]);
+    assert_eq!(m.q_n2, [43.0, 30.0, 355.0]);
+    assert_eq!(m.r_n2, [31.0, 100.0, 452.0]);
+    assert_eq!((m.q_z, m.p_z), (610.0, 1010.0));
+    assert_eq!((l.l_n2, l.l_n3, l.n_ki2), (0.5578, 0.7957, 5));
+    assert_eq!(l.dnu1_max, [0.05, 0.01, 0.002]);
+    assert_eq!(m.q_l1, l.q_l1); // the DMPC is shared
+}
