@@ -15,6 +15,8 @@ struct Vrs {
     case: usize,
     seed: usize,
     integrator: usize,
+    /// The independent variable (the layer keeps it at the start time in initialization mode).
+    time: usize,
 }
 
 fn vrs() -> &'static Vrs {
@@ -29,6 +31,7 @@ fn vrs() -> &'static Vrs {
             case: vr("case"),
             seed: vr("seed"),
             integrator: vr("integrator"),
+            time: vr("time"),
         }
     })
 }
@@ -76,8 +79,10 @@ impl Model for PlantFmu {
     }
 
     fn calculate(&mut self, values: &mut Values, _log: &mut dyn Log) -> Result<(), String> {
-        // initial unknowns: the outputs at the initial state the parameters define
-        let plant = build(values)?;
+        // initial unknowns: the outputs at the initial state the parameters define, at the
+        // start time (the current outputs of eq. 76 depend on it), as exit_initialization gives
+        let mut plant = build(values)?;
+        plant.start_at(values.real[vrs().time]);
         write_outputs(&plant, values);
         Ok(())
     }

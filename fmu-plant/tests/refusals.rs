@@ -1,0 +1,146 @@
+//! What the plant FMU refuses and how: invalid parameters at fmi2ExitInitializationMode
+//! (fmi2Error, a logged message naming the parameter), failed physics steps as fmi2Discard
+//! (logged, outputs kept finite, the last successful time answered).
+mod common;
+use common::*;
+use fmi2::ffi::fmi2Status;
+use rdmv_plant::Case;
+
+enum Bad {
+    Real(&'static str, f64),
+    Int(&'static str, i32),
+}
+
+/// Sets `bad` on a fresh instance, initializes, and checks the refusal; returns the message.
+fn refused(bad: &Bad, expect: &str) -> String {
+    let d = Fmu::new(false).expect("instantiate");
+    match bad {
+        Bad::Real(n, v) => assert_eq!(d.set_real(&[vr(n)], &[*v]), OK, "set {n}"),
+        Bad::Int(n, v) => assert_eq!(d.set_integer(&[vr(n)], &[*v]), OK, "set {n}"),
+    }
+    assert_eq!(d.setup(0.0), OK);
+    assert_eq!(d.enter(), OK);
+    assert_eq!(d.exit(), fmi2Status::fmi2Error, "{:#?}", d.logs());
+    let logs = d.logs();
+    let rec = logs
+        .iter()
+        .find(|r| r.status == fmi2Status::fmi2Error && r.message.contains("fmi2ExitInitializationMode"))
+        .unwrap_or_else(|| panic!("no error logged: {logs:#?}"));
+    assert!(rec.message.contains(expect), "message {:?} does not name {expect:?}", rec.message);
+    assert_eq!(rec.category, "logStatusError");
+    assert!(rec.well_formed);
+    // the instance is unusable until reset ...
+    assert_eq!(d.step(0.0, 0.05), fmi2Status::fmi2Error);
+    // ... and recovers with fmi2Reset and valid parameters
+    assert_eq!(d.reset(), OK);
+    d.init(0.0);
+    assert_eq!(d.step(0.0, 0.05), OK, "{:#?}", d.logs());
+    rec.message.clone()
+}
+
+#[test]
+fn invalid_parameters_are_refused_at_exit_initialization_with_a_message_naming_them() {
+    let cases = [
+        (Bad::Real("m1", 0.0), "m1"),
+        (Bad::Real("m2", -48.85), "m2"),
+        (Bad::Real("m3", -1.0), "m3"),
+        (Bad::Real("I3", 0.0), "I3"),
+        (Bad::Real("L1", 0.0), "L1"),
+        (Bad::Real("l", -2.0), "parameter l "),
+        (Bad::Real("substep", 0.1), "substep"),
+        (Bad::Real("T", 0.0), "T"),
+        (Bad::Real("max_link_angle", 2.0), "max_link_angle"),
+        (Bad::Real("mismatch", -1.0), "mismatch"),
+        (Bad::Real("init.sinkage", -0.01), "init.sinkage"),
+        (Bad::Int("case", 4), "case = 4"),
+        (Bad::Int("case", -1), "case = -1"),
+        (Bad::Int("seed", -1), "seed = -1"),
+        (Bad::Int("integrator", 2), "integrator = 2"),
+    ];
+    for (bad, expect) in &cases {
+        let msg = refused(bad, expect);
+        println!("{msg}");
+    }
+}
+
+#[test]
+fn a_non_finite_parameter_never_reaches_the_model() {
+    let d = Fmu::new(false).expect("instantiate");
+    assert_eq!(d.set_real(&[vr("m1")], &[f64::NAN]), fmi2Status::fmi2Error);
+    assert!(d.logs().iter().any(|r| r.status == fmi2Status::fmi2Error), "{:#?}", d.logs());
+}
+
+/// Drives until the first non-OK step with `inputs`; returns (status, outputs before, t before).
+fn drive_to_failure(d: &Fmu, tau2: [f64; 3], tau3: [f64; 4], max_steps: usize) -> (fmi2Status, Vec<f64>, f64) {
+    set_inputs(d, tau2, tau3);
+    let mut t = 0.0;
+    for _ in 0..max_steps {
+        let before = outputs(d);
+        let st = d.step(t, 0.05);
+        if st != OK {
+            return (st, before, t);
+        }
+        t += 0.05;
+    }
+    panic!("no failure within {max_steps} steps");
+}
+
+fn check_discard(d: &Fmu, st: fmi2Status, before: &[f64], t: f64, reason: &str) {
+    assert_eq!(st, fmi2Status::fmi2Discard, "{:#?}", d.logs());
+    let logs = d.logs();
+    assert!(
+        logs.iter().any(|r| r.status == fmi2Status::fmi2Discard && r.message.contains(reason)),
+        "no discard line with {reason:?}: {logs:#?}"
+    );
+    let after = outputs(d);
+    assert!(after.iter().all(|v| v.is_finite()), "non-finite outputs after discard: {after:?}");
+    assert_eq!(bits(&after), bits(before), "outputs changed by a discarded step");
+    assert!((last_successful_time(d) - t).abs() < 1e-9, "{} vs {t}", last_successful_time(d));
+    // StepFailed allows fmi2Terminate (the importer's way to end the run)
+    assert_eq!(d.terminate(), OK, "{:#?}", d.logs());
+}
+
+#[test]
+fn a_link_pushed_beyond_max_link_angle_is_a_discard_with_finite_outputs() {
+    // 1 kN of HROV surge thrust drags the two-force member over
+    let d = Setup::new(Case::NoOcdRan, 1).fmu(0.0, false);
+    let (a, mut b) = equilibrium();
+    b[0] = 1000.0;
+    let (st, before, t) = drive_to_failure(&d, a, b, 2000);
+    println!("discard at t = {t:.2} s: {:?}", d.logs().last().map(|r| r.message.clone()));
+    assert!(t > 0.0);
+    check_discard(&d, st, &before, t, "max_link_angle");
+}
+
+#[test]
+fn an_overflowing_input_is_a_discard_not_nan() {
+    // finite but absurd: the state overflows to inf/NaN within the step
+    let d = Setup::new(Case::OcdRan, 1).fmu(0.0, false);
+    let (a, b) = equilibrium();
+    set_inputs(&d, a, b);
+    for k in 0..10 {
+        assert_eq!(d.step(k as f64 * 0.05, 0.05), OK);
+    }
+    let before = outputs(&d);
+    set_inputs(&d, [1e300, 0.0, 0.0], b);
+    let st = d.step(0.5, 0.05);
+    check_discard(&d, st, &before, 0.5, "non-finite");
+}
+
+#[test]
+fn a_discarded_step_can_be_retried_from_a_saved_state() {
+    // the importer's way out of fmi2Discard: restore an FMU state and continue
+    let d = Setup::new(Case::OcdRan, 1).fmu(0.0, false);
+    let (a, b) = equilibrium();
+    set_inputs(&d, a, b);
+    assert_eq!(d.step(0.0, 0.05), OK);
+    let s = d.get_state().unwrap();
+    let good = outputs(&d);
+    set_inputs(&d, [1e300, 0.0, 0.0], b);
+    assert_eq!(d.step(0.05, 0.05), fmi2Status::fmi2Discard);
+    assert_eq!(d.set_state(s), OK, "{:#?}", d.logs());
+    assert_eq!(bits(&outputs(&d)), bits(&good));
+    set_inputs(&d, a, b);
+    assert_eq!(d.step(0.05, 0.05), OK, "{:#?}", d.logs());
+    d.free_state(s);
+}
