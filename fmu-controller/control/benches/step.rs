@@ -1,1 +1,85 @@
-fn main() {}
+//! Controller step timing along the paper's closed loop (case OcdRan, seed 1, 150 s):
+//! per-OCP solve time and the whole step (two DMPC QPs, KI, two LMPC QPs), median and p99,
+//! printed beside the paper's Table 9; then a Criterion measurement of the whole step.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use rdmv_control::{ControlParams, Controller, Measured, Variant};
+use rdmv_plant::{Case, Initial, Plant, PlantParams};
+use std::time::{Duration, Instant};
+
+fn pct(v: &mut [f64], q: f64) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[((v.len() - 1) as f64 * q).round() as usize]
+}
+
+struct Loop {
+    plant: Plant,
+    ctl: Controller,
+    k: usize,
+}
+
+impl Loop {
+    fn new(variant: Variant) -> Self {
+        let pp = PlantParams::default();
+        let plant = Plant::new(pp.clone(), Case::OcdRan, 1, &Initial::from_params(&pp)).unwrap();
+        let ctl = Controller::new(variant, ControlParams::defaults(variant), pp).unwrap();
+        Self { plant, ctl, k: 0 }
+    }
+    /// One sample; returns (whole step seconds, per-OCP seconds).
+    fn step(&mut self, variant: Variant) -> (f64, [f64; 4]) {
+        if self.k >= 3000 {
+            *self = Loop::new(variant);
+        }
+        let o = self.plant.outputs();
+        let m = Measured::from_fn(|n| o.get(n).unwrap());
+        let t0 = Instant::now();
+        let out = self.ctl.step(self.k as f64 * 0.05, &m).unwrap();
+        let dt = t0.elapsed().as_secs_f64();
+        self.plant.step(out.tau2, out.tau3, 0.05).unwrap();
+        self.k += 1;
+        (dt, out.solve_time)
+    }
+}
+
+fn report() {
+    println!("paper Table 9 (MATLAB fmincon, Threadripper 3995WX), per OCP avg/max: MPC-2 11.38/14.74 ms, LMPC-2 12.14/15.85 ms, MPC-3 12.87/15.21 ms, LMPC-3 13.14/15.85 ms");
+    for variant in [Variant::Lmpc, Variant::Mpc] {
+        let mut l = Loop::new(variant);
+        let mut whole = Vec::new();
+        let mut ocp: [Vec<f64>; 4] = Default::default();
+        for _ in 0..3000 {
+            let (w, s) = l.step(variant);
+            whole.push(w);
+            for i in 0..4 {
+                ocp[i].push(s[i]);
+            }
+        }
+        let names = ["OCP 43 (DMPC MRT)", "OCP 44 (DMPC HROV)", "OCP 55 (TROV)", "OCP 58 (HROV)"];
+        for i in 0..4 {
+            let mean = ocp[i].iter().sum::<f64>() / 3000.0;
+            println!("{variant:?} {:20} median {:.3} ms  p99 {:.3} ms  mean {:.3} ms  max {:.3} ms", names[i],
+                pct(&mut ocp[i], 0.5) * 1e3, pct(&mut ocp[i], 0.99) * 1e3, mean * 1e3, pct(&mut ocp[i], 1.0) * 1e3);
+        }
+        println!("{variant:?} whole step           median {:.3} ms  p99 {:.3} ms  max {:.3} ms  (target median <= 0.5 ms)",
+            pct(&mut whole, 0.5) * 1e3, pct(&mut whole, 0.99) * 1e3, pct(&mut whole, 1.0) * 1e3);
+    }
+}
+
+fn bench(c: &mut Criterion) {
+    report();
+    for (name, variant) in [("lmpc_step", Variant::Lmpc), ("mpc_step", Variant::Mpc)] {
+        let mut l = Loop::new(variant);
+        c.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                let mut total = Duration::ZERO;
+                for _ in 0..iters {
+                    total += Duration::from_secs_f64(l.step(variant).0);
+                }
+                total
+            })
+        });
+    }
+}
+
+criterion_group! { name = benches; config = Criterion::default().sample_size(30).measurement_time(Duration::from_secs(5)); targets = bench }
+criterion_main!(benches);

@@ -97,6 +97,16 @@ pub struct Controller {
     cache: Option<Box<Cache>>,
 }
 
+impl std::fmt::Debug for Controller {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Controller")
+            .field("variant", &self.variant)
+            .field("k", &self.state.k)
+            .field("fallbacks", &self.state.fallbacks)
+            .finish_non_exhaustive()
+    }
+}
+
 impl Clone for Controller {
     fn clone(&self) -> Self {
         Self {
@@ -185,8 +195,8 @@ impl Controller {
 
     fn build_cache(&self) -> Cache {
         let p = &self.params;
-        let dmpc1 = PlanarDmpc::new(p.n_l, p.t_l, p.q_l1, p.p_l1, p.r_l1, p.dnu1_max, p.qp_max_iter);
-        let dmpc3 = PlanarDmpc::new(p.n_l, p.t_l, p.q_l3, p.p_l3, p.r_l3, p.dnu3_max, p.qp_max_iter);
+        let dmpc1 = PlanarDmpc::new(p.n_l, p.t_l, p.q_l1, p.p_l1, p.r_l1, p.dnu1_max, p.qp_max_iter, p.qp_tol);
+        let dmpc3 = PlanarDmpc::new(p.n_l, p.t_l, p.q_l3, p.p_l3, p.r_l3, p.dnu3_max, p.qp_max_iter, p.qp_tol);
         let ((a2, b2), (a3, b3)) = self.trov_hrov_ab();
         let lmpc2 = Lmpc::new(LmpcSpec {
             n: p.n_n,
@@ -201,6 +211,7 @@ impl Controller {
             u_max: p.tau2_max.to_vec(),
             du_max: p.dtau2_max.to_vec(),
             max_iter: p.qp_max_iter,
+            tol: p.qp_tol,
         });
         let lmpc3 = Lmpc::new(LmpcSpec {
             n: p.n_n,
@@ -215,6 +226,7 @@ impl Controller {
             u_max: p.tau3_max.to_vec(),
             du_max: p.dtau3_max.to_vec(),
             max_iter: p.qp_max_iter,
+            tol: p.qp_tol,
         });
         Cache { dmpc1, dmpc3, lmpc2, lmpc3 }
     }

@@ -53,13 +53,13 @@ pub struct PlanarDmpc {
 }
 
 impl PlanarDmpc {
-    pub fn new(n: usize, t: f64, q: [f64; 4], p: [f64; 4], r: [f64; 3], u_max: [f64; 3], max_iter: u32) -> Self {
+    pub fn new(n: usize, t: f64, q: [f64; 4], p: [f64; 4], r: [f64; 3], u_max: [f64; 3], max_iter: u32, tol: f64) -> Self {
         let nv = 3 * n;
         let mut g = DMatrix::zeros(2 * nv, nv);
         g.view_mut((0, 0), (nv, nv)).fill_with_identity();
         g.view_mut((nv, 0), (nv, nv)).copy_from(&(-DMatrix::<f64>::identity(nv, nv)));
         let hb = DVector::from_fn(2 * nv, |i, _| u_max[i % 3]);
-        let mut me = Self { n, t, q, p, r, u_max, qp: DenseQp::new(nv, &g, max_iter), canonical_h: DMatrix::zeros(0, 0), hb };
+        let mut me = Self { n, t, q, p, r, u_max, qp: DenseQp::new(nv, &g, max_iter, tol), canonical_h: DMatrix::zeros(0, 0), hb };
         me.canonical_h = me.hessian(0.0).0;
         me
     }

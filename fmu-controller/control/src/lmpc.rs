@@ -25,6 +25,8 @@ pub struct LmpcSpec {
     pub u_max: Vec<f64>,
     pub du_max: Vec<f64>,
     pub max_iter: u32,
+    /// clarabel's gap and feasibility tolerance.
+    pub tol: f64,
 }
 
 /// One condensed LMPC QP.
@@ -68,7 +70,7 @@ impl Lmpc {
         g.view_mut((nv, 0), (nv, nv)).copy_from(&(-DMatrix::<f64>::identity(nv, nv)));
         g.view_mut((2 * nv, 0), (nv, nv)).copy_from(&d_all);
         g.view_mut((3 * nv, 0), (nv, nv)).copy_from(&(-&d_all));
-        let qp = DenseQp::new(nv, &g, spec.max_iter);
+        let qp = DenseQp::new(nv, &g, spec.max_iter, spec.tol);
         Self { spec, r_eff, cd, h, d_pen, g, qp }
     }
 

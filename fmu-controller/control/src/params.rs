@@ -131,6 +131,7 @@ pub const CONTROL_PARAMS: &[Param] = &[
     p("delta_max", "-", "rad", 0.5, "clamp of delta_bar from eq. 46", "our choice"),
     p("dmpc.share_mrt_plan", "-", "1", 1.0, "1: OCP 44 predicts the MRT with OCP 43's optimal plan, chi1(i+1) = A1 chi1(i) + B1 U1*(i) (the distributed-MPC exchange); 0: with zero increments, chi1(i+1) = A1 chi1(i), as printed", "our reading of eq. 44 (the printed line drops B1 U1*; CONTROLLER.md)"),
     p("qp.max_iter", "-", "1", 100.0, "clarabel iteration limit per QP", "our choice"),
+    p("qp.tol", "-", "1", 1e-7, "clarabel gap and feasibility tolerance (abs and rel) per QP", "our choice (inputs need ~1e-6 relative accuracy; clarabel's default 1e-8)"),
     p("init.balance_link", "-", "1", 1.0, "1: the first previous HROV input is the static balance of the measured link force (FZ = T_link cos(phi) cos(theta)); 0: zero", "our choice (the scenario starts at the heave equilibrium)"),
 ];
 
@@ -227,6 +228,7 @@ pub struct ControlParams {
     pub delta_max: f64,
     pub dmpc_share_mrt_plan: bool,
     pub qp_max_iter: u32,
+    pub qp_tol: f64,
     pub init_balance_link: bool,
 }
 
@@ -289,6 +291,7 @@ impl ControlParams {
             delta_max: g("delta_max"),
             dmpc_share_mrt_plan: g("dmpc.share_mrt_plan") != 0.0,
             qp_max_iter: g("qp.max_iter").round().clamp(0.0, 1e6) as u32,
+            qp_tol: g("qp.tol"),
             init_balance_link: g("init.balance_link") != 0.0,
         }
     }
@@ -327,6 +330,7 @@ impl ControlParams {
         pos("delta_max", self.delta_max)?;
         if self.ki_method > 1 { return Err(format!("ki.method must be 0 or 1, got {}", self.ki_method)); }
         if self.ki_method == 1 && self.ki_dist_cap == 0 { return Err("ki.dist_cap must be >= 1".into()); }
+        if !(self.qp_tol.is_finite() && self.qp_tol > 0.0 && self.qp_tol < 1e-2) { return Err(format!("qp.tol must be in (0, 1e-2), got {}", self.qp_tol)); }
         if self.qp_max_iter == 0 { return Err("qp.max_iter must be >= 1".into()); }
         Ok(())
     }

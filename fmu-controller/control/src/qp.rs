@@ -89,13 +89,17 @@ fn dense_to_csc(m: &DMatrix<f64>) -> CscMatrix<f64> {
 
 impl DenseQp {
     /// A QP with n variables and the constant constraint matrix G (rows = inequalities).
-    pub fn new(n: usize, g: &DMatrix<f64>, max_iter: u32) -> Self {
+    pub fn new(n: usize, g: &DMatrix<f64>, max_iter: u32, tol: f64) -> Self {
         assert_eq!(g.ncols(), n);
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
             .presolve_enable(false)
             .input_sparse_dropzeros(false)
             .max_iter(max_iter)
+            .tol_gap_abs(tol)
+            .tol_gap_rel(tol)
+            .tol_feas(tol)
+            .tol_ktratio(tol.sqrt().min(1e-6))
             .build()
             .expect("valid clarabel settings");
         Self { n, g: dense_to_csc(g), h_pattern: upper_dense_pattern(n), settings, solver: None, vals: Vec::new() }

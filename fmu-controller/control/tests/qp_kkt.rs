@@ -35,7 +35,7 @@ fn dmpc_qps_satisfy_constraints_and_kkt() {
     let p = ControlParams::defaults(Variant::Lmpc);
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     for (name, q, pp, r, um) in [("OCP 43", p.q_l1, p.p_l1, p.r_l1, p.dnu1_max), ("OCP 44", p.q_l3, p.p_l3, p.r_l3, p.dnu3_max)] {
-        let mut d = PlanarDmpc::new(p.n_l, p.t_l, q, pp, r, um, 200);
+        let mut d = PlanarDmpc::new(p.n_l, p.t_l, q, pp, r, um, 200, p.qp_tol);
         let mut active = 0;
         for _ in 0..40 {
             let chi0 = [rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0), rng.random_range(-3.0..3.0),
@@ -70,8 +70,8 @@ fn lmpc_qps_satisfy_constraints_and_kkt() {
         sel3[(0, 0)] = 1.0; sel3[(1, 1)] = 1.0; sel3[(2, 2)] = 1.0; sel3[(3, 4)] = 1.0;
         for speed_units in [true, false] {
             let specs = [
-                ("OCP 55", LmpcSpec { n: p.n_n, a: a2.clone(), b: b2.clone(), c: sel2.clone(), q: p.q_n2.to_vec(), p: p.p_n2.to_vec(), r: p.r_n2.to_vec(), r_speed_units: speed_units, u_min: p.tau2_min.to_vec(), u_max: p.tau2_max.to_vec(), du_max: p.dtau2_max.to_vec(), max_iter: 200 }),
-                ("OCP 58", LmpcSpec { n: p.n_n, a: a3.clone(), b: b3.clone(), c: sel3.clone(), q: vec![p.q_n3[0], p.q_n3[1], p.q_n3[2], p.q_z], p: vec![p.p_n3[0], p.p_n3[1], p.p_n3[2], p.p_z], r: p.r_n3.to_vec(), r_speed_units: speed_units, u_min: p.tau3_min.to_vec(), u_max: p.tau3_max.to_vec(), du_max: p.dtau3_max.to_vec(), max_iter: 200 }),
+                ("OCP 55", LmpcSpec { n: p.n_n, a: a2.clone(), b: b2.clone(), c: sel2.clone(), q: p.q_n2.to_vec(), p: p.p_n2.to_vec(), r: p.r_n2.to_vec(), r_speed_units: speed_units, u_min: p.tau2_min.to_vec(), u_max: p.tau2_max.to_vec(), du_max: p.dtau2_max.to_vec(), max_iter: 200, tol: p.qp_tol }),
+                ("OCP 58", LmpcSpec { n: p.n_n, a: a3.clone(), b: b3.clone(), c: sel3.clone(), q: vec![p.q_n3[0], p.q_n3[1], p.q_n3[2], p.q_z], p: vec![p.p_n3[0], p.p_n3[1], p.p_n3[2], p.p_z], r: p.r_n3.to_vec(), r_speed_units: speed_units, u_min: p.tau3_min.to_vec(), u_max: p.tau3_max.to_vec(), du_max: p.dtau3_max.to_vec(), max_iter: 200, tol: p.qp_tol }),
             ];
             for (name, spec) in specs {
                 let nx = spec.a.nrows();
@@ -123,7 +123,7 @@ fn every_status_has_a_code_and_only_solved_is_usable() {
 fn infeasible_qp_reports_primal_infeasible() {
     // x <= -1 and -x <= -1 (x >= 1): empty
     let g = DMatrix::from_row_slice(2, 1, &[1.0, -1.0]);
-    let mut qp = DenseQp::new(1, &g, 100);
+    let mut qp = DenseQp::new(1, &g, 100, 1e-8);
     let h = DMatrix::from_element(1, 1, 1.0);
     let sol = qp.solve(&h, &h, &DVector::from_element(1, 0.0), &DVector::from_row_slice(&[-1.0, -1.0]));
     assert_eq!(sol.status, status_code(SolverStatus::PrimalInfeasible));
