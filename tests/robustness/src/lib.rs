@@ -1,0 +1,469 @@
+//! Harness of the robustness suite: each FMU's shared library loaded with `libloading` and
+//! called through its `fmi2*` symbols, as an importer does, with a recording logger.
+//!
+//! The libraries are the cdylibs cargo builds for this crate's (unused) dependencies:
+//! `librdmv_plant_fmu.so`, `librdmv_lmpc.so`, `librdmv_mpc.so`, looked up in
+//! `$RDMV_FMU_LIB_DIR`, else next to the test executable (`target/release/deps`) and its
+//! parent (`target/release`). The GUID and the variables come from the description tables
+//! the libraries are built from.
+//!
+//! The importer's logger is C-variadic, which stable Rust cannot define. The layer always
+//! calls it as `(env, name, status, category, "%s", message)`, so the recorder is a fixed
+//! 6-argument `extern "C"` function cast to the variadic type: on x86_64 System V and
+//! AArch64 Linux a variadic call passes these six arguments as a non-variadic one does.
+//! TEST-ONLY (a real importer supplies a true variadic function).
+#![allow(clippy::missing_safety_doc)]
+
+use fmi2::ffi::{fmi2CallbackFunctions, fmi2CallbackLogger};
+use model_description::{BaseType, ModelDescription};
+use std::ffi::{c_void, CStr, CString};
+use std::os::raw::{c_char, c_int};
+use std::path::PathBuf;
+use std::sync::{Mutex, OnceLock};
+
+pub type C = *mut c_void;
+pub type St = c_int;
+pub const OK: St = 0;
+pub const WARNING: St = 1;
+pub const DISCARD: St = 2;
+pub const ERROR: St = 3;
+pub const FATAL: St = 4;
+
+/// The three FMUs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Kind {
+    Plant,
+    Lmpc,
+    Mpc,
+}
+
+pub const KINDS: [Kind; 3] = [Kind::Plant, Kind::Lmpc, Kind::Mpc];
+
+impl Kind {
+    pub fn lib_stem(self) -> &'static str {
+        match self {
+            Kind::Plant => "rdmv_plant_fmu",
+            Kind::Lmpc => "rdmv_lmpc",
+            Kind::Mpc => "rdmv_mpc",
+        }
+    }
+
+    pub fn description(self) -> &'static ModelDescription {
+        static MD: OnceLock<[ModelDescription; 3]> = OnceLock::new();
+        let all = MD.get_or_init(|| {
+            use model_description::tables::{controller, plant};
+            [plant::description(), controller::lmpc(), controller::mpc()]
+        });
+        &all[self as usize]
+    }
+
+    pub fn guid(self) -> &'static CStr {
+        static G: OnceLock<[CString; 3]> = OnceLock::new();
+        &G.get_or_init(|| KINDS.map(|k| CString::new(k.description().guid()).unwrap()))[self as usize]
+    }
+
+    pub fn api(self) -> &'static Api {
+        static APIS: OnceLock<[Api; 3]> = OnceLock::new();
+        &APIS.get_or_init(|| KINDS.map(Api::load))[self as usize]
+    }
+
+    pub fn vr(self, name: &str) -> u32 {
+        self.description().vr(name)
+    }
+
+    /// The value references of one base type.
+    pub fn vrs_of(self, ty: BaseType) -> Vec<u32> {
+        self.description().variables.iter().filter(|v| v.base_type() == ty).map(|v| v.value_reference).collect()
+    }
+}
+
+/// Where the FMU libraries are.
+pub fn lib_path(stem: &str) -> PathBuf {
+    let file = format!("lib{stem}.so");
+    let mut dirs = Vec::new();
+    if let Some(d) = std::env::var_os("RDMV_FMU_LIB_DIR") {
+        dirs.push(PathBuf::from(d));
+    }
+    if let Ok(exe) = std::env::current_exe() {
+        if let Some(d) = exe.parent() {
+            dirs.push(d.to_path_buf());
+            if let Some(p) = d.parent() {
+                dirs.push(p.to_path_buf());
+            }
+        }
+    }
+    for d in &dirs {
+        let p = d.join(&file);
+        if p.exists() {
+            return p;
+        }
+    }
+    panic!("{file} not found in {dirs:?} (build with cargo test -p rdmv-robustness --release, or set RDMV_FMU_LIB_DIR)");
+}
+
+macro_rules! api {
+    ($($field:ident : $sym:literal => fn($($a:ty),*) $(-> $r:ty)?;)*) => {
+        /// The `fmi2*` functions of one loaded library. Statuses are read as `c_int`, so a
+        /// value outside the enumeration is seen, never undefined behaviour.
+        pub struct Api {
+            _lib: libloading::Library,
+            $(pub $field: unsafe extern "C" fn($($a),*) $(-> $r)?,)*
+        }
+        impl Api {
+            fn load(kind: Kind) -> Api {
+                let path = lib_path(kind.lib_stem());
+                // SAFETY: our own FMU library; its initializers are Rust statics only
+                let lib = unsafe { libloading::Library::new(&path) }.unwrap_or_else(|e| panic!("loading {path:?}: {e}"));
+                unsafe {
+                    $(let $field = *lib.get::<unsafe extern "C" fn($($a),*) $(-> $r)?>($sym).unwrap_or_else(|e| panic!("{path:?}: {e}"));)*
+                    Api { _lib: lib, $($field,)* }
+                }
+            }
+        }
+    };
+}
+
+type Vr = *const u32;
+api! {
+    get_types_platform: b"fmi2GetTypesPlatform\0" => fn() -> *const c_char;
+    get_version: b"fmi2GetVersion\0" => fn() -> *const c_char;
+    set_debug_logging: b"fmi2SetDebugLogging\0" => fn(C, c_int, usize, *const *const c_char) -> St;
+    instantiate: b"fmi2Instantiate\0" => fn(*const c_char, c_int, *const c_char, *const c_char, *const fmi2CallbackFunctions, c_int, c_int) -> C;
+    free_instance: b"fmi2FreeInstance\0" => fn(C);
+    setup_experiment: b"fmi2SetupExperiment\0" => fn(C, c_int, f64, f64, c_int, f64) -> St;
+    enter_initialization_mode: b"fmi2EnterInitializationMode\0" => fn(C) -> St;
+    exit_initialization_mode: b"fmi2ExitInitializationMode\0" => fn(C) -> St;
+    terminate: b"fmi2Terminate\0" => fn(C) -> St;
+    reset: b"fmi2Reset\0" => fn(C) -> St;
+    get_real: b"fmi2GetReal\0" => fn(C, Vr, usize, *mut f64) -> St;
+    get_integer: b"fmi2GetInteger\0" => fn(C, Vr, usize, *mut c_int) -> St;
+    get_boolean: b"fmi2GetBoolean\0" => fn(C, Vr, usize, *mut c_int) -> St;
+    get_string: b"fmi2GetString\0" => fn(C, Vr, usize, *mut *const c_char) -> St;
+    set_real: b"fmi2SetReal\0" => fn(C, Vr, usize, *const f64) -> St;
+    set_integer: b"fmi2SetInteger\0" => fn(C, Vr, usize, *const c_int) -> St;
+    set_boolean: b"fmi2SetBoolean\0" => fn(C, Vr, usize, *const c_int) -> St;
+    set_string: b"fmi2SetString\0" => fn(C, Vr, usize, *const *const c_char) -> St;
+    get_fmu_state: b"fmi2GetFMUstate\0" => fn(C, *mut *mut c_void) -> St;
+    set_fmu_state: b"fmi2SetFMUstate\0" => fn(C, *mut c_void) -> St;
+    free_fmu_state: b"fmi2FreeFMUstate\0" => fn(C, *mut *mut c_void) -> St;
+    serialized_fmu_state_size: b"fmi2SerializedFMUstateSize\0" => fn(C, *mut c_void, *mut usize) -> St;
+    serialize_fmu_state: b"fmi2SerializeFMUstate\0" => fn(C, *mut c_void, *mut c_char, usize) -> St;
+    deserialize_fmu_state: b"fmi2DeSerializeFMUstate\0" => fn(C, *const c_char, usize, *mut *mut c_void) -> St;
+    get_directional_derivative: b"fmi2GetDirectionalDerivative\0" => fn(C, Vr, usize, Vr, usize, *const f64, *mut f64) -> St;
+    set_real_input_derivatives: b"fmi2SetRealInputDerivatives\0" => fn(C, Vr, usize, *const c_int, *const f64) -> St;
+    get_real_output_derivatives: b"fmi2GetRealOutputDerivatives\0" => fn(C, Vr, usize, *const c_int, *mut f64) -> St;
+    do_step: b"fmi2DoStep\0" => fn(C, f64, f64, c_int) -> St;
+    cancel_step: b"fmi2CancelStep\0" => fn(C) -> St;
+    get_status: b"fmi2GetStatus\0" => fn(C, c_int, *mut c_int) -> St;
+    get_real_status: b"fmi2GetRealStatus\0" => fn(C, c_int, *mut f64) -> St;
+    get_integer_status: b"fmi2GetIntegerStatus\0" => fn(C, c_int, *mut c_int) -> St;
+    get_boolean_status: b"fmi2GetBooleanStatus\0" => fn(C, c_int, *mut c_int) -> St;
+    get_string_status: b"fmi2GetStringStatus\0" => fn(C, c_int, *mut *const c_char) -> St;
+}
+
+/// One logged message.
+#[derive(Debug, Clone)]
+pub struct Rec {
+    pub status: c_int,
+    pub category: String,
+    pub format: String,
+    pub message: String,
+}
+
+/// What an instance gets as componentEnvironment: its log.
+#[derive(Default)]
+pub struct Env {
+    pub recs: Mutex<Vec<Rec>>,
+    /// Messages seen in all (kept when `recs` is drained).
+    pub count: std::sync::atomic::AtomicUsize,
+    /// Keep no text (long runs): only count.
+    pub count_only: std::sync::atomic::AtomicBool,
+}
+
+unsafe extern "C" fn recorder(
+    env: *mut c_void,
+    _name: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    format: *const c_char,
+    message: *const c_char,
+) {
+    use std::sync::atomic::Ordering::Relaxed;
+    // never panic here: an unwind would cross the FMU's C frames
+    let _ = std::panic::catch_unwind(|| {
+        if env.is_null() {
+            return;
+        }
+        let e = &*(env as *const Env);
+        e.count.fetch_add(1, Relaxed);
+        if e.count_only.load(Relaxed) {
+            return;
+        }
+        let s = |p: *const c_char| if p.is_null() { "<NULL>".to_string() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
+        let rec = Rec { status, category: s(category), format: s(format), message: s(message) };
+        let mut g = e.recs.lock().unwrap_or_else(|p| p.into_inner());
+        g.push(rec);
+    });
+}
+
+/// The recording logger as the importer's variadic type (see the module doc).
+pub fn logger() -> fmi2CallbackLogger {
+    type Fixed = unsafe extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, *const c_char);
+    // SAFETY: test-only ABI shim, see the module doc
+    unsafe { std::mem::transmute::<Fixed, fmi2CallbackLogger>(recorder as Fixed) }
+}
+
+/// One instance, its callbacks and its log. Freed on drop.
+pub struct Inst {
+    pub kind: Kind,
+    pub api: &'static Api,
+    pub c: C,
+    pub env: Box<Env>,
+    pub functions: Box<fmi2CallbackFunctions>,
+    _name: CString,
+}
+
+// an instance is used by one thread at a time (moved into it)
+unsafe impl Send for Inst {}
+
+impl Inst {
+    /// fmi2Instantiate with valid arguments; `None` if it returns NULL.
+    pub fn new(kind: Kind, name: &str, logging_on: bool) -> Option<Inst> {
+        let api = kind.api();
+        let env = Box::<Env>::default();
+        let functions = Box::new(fmi2CallbackFunctions {
+            logger: Some(logger()),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &*env as *const Env as *mut c_void,
+        });
+        let name = CString::new(name).unwrap();
+        let c = unsafe {
+            (api.instantiate)(name.as_ptr(), 1, kind.guid().as_ptr(), c"file:///tmp".as_ptr(), &*functions, 0, logging_on as c_int)
+        };
+        (!c.is_null()).then(|| Inst { kind, api, c, env, functions, _name: name })
+    }
+
+    pub fn log_len(&self) -> usize {
+        self.env.recs.lock().unwrap().len()
+    }
+
+    pub fn recs_since(&self, n: usize) -> Vec<Rec> {
+        self.env.recs.lock().unwrap()[n..].to_vec()
+    }
+
+    pub fn take_log(&self) -> Vec<Rec> {
+        std::mem::take(&mut *self.env.recs.lock().unwrap())
+    }
+
+    /// fmi2SetupExperiment (no tolerance, no stop time: as fmusim), enter and exit initialization.
+    pub fn init(&self, t0: f64) -> St {
+        unsafe {
+            let s = (self.api.setup_experiment)(self.c, 0, 0.0, t0, 0, 0.0);
+            if s > WARNING {
+                return s;
+            }
+            let s = (self.api.enter_initialization_mode)(self.c);
+            if s > WARNING {
+                return s;
+            }
+            (self.api.exit_initialization_mode)(self.c)
+        }
+    }
+
+    pub fn step(&self, t: f64, h: f64) -> St {
+        unsafe { (self.api.do_step)(self.c, t, h, 1) }
+    }
+
+    pub fn get_reals(&self, vrs: &[u32]) -> (St, Vec<f64>) {
+        let mut v = vec![0.0; vrs.len()];
+        let s = unsafe { (self.api.get_real)(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) };
+        (s, v)
+    }
+
+    pub fn get_integers(&self, vrs: &[u32]) -> (St, Vec<c_int>) {
+        let mut v = vec![0; vrs.len()];
+        let s = unsafe { (self.api.get_integer)(self.c, vrs.as_ptr(), vrs.len(), v.as_mut_ptr()) };
+        (s, v)
+    }
+
+    pub fn set_reals(&self, vrs: &[u32], vals: &[f64]) -> St {
+        assert_eq!(vrs.len(), vals.len());
+        unsafe { (self.api.set_real)(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
+    }
+
+    pub fn set_integers(&self, vrs: &[u32], vals: &[c_int]) -> St {
+        assert_eq!(vrs.len(), vals.len());
+        unsafe { (self.api.set_integer)(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
+    }
+
+    /// The serialized FMU state of the instance now.
+    pub fn serialize(&self) -> Vec<u8> {
+        unsafe {
+            let mut s: *mut c_void = std::ptr::null_mut();
+            assert_eq!((self.api.get_fmu_state)(self.c, &mut s), OK);
+            let mut n = 0usize;
+            assert_eq!((self.api.serialized_fmu_state_size)(self.c, s, &mut n), OK);
+            let mut buf = vec![0u8; n];
+            assert_eq!((self.api.serialize_fmu_state)(self.c, s, buf.as_mut_ptr() as *mut c_char, n), OK);
+            assert_eq!((self.api.free_fmu_state)(self.c, &mut s), OK);
+            buf
+        }
+    }
+
+    /// Restores a serialized FMU state (status of the deserialize or of the set).
+    pub fn restore(&self, bytes: &[u8]) -> St {
+        unsafe {
+            let mut s: *mut c_void = std::ptr::null_mut();
+            let st = (self.api.deserialize_fmu_state)(self.c, bytes.as_ptr() as *const c_char, bytes.len(), &mut s);
+            if st != OK {
+                return st;
+            }
+            let st = (self.api.set_fmu_state)(self.c, s);
+            assert_eq!((self.api.free_fmu_state)(self.c, &mut s), OK);
+            st
+        }
+    }
+}
+
+impl Drop for Inst {
+    fn drop(&mut self) {
+        unsafe { (self.api.free_instance)(self.c) }
+    }
+}
+
+/// Resident set size of this process in bytes (/proc/self/statm).
+pub fn rss_bytes() -> u64 {
+    let s = std::fs::read_to_string("/proc/self/statm").expect("/proc/self/statm");
+    let pages: u64 = s.split_whitespace().nth(1).expect("rss field").parse().expect("pages");
+    pages * 4096
+}
+
+/// One process-wide lock: tests that measure memory or time run alone.
+pub fn exclusive() -> std::sync::MutexGuard<'static, ()> {
+    static L: Mutex<()> = Mutex::new(());
+    L.lock().unwrap_or_else(|p| p.into_inner())
+}
+
+/// A small seeded generator (SplitMix64): sequences are reproducible from one u64 forever.
+#[derive(Clone, Debug)]
+pub struct Gen(pub u64);
+
+impl Gen {
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in 0..n (n > 0).
+    pub fn below(&mut self, n: usize) -> usize {
+        (self.next_u64() % n as u64) as usize
+    }
+    pub fn chance(&mut self, p: f64) -> bool {
+        self.unit() < p
+    }
+    /// Uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn pick<'a, T>(&mut self, xs: &'a [T]) -> &'a T {
+        &xs[self.below(xs.len())]
+    }
+}
+
+/// The closed loop plant + controller through the C ABI, Gauss-Seidel as the project's master:
+/// the controller steps with the plant's outputs at t, then the plant with its new inputs.
+pub struct Loop {
+    pub plant: Inst,
+    pub ctrl: Inst,
+    pub t: f64,
+    pub h: f64,
+    meas_plant: Vec<u32>,
+    meas_ctrl: Vec<u32>,
+    tau_ctrl: Vec<u32>,
+    tau_plant: Vec<u32>,
+    buf: Vec<f64>,
+}
+
+impl Loop {
+    pub fn new(ctrl: Kind, plant_seed: i32, logging_on: bool) -> Loop {
+        let plant = Inst::new(Kind::Plant, "plant", logging_on).expect("plant instantiates");
+        let c = Inst::new(ctrl, "ctrl", logging_on).expect("controller instantiates");
+        assert_eq!(plant.set_integers(&[Kind::Plant.vr("seed")], &[plant_seed]), OK);
+        let names = rdmv_names();
+        let meas_plant = names.measured.iter().map(|n| Kind::Plant.vr(n)).collect();
+        let meas_ctrl = names.measured.iter().map(|n| ctrl.vr(n)).collect();
+        let tau_ctrl = names.tau.iter().map(|n| ctrl.vr(n)).collect();
+        let tau_plant = names.tau.iter().map(|n| Kind::Plant.vr(n)).collect();
+        Loop { plant, ctrl: c, t: 0.0, h: 0.05, meas_plant, meas_ctrl, tau_ctrl, tau_plant, buf: Vec::new() }
+    }
+
+    pub fn init(&mut self, t0: f64) {
+        assert_eq!(self.plant.init(t0), OK);
+        assert_eq!(self.ctrl.init(t0), OK);
+        self.t = t0;
+    }
+
+    /// One communication step; the worst status of the two.
+    pub fn step(&mut self) -> St {
+        let (s, m) = self.plant.get_reals(&self.meas_plant);
+        assert_eq!(s, OK);
+        assert_eq!(self.ctrl.set_reals(&self.meas_ctrl, &m), OK);
+        let sc = self.ctrl.step(self.t, self.h);
+        if sc > WARNING {
+            return sc;
+        }
+        let (s, tau) = self.ctrl.get_reals(&self.tau_ctrl);
+        assert_eq!(s, OK);
+        assert_eq!(self.plant.set_reals(&self.tau_plant, &tau), OK);
+        self.buf = tau;
+        let sp = self.plant.step(self.t, self.h);
+        if sp <= WARNING {
+            self.t += self.h;
+        }
+        sc.max(sp)
+    }
+
+    /// Every Real of both instances, in VR order (plant first).
+    pub fn snapshot(&self, skip_wall_clock: bool) -> Vec<f64> {
+        let mut out = self.plant.get_reals(&Kind::Plant.vrs_of(BaseType::Real)).1;
+        let ck = self.ctrl.kind;
+        let vrs: Vec<u32> = ck
+            .description()
+            .variables
+            .iter()
+            .filter(|v| v.base_type() == BaseType::Real && !(skip_wall_clock && is_wall_clock(&v.name)))
+            .map(|v| v.value_reference)
+            .collect();
+        out.extend(self.ctrl.get_reals(&vrs).1);
+        out
+    }
+}
+
+/// Diagnostics that measure wall-clock time (solve times): not part of the trajectory.
+pub fn is_wall_clock(name: &str) -> bool {
+    name.starts_with("solve.") && name.ends_with(".time")
+}
+
+/// The coupling names: the plant outputs the controller measures, the inputs it computes.
+pub struct Names {
+    pub measured: Vec<String>,
+    pub tau: Vec<String>,
+}
+
+pub fn rdmv_names() -> Names {
+    let ctrl = Kind::Lmpc.description();
+    let plant = Kind::Plant.description();
+    use model_description::Causality;
+    let measured = ctrl
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Input)
+        .map(|v| v.name.clone())
+        .collect();
+    let tau = plant.variables.iter().filter(|v| v.causality == Causality::Input).map(|v| v.name.clone()).collect();
+    Names { measured, tau }
+}
