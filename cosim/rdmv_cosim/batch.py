@@ -12,6 +12,7 @@ import csv
 import hashlib
 import itertools
 import os
+import sys
 import tempfile
 import traceback
 from dataclasses import asdict, replace
@@ -98,13 +99,13 @@ def run_batch(scenarios: list[Scenario], *, fmu_dir=None, scheduler: str = "proc
     try:
         if client is not None:
             futures = client.compute(tasks)
-            if progress:
+            if progress and sys.stderr.isatty():
                 from distributed import progress as dprogress
                 dprogress(futures)
             rows = client.gather(futures)
-        elif progress and kwargs.get("scheduler") != "synchronous":
+        elif progress and kwargs.get("scheduler") != "synchronous" and sys.stderr.isatty():
             from dask.diagnostics import ProgressBar
-            with ProgressBar(minimum=2.0):
+            with ProgressBar(minimum=2.0, out=sys.stderr):
                 rows = list(dask.compute(*tasks, **kwargs))
         else:
             rows = list(dask.compute(*tasks, **kwargs))

@@ -117,9 +117,9 @@ def paper_runs(seed: int = 1, duration: float = PAPER_DURATION, step: float = PA
     kw = {"scheduler": scheduler}
     if workers:
         kw["num_workers"] = workers
-    if progress:
+    if progress and sys.stderr.isatty():
         from dask.diagnostics import ProgressBar
-        with ProgressBar(minimum=2.0):
+        with ProgressBar(minimum=2.0, out=sys.stderr):
             res = dask.compute(*tasks, **kw)
     else:
         res = dask.compute(*tasks, **kw)

@@ -182,7 +182,8 @@ class Coupling:
             C_in, P_in = _Port(ctrl, to_ctrl), _Port(plant, to_plant)
             if progress:
                 from tqdm import tqdm
-                bar = tqdm(total=n, unit="step", delay=2.0, leave=False,
+                # shown on a terminal only, once a run has taken 2 s
+                bar = tqdm(total=n, unit="step", delay=2.0, leave=False, disable=None,
                            desc=f"{self.controller.model_identifier} {master}")
             t = start_time
             gs = master == "gauss-seidel"
