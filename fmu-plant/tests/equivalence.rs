@@ -62,7 +62,7 @@ fn fmu_state_save_and_restore_continues_bit_identically() {
     let d = s.fmu(0.0, false);
     let mut t = 0.0;
     let h = 0.05;
-    let mut advance = |d: &Fmu, t: &mut f64, n: usize| -> Vec<Vec<f64>> {
+    let advance = |d: &Fmu, t: &mut f64, n: usize| -> Vec<Vec<f64>> {
         (0..n)
             .map(|_| {
                 let (a, b) = signal(*t);
