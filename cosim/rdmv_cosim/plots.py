@@ -50,12 +50,18 @@ def fig6(results: dict[str, Result], path) -> str:
     a.set(xlabel="t (s)", title=f"(c) MRT states and frame angle ({next(iter(results))})")
     a.legend(fontsize=8)
     a = ax[1, 1]
-    for n in ("hrov.u", "hrov.v", "hrov.w", "hrov.r", "hrov.z"):
+    for n in ("hrov.u", "hrov.v", "hrov.w", "hrov.r"):
         y = _opt(r, n)
         if y is not None:
             a.plot(r.time, y, lw=0.9, label=n)
     a.set(xlabel="t (s)", title=f"(d) HROV states ({next(iter(results))})")
-    a.legend(fontsize=8)
+    a.legend(fontsize=8, loc="upper left")
+    z = _opt(r, "hrov.z")
+    if z is not None:  # the height on its own axis: it sits near L1 + h, far from the speeds
+        az = a.twinx()
+        az.plot(r.time, z, lw=0.9, color="C4", label="hrov.z (right, m)")
+        az.set_ylabel("hrov.z (m)")
+        az.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
