@@ -242,9 +242,6 @@ fn noise_run_from(t0: f64) -> Vec<f64> {
 }
 
 #[test]
-#[ignore = "plant bug: Plant::start_at floors t0/T, so a start on the grid whose quotient rounds \
-            below an integer (0.15 / 0.05 = 2.9999999999999996) spends the first noise draw on a \
-            2e-17 s period and shifts the whole noise sequence by one (fix in rdmv_plant, reported)"]
 fn a_start_on_the_period_grid_begins_a_period_whatever_the_rounding() {
     // MODEL.md section 4: the noise of period k is drawn at kT and acts over [kT, (k+1)T); a run
     // started at t0 = kT begins with a full period, so without current (time-invariant) it is

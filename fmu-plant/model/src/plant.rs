@@ -201,7 +201,11 @@ impl Plant {
     /// eq. 76 depends on absolute time, and the noise periods stay on the grid k*T.
     pub fn start_at(&mut self, t0: f64) {
         self.t = t0;
-        self.k = (t0 / self.params.t_period).floor().max(0.0) as u64;
+        // a start on the period grid begins a period, whatever the rounding of t0 / T
+        // (the same 1e-9 tolerance `advance` uses for period boundaries)
+        let q = t0 / self.params.t_period;
+        let k = if (q - q.round()).abs() <= 1e-9 { q.round() } else { q.floor() };
+        self.k = k.max(0.0) as u64;
     }
 
     pub fn params(&self) -> &PlantParams {
