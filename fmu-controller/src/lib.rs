@@ -12,6 +12,10 @@ use rdmv_plant::{PlantParams, PLANT_PARAMS};
 use std::marker::PhantomData;
 use std::sync::OnceLock;
 
+/// Category of the glue's warnings: a status category, so that importers see them with
+/// `loggingOn = false` too (a model category such as `logSolver` starts off then).
+const WARN: &str = fmi2::logging::LOG_STATUS_WARNING;
+
 /// What distinguishes the two controller FMUs.
 pub trait Spec: Clone + Send + 'static {
     const VARIANT: Variant;
@@ -158,11 +162,16 @@ impl<S: Spec> Model for ControllerFmu<S> {
         let mut outcome = StepOutcome::Ok;
         if t + eps >= sample_time(self.k_next) {
             let m = Measured::from_array(&vrs().measured.map(|vr| values.real[vr]));
-            match ctrl.step(t, &m) {
+            // the controller's clock is the sample instant t0 + k*T_n when t is on it: a
+            // communication point accumulated from smaller steps (15 * 0.01 vs 3 * 0.05) differs
+            // from it in the last bits, which would change the reference and the inputs
+            let k = ((t - self.t0) / ts).round().max(0.0) as u64;
+            let tk = if (t - sample_time(k)).abs() <= eps { sample_time(k) } else { t };
+            match ctrl.step(tk, &m) {
                 Ok(out) => {
                     self.samples = self.samples.saturating_add(1);
                     for w in &out.warnings {
-                        log.log(Severity::Warning, "logSolver", &format!("t = {t}: {w}"));
+                        log.log(Severity::Warning, WARN, &format!("t = {t}: {w}"));
                         outcome = StepOutcome::Warning;
                     }
                     if log.enabled(Severity::Ok, "logSolver") {
@@ -181,7 +190,7 @@ impl<S: Spec> Model for ControllerFmu<S> {
             if !self.skip_warned {
                 log.log(
                     Severity::Warning,
-                    "logSolver",
+                    WARN,
                     &format!(
                         "communication step h = {h} s is longer than the sample period T_n = {ts} s: {} control sample(s) skipped per step; the controller samples once per communication step (warned once)",
                         next - self.k_next
