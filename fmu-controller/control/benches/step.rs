@@ -26,7 +26,7 @@ impl Loop {
         Self { plant, ctl, k: 0 }
     }
     /// One sample; returns (whole step seconds, per-OCP seconds).
-    fn step(&mut self, variant: Variant) -> (f64, [f64; 4]) {
+    fn step(&mut self, variant: Variant) -> (f64, [f64; 4], [u32; 4]) {
         if self.k >= 3000 {
             *self = Loop::new(variant);
         }
@@ -37,7 +37,7 @@ impl Loop {
         let dt = t0.elapsed().as_secs_f64();
         self.plant.step(out.tau2, out.tau3, 0.05).unwrap();
         self.k += 1;
-        (dt, out.solve_time)
+        (dt, out.solve_time, out.iterations)
     }
 }
 
@@ -47,18 +47,20 @@ fn report() {
         let mut l = Loop::new(variant);
         let mut whole = Vec::new();
         let mut ocp: [Vec<f64>; 4] = Default::default();
+        let mut its: [Vec<f64>; 4] = Default::default();
         for _ in 0..3000 {
-            let (w, s) = l.step(variant);
+            let (w, s, it) = l.step(variant);
             whole.push(w);
             for i in 0..4 {
                 ocp[i].push(s[i]);
+                its[i].push(it[i] as f64);
             }
         }
         let names = ["OCP 43 (DMPC MRT)", "OCP 44 (DMPC HROV)", "OCP 55 (TROV)", "OCP 58 (HROV)"];
         for i in 0..4 {
             let mean = ocp[i].iter().sum::<f64>() / 3000.0;
-            println!("{variant:?} {:20} median {:.3} ms  p99 {:.3} ms  mean {:.3} ms  max {:.3} ms", names[i],
-                pct(&mut ocp[i], 0.5) * 1e3, pct(&mut ocp[i], 0.99) * 1e3, mean * 1e3, pct(&mut ocp[i], 1.0) * 1e3);
+            println!("{variant:?} {:20} median {:.3} ms  p99 {:.3} ms  mean {:.3} ms  max {:.3} ms  iterations median {}", names[i],
+                pct(&mut ocp[i], 0.5) * 1e3, pct(&mut ocp[i], 0.99) * 1e3, mean * 1e3, pct(&mut ocp[i], 1.0) * 1e3, pct(&mut its[i], 0.5));
         }
         println!("{variant:?} whole step           median {:.3} ms  p99 {:.3} ms  max {:.3} ms  (target median <= 0.5 ms)",
             pct(&mut whole, 0.5) * 1e3, pct(&mut whole, 0.99) * 1e3, pct(&mut whole, 1.0) * 1e3);

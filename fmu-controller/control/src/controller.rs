@@ -36,6 +36,8 @@ pub struct Output {
     pub solve_time: [f64; 4],
     /// Status code (qp::status_code) of OCP 43, 44, 55, 58.
     pub status: [i32; 4],
+    /// Interior-point iterations of OCP 43, 44, 55, 58.
+    pub iterations: [u32; 4],
     /// KI window sizes (TROV, HROV).
     pub ki_window: [usize; 2],
     /// Total fallbacks so far.
@@ -269,6 +271,7 @@ impl Controller {
         let (plan1, sol1) = cache.dmpc1.solve(&chi1, &refs1);
         out.solve_time[0] = sol1.seconds;
         out.status[0] = sol1.status;
+        out.iterations[0] = sol1.iterations;
         let plan1 = if status_usable(sol1.status) {
             plan1
         } else {
@@ -296,6 +299,7 @@ impl Controller {
         let (plan3d, sol3) = cache.dmpc3.solve(&chi3, &refs3);
         out.solve_time[1] = sol3.seconds;
         out.status[1] = sol3.status;
+        out.iterations[1] = sol3.iterations;
         let plan3d = if status_usable(sol3.status) {
             plan3d
         } else {
@@ -361,6 +365,7 @@ impl Controller {
         let (plan2, sol2) = cache.lmpc2.solve(&x2, &f2, &nu2_bar, &tau2_last);
         out.solve_time[2] = sol2.seconds;
         out.status[2] = sol2.status;
+        out.iterations[2] = sol2.iterations;
         let tau2: Vec<f64> = if status_usable(sol2.status) && plan2[0].iter().all(|v| v.is_finite()) {
             self.state.plan2 = Some(plan2);
             clamp_input(&self.state.plan2.as_ref().unwrap()[0], &tau2_last, &p.tau2_min, &p.tau2_max, &p.dtau2_max)
@@ -377,6 +382,7 @@ impl Controller {
         let (plan3, sol3l) = cache.lmpc3.solve(&x3, &f3, &y3, &tau3_last);
         out.solve_time[3] = sol3l.seconds;
         out.status[3] = sol3l.status;
+        out.iterations[3] = sol3l.iterations;
         let tau3: Vec<f64> = if status_usable(sol3l.status) && plan3[0].iter().all(|v| v.is_finite()) {
             self.state.plan3 = Some(plan3);
             clamp_input(&self.state.plan3.as_ref().unwrap()[0], &tau3_last, &p.tau3_min, &p.tau3_max, &p.dtau3_max)

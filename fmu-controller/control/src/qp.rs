@@ -44,6 +44,8 @@ pub struct QpSolution {
     pub s: Vec<f64>,
     pub status: i32,
     pub seconds: f64,
+    /// Interior-point iterations.
+    pub iterations: u32,
 }
 
 /// A QP of fixed size and fixed constraint matrix G; H, q, h change between solves.
@@ -133,6 +135,7 @@ impl DenseQp {
             s: vec![0.0; m],
             status: STATUS_SETUP_ERROR,
             seconds: t0.elapsed().as_secs_f64(),
+            iterations: 0,
         };
         if self.solver.is_none() {
             self.upper_vals(canonical_h);
@@ -159,6 +162,7 @@ impl DenseQp {
             s: solver.solution.s.clone(),
             status,
             seconds: t0.elapsed().as_secs_f64(),
+            iterations: solver.info.iterations,
         }
     }
 }

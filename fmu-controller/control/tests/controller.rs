@@ -148,3 +148,15 @@ fn parameter_table_is_the_single_source() {
     assert_eq!(l.dnu1_max, [0.05, 0.01, 0.002]);
     assert_eq!(m.q_l1, l.q_l1); // the DMPC is shared
 }
+
+#[test]
+fn controller_md_documents_every_parameter() {
+    let doc = include_str!("../../CONTROLLER.md");
+    for p in CONTROL_PARAMS {
+        assert!(doc.contains(&format!("`{}`", p.name)), "{} missing from CONTROLLER.md", p.name);
+    }
+    for eq in ["eq. 35", "eq. 36", "eq. 37", "eq. 38", "eq. 39", "eq. 41", "eq. 42", "eq. 45", "eq. 46", "eq. 47", "eq. 48",
+        "eq. 49", "eq. 50", "eq. 51", "eq. 52", "eq. 53", "eq. 54", "eq. 56", "eq. 57", "eq. 77", "eq. 78", "OCP 43", "OCP 44", "OCP 55", "OCP 58"] {
+        assert!(doc.contains(eq), "{eq} not in CONTROLLER.md");
+    }
+}
