@@ -1,6 +1,8 @@
 """The coupled system as SSP 1.0 (build-fmu/src/ssp.rs): fmpy reads and runs
 every `*.ssp` that build-fmu wrote beside the FMUs; its wiring is the Python
-master's; its run stays stable. Skipped when no .ssp has been built."""
+master's; its run is finite (and, for the LMPC system, stays on the path:
+path max < 1 m, sinkage max < 0.04 m; the nominal MPC drifts by metres under
+our own master too). Skipped when no .ssp has been built."""
 import sys
 import zipfile
 from pathlib import Path
@@ -66,4 +68,5 @@ def test_fmpy_simulate_ssp_runs_the_paper_scenario(ssp, capsys):
     assert abs(len(t) - 3000) <= 1  # fmpy accumulates time += step
     for name in r.dtype.names:
         assert np.all(np.isfinite(r[name])), name
-    assert m["path_max"] < 1.0 and m["sinkage_max"] < 0.04, m
+    if "lmpc" in path.name:  # the paper's controller stays on the path under fmpy's Jacobi master
+        assert m["path_max"] < 1.0 and m["sinkage_max"] < 0.04, m
