@@ -161,7 +161,7 @@ define_params! {
     (noise_bound, "noise_bound", "-", "m/s2", 0.05, "process noise bound: w in T*[-b, b] on the surge, sway and yaw rows (rad/s2 on yaw)", "Sec. 4 (T*[-0.05, 0.05])"),
     (noise_bound_heave, "noise_bound_heave", "-", "m/s2", 0.01, "process noise bound on the HROV's heave row: w3 in T*[-b, b]", "Sec. 4 (T*[-0.01, 0.01])"),
     (gauss_mean, "gauss_mean", "-", "1", 0.2, "OcdRanGs: mean of the Gaussian noise as a fraction of each row's bound", "our choice: the paper says 'non-zero mean', gives no value"),
-    (gauss_sigma, "gauss_sigma", "-", "1", 1.0 / 3.0, "OcdRanGs: standard deviation as a fraction of each row's bound; samples are clipped to the bound", "our choice: 3 sigma = bound keeps the noise 'bounded' as the paper requires"),
+    (gauss_sigma, "gauss_sigma", "-", "1", 0.577_350_269_189_625_8, "OcdRanGs: standard deviation as a fraction of each row's bound; samples are clipped to the bound", "our choice: 1/sqrt(3), the standard deviation of the uniform noise of OcdRan, so the two noise cases carry the same power and differ in distribution and mean; clipping keeps the noise bounded as the paper requires"),
     // ---- initial state (default: on the reference of eq. 77 at t = 0) ----
     (init_x1, "init.x1", "x_1(0)", "m", 0.0, "initial MRT x", "eq. 77 at t = 0"),
     (init_y1, "init.y1", "y_1(0)", "m", 0.0, "initial MRT y", "eq. 77 at t = 0"),

@@ -132,10 +132,30 @@ fn ocd_ran_gs_noise_has_the_chosen_mean_and_sigma() {
     let n = xs.len() as f64;
     let mean = xs.iter().sum::<f64>() / n;
     let sd = (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n).sqrt();
-    println!("OcdRanGs: mean {:.4} (chosen {}), sd {:.4} (chosen {:.4}), in units of the bound", mean / b, p.gauss_mean, sd / b, p.gauss_sigma);
+    // the samples are clamp(mean + sigma z, -1, 1) * bound: compare with that law's moments
+    let (cm, csd) = clipped_normal_moments(p.gauss_mean, p.gauss_sigma);
+    println!(
+        "OcdRanGs: mean {:.4} (clipped law {cm:.4}, chosen {}), sd {:.4} (clipped law {csd:.4}, chosen {:.4}), in units of the bound",
+        mean / b, p.gauss_mean, sd / b, p.gauss_sigma
+    );
     assert!(xs.iter().all(|x| x.abs() <= b));
-    assert!((mean / b - p.gauss_mean).abs() < 0.03);
-    assert!((sd / b - p.gauss_sigma).abs() < 0.03);
+    assert!((mean / b - cm).abs() < 0.03);
+    assert!((sd / b - csd).abs() < 0.03);
+}
+
+/// Mean and standard deviation of clamp(mu + sigma Z, -1, 1), Z standard normal (quadrature).
+fn clipped_normal_moments(mu: f64, sigma: f64) -> (f64, f64) {
+    let (n, zmax) = (200_000, 9.0);
+    let dz = 2.0 * zmax / n as f64;
+    let (mut m1, mut m2) = (0.0, 0.0);
+    for i in 0..n {
+        let z = -zmax + (i as f64 + 0.5) * dz;
+        let w = (-0.5 * z * z).exp() / (2.0 * std::f64::consts::PI).sqrt() * dz;
+        let x = (mu + sigma * z).clamp(-1.0, 1.0);
+        m1 += w * x;
+        m2 += w * x * x;
+    }
+    (m1, (m2 - m1 * m1).sqrt())
 }
 
 #[test]
