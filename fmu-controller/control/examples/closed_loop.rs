@@ -23,7 +23,7 @@ fn main() {
             let case = Case::from_code(c).unwrap();
             for &seed in &seeds {
                 let t0 = std::time::Instant::now();
-                let m = common::run(variant, case, seed, duration, cp.clone());
+                let m = common::run_master(variant, case, seed, duration, cp.clone(), std::env::var("RDMV_JACOBI").is_ok());
                 println!(
                     "{variant:?} {:9} seed {seed}: path {:.4}/{:.4}  sink {:.4}/{:.4}  sync {:.4}/{:.4}  fallbacks {} steps {} ({:.1} s){}",
                     case.name(), m.path.0, m.path.1, m.sink.0, m.sink.1, m.sync.0, m.sync.1, m.fallbacks, m.steps,

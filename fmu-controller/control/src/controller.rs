@@ -68,6 +68,9 @@ struct State {
     k: u64,
     tau2_last: Option<[f64; 3]>,
     tau3_last: Option<[f64; 4]>,
+    /// Outputs of the sample before the last (input_delay = 1).
+    tau2_last2: Option<[f64; 3]>,
+    tau3_last2: Option<[f64; 4]>,
     x2_prev: Option<[f64; 4]>,
     x3_prev: Option<[f64; 5]>,
     plan1: Option<Vec<[f64; 3]>>,
@@ -158,6 +161,8 @@ impl Controller {
             k: 0,
             tau2_last: None,
             tau3_last: None,
+            tau2_last2: None,
+            tau3_last2: None,
             x2_prev: None,
             x3_prev: None,
             plan1: None,
@@ -330,12 +335,17 @@ impl Controller {
         let mut f3 = [0.0; 5];
         match self.variant {
             Variant::Lmpc => {
-                if let (Some(x2p), Some(t2p)) = (self.state.x2_prev, self.state.tau2_last) {
+                // the input applied over the last period: the last output, or with a one-sample
+                // delay the one before it (zero before the first exchange)
+                let delayed = p.input_delay == 1;
+                let applied2 = if delayed { self.state.tau2_last.map(|_| self.state.tau2_last2.unwrap_or([0.0; 3])) } else { self.state.tau2_last };
+                let applied3 = if delayed { self.state.tau3_last.map(|_| self.state.tau3_last2.unwrap_or([0.0; 4])) } else { self.state.tau3_last };
+                if let (Some(x2p), Some(t2p)) = (self.state.x2_prev, applied2) {
                     let (ax, bu) = (cache.lmpc2.spec.a.clone() * nalgebra::DVector::from_row_slice(&x2p), cache.lmpc2.spec.b.clone() * nalgebra::DVector::from_row_slice(&t2p));
                     let f = measured_f(&x2, ax.as_slice(), bu.as_slice());
                     self.state.learner2.record(Sample { s: [&x2p[..], &t2p[..]].concat(), f });
                 }
-                if let (Some(x3p), Some(t3p)) = (self.state.x3_prev, self.state.tau3_last) {
+                if let (Some(x3p), Some(t3p)) = (self.state.x3_prev, applied3) {
                     let (ax, bu) = (cache.lmpc3.spec.a.clone() * nalgebra::DVector::from_row_slice(&x3p), cache.lmpc3.spec.b.clone() * nalgebra::DVector::from_row_slice(&t3p));
                     let f = measured_f(&x3, ax.as_slice(), bu.as_slice());
                     self.state.learner3.record(Sample { s: [&x3p[..], &t3p[..]].concat(), f });
@@ -398,6 +408,8 @@ impl Controller {
         out.tau3.copy_from_slice(&tau3);
         self.state.plan1 = Some(plan1);
         self.state.plan3d = Some(plan3d);
+        self.state.tau2_last2 = self.state.tau2_last;
+        self.state.tau3_last2 = self.state.tau3_last;
         self.state.tau2_last = Some(out.tau2);
         self.state.tau3_last = Some(out.tau3);
         self.state.x2_prev = Some(x2);

@@ -132,6 +132,7 @@ pub const CONTROL_PARAMS: &[Param] = &[
     p("dmpc.share_mrt_plan", "-", "1", 1.0, "1: OCP 44 predicts the MRT with OCP 43's optimal plan, chi1(i+1) = A1 chi1(i) + B1 U1*(i) (the distributed-MPC exchange); 0: with zero increments, chi1(i+1) = A1 chi1(i), as printed", "our reading of eq. 44 (the printed line drops B1 U1*; CONTROLLER.md)"),
     p("qp.max_iter", "-", "1", 100.0, "clarabel iteration limit per QP", "our choice"),
     p("qp.tol", "-", "1", 1e-7, "clarabel gap and feasibility tolerance (abs and rel) per QP", "our choice (inputs need ~1e-6 relative accuracy; clarabel's default 1e-8)"),
+    p("input_delay", "-", "1", 0.0, "samples between the controller's output and its application to the plant: 0 Gauss-Seidel master (controller, then plant), 1 Jacobi master (the plant steps on the previous exchange); with 1 the KI samples (eq. 47) use the input actually applied over the last period (the output before the last)", "our choice (co-simulation masters, issue 4)"),
     p("init.balance_link", "-", "1", 1.0, "1: the first previous HROV input is the static balance of the measured link force (FZ = T_link cos(phi) cos(theta)); 0: zero", "our choice (the scenario starts at the heave equilibrium)"),
 ];
 
@@ -229,6 +230,7 @@ pub struct ControlParams {
     pub dmpc_share_mrt_plan: bool,
     pub qp_max_iter: u32,
     pub qp_tol: f64,
+    pub input_delay: u32,
     pub init_balance_link: bool,
 }
 
@@ -292,6 +294,7 @@ impl ControlParams {
             dmpc_share_mrt_plan: g("dmpc.share_mrt_plan") != 0.0,
             qp_max_iter: g("qp.max_iter").round().clamp(0.0, 1e6) as u32,
             qp_tol: g("qp.tol"),
+            input_delay: g("input_delay").round().clamp(0.0, 10.0) as u32,
             init_balance_link: g("init.balance_link") != 0.0,
         }
     }
@@ -331,6 +334,7 @@ impl ControlParams {
         if self.ki_method > 1 { return Err(format!("ki.method must be 0 or 1, got {}", self.ki_method)); }
         if self.ki_method == 1 && self.ki_dist_cap == 0 { return Err("ki.dist_cap must be >= 1".into()); }
         if !(self.qp_tol.is_finite() && self.qp_tol > 0.0 && self.qp_tol < 1e-2) { return Err(format!("qp.tol must be in (0, 1e-2), got {}", self.qp_tol)); }
+        if self.input_delay > 1 { return Err(format!("input_delay must be 0 or 1, got {}", self.input_delay)); }
         if self.qp_max_iter == 0 { return Err("qp.max_iter must be >= 1".into()); }
         Ok(())
     }

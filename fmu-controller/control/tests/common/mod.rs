@@ -16,6 +16,12 @@ pub struct Metrics {
 }
 
 pub fn run(variant: Variant, case: Case, seed: u64, duration: f64, cp: ControlParams) -> Metrics {
+    run_master(variant, case, seed, duration, cp, false)
+}
+
+/// `jacobi`: the plant steps on the controller output of the previous communication point
+/// (one sample of delay), as under a Jacobi master; else Gauss-Seidel (controller, then plant).
+pub fn run_master(variant: Variant, case: Case, seed: u64, duration: f64, cp: ControlParams, jacobi: bool) -> Metrics {
     let pp = PlantParams::default();
     let t = cp.t_l;
     let mut plant = Plant::new(pp.clone(), case, seed, &Initial::from_params(&pp)).expect("plant");
@@ -23,6 +29,7 @@ pub fn run(variant: Variant, case: Case, seed: u64, duration: f64, cp: ControlPa
     let n = (duration / t).round() as usize;
     let mut m = Metrics::default();
     let (mut sp, mut sz, mut ss) = (0.0, 0.0, 0.0);
+    let mut held: Option<([f64; 3], [f64; 4])> = None;
     let mut trace = std::env::var("RDMV_TRACE").ok().map(|p| std::fs::File::create(p).expect("trace file"));
     use std::io::Write;
     for k in 0..=n {
@@ -58,7 +65,15 @@ pub fn run(variant: Variant, case: Case, seed: u64, duration: f64, cp: ControlPa
                 out.f_hat3[0], out.f_hat3[1], o.f3_1, o.f3_2, o.trov_delta, out.nu2_bar[2]).unwrap();
         }
         m.fallbacks = out.fallbacks;
-        if let Err(e) = plant.step(out.tau2, out.tau3, t) {
+        let (u2, u3) = if jacobi {
+            // the plant FMU starts from zero inputs until the first exchange
+            let h = held.unwrap_or(([0.0; 3], [0.0; 4]));
+            held = Some((out.tau2, out.tau3));
+            h
+        } else {
+            (out.tau2, out.tau3)
+        };
+        if let Err(e) = plant.step(u2, u3, t) {
             m.error = Some(format!("plant at t = {tk}: {e}"));
             break;
         }
