@@ -96,6 +96,17 @@ class Fmu:
     def by(self, causality: str, type_: str | None = None):
         return [v for v in self.vars if v.causality == causality and (type_ is None or v.type == type_)]
 
+    def compared_outputs(self):
+        """The Real outputs that must be reproducible: all but wall-clock measurements."""
+        return [v for v in self.by("output", "Real") if not is_wall_clock(v)]
+
+
+def is_wall_clock(v) -> bool:
+    """A measured computing time (e.g. a controller's `solve.dmpc1.time`): it
+    differs from run to run by nature, so determinism checks leave it out."""
+    desc = (v.description or "").lower()
+    return v.name.rsplit(".", 1)[-1] == "time" and ("solve time" in desc or "wall" in desc)
+
 
 _cache: dict[Path, Fmu] = {}
 
@@ -178,7 +189,8 @@ def test_simulate_fmu_runs(fmu):
     for v in fmu.by("output", "Real"):
         assert np.all(np.isfinite(res[v.name])), f"{v.name} not finite"
     again = simulate_fmu(str(fmu.path), stop_time=stop, output_interval=fmu.h)
-    for v in fmu.by("output"):
+    compared = fmu.compared_outputs() + [v for v in fmu.by("output") if v.type != "Real"]
+    for v in compared:
         assert np.array_equal(res[v.name], again[v.name]), f"{v.name} differs between identical runs"
 
 
@@ -209,8 +221,8 @@ def test_1000_instantiate_free_cycles_in_one_process(fmu):
 
 
 def trajectory(fmu: Fmu, log: Log, name: str, steps: int) -> np.ndarray:
-    """Real outputs (or all Reals if none) after each of `steps` steps."""
-    vrs = [v.valueReference for v in fmu.by("output", "Real")]
+    """The compared Real outputs after each of `steps` steps."""
+    vrs = [v.valueReference for v in fmu.compared_outputs()]
     s = fmu.initialized(log, name)
     try:
         rows = [s.getReal(vrs)]
@@ -224,7 +236,7 @@ def trajectory(fmu: Fmu, log: Log, name: str, steps: int) -> np.ndarray:
 
 
 def test_8_instances_in_8_threads_match_one(fmu):
-    assert fmu.by("output", "Real"), "the FMU has no Real output to compare"
+    assert fmu.compared_outputs(), "the FMU has no Real output to compare"
     steps = 200
     log = Log()
     reference = trajectory(fmu, log, "single", steps)
@@ -422,7 +434,8 @@ def test_a_full_life_with_terminate_and_reset(fmu):
     s = fmu.initialized(log, "life")
     for k in range(10):
         s.doStep(fmu.t0 + k * fmu.h, fmu.h)
-    first = s.getReal([v.valueReference for v in fmu.by("output", "Real")])
+    vrs = [v.valueReference for v in fmu.compared_outputs()]
+    first = s.getReal(vrs)
     s.terminate()
     s.reset()
     s.setupExperiment(startTime=fmu.t0)
@@ -430,7 +443,7 @@ def test_a_full_life_with_terminate_and_reset(fmu):
     s.exitInitializationMode()
     for k in range(10):
         s.doStep(fmu.t0 + k * fmu.h, fmu.h)
-    assert s.getReal([v.valueReference for v in fmu.by("output", "Real")]) == first, "reset must restart identically"
+    assert s.getReal(vrs) == first, "reset must restart identically"
     s.terminate()
     free_slave(s)
     assert log.errors_since(0) == []
