@@ -4,7 +4,10 @@
 //! variant and description with [`export_controller!`]. Timing: the controller samples at
 //! `t0 + k*T_n`. A `fmi2DoStep(t, h)` whose communication point `t` reaches the next sample
 //! instant computes a new input from the inputs set at `t` (the plant's outputs at `t`) and
-//! holds it until the next sample; a step longer than `T_n` skips samples (logged once).
+//! holds it until the next sample. On the grid the controller's clock is the exact instant
+//! `t0 + k*T_n` (not the accumulated communication point). Communication points off the grid
+//! take each sample at the first point at or after its instant (late, warned once); a step
+//! longer than `T_n` skips the instants it cannot see (warned once).
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
 use model_description::{tables::controller as table, ModelDescription};
 use rdmv_control::{ControlParams, Controller, Measured, Output, Variant, CONTROL_PARAMS, MEASURED_NAMES};
@@ -75,6 +78,8 @@ pub struct ControllerFmu<S: Spec> {
     k_next: u64,
     samples: i32,
     skip_warned: bool,
+    /// Whether a sample taken after its instant (communication points off the grid) was warned.
+    late_warned: bool,
     #[serde(skip)]
     _spec: PhantomData<S>,
 }
@@ -131,7 +136,7 @@ impl<S: Spec> Model for ControllerFmu<S> {
     }
 
     fn new(_values: &Values) -> Self {
-        ControllerFmu { ctrl: None, t0: 0.0, k_next: 0, samples: 0, skip_warned: false, _spec: PhantomData }
+        ControllerFmu { ctrl: None, t0: 0.0, k_next: 0, samples: 0, skip_warned: false, late_warned: false, _spec: PhantomData }
     }
 
     fn calculate(&mut self, values: &mut Values, _log: &mut dyn Log) -> Result<(), String> {
@@ -148,7 +153,7 @@ impl<S: Spec> Model for ControllerFmu<S> {
             "logSolver",
             &format!("{:?} controller ready: sample period T_n = {} s, horizons N_l = {}, N_n = {}", S::VARIANT, ctrl.params().t_n, ctrl.params().n_l, ctrl.params().n_n),
         );
-        *self = ControllerFmu { ctrl: Some(ctrl), t0: start_time, k_next: 0, samples: 0, skip_warned: false, _spec: PhantomData };
+        *self = ControllerFmu { ctrl: Some(ctrl), t0: start_time, k_next: 0, samples: 0, skip_warned: false, late_warned: false, _spec: PhantomData };
         Ok(())
     }
 
@@ -166,7 +171,20 @@ impl<S: Spec> Model for ControllerFmu<S> {
             // communication point accumulated from smaller steps (15 * 0.01 vs 3 * 0.05) differs
             // from it in the last bits, which would change the reference and the inputs
             let k = ((t - self.t0) / ts).round().max(0.0) as u64;
-            let tk = if (t - sample_time(k)).abs() <= eps { sample_time(k) } else { t };
+            let on_grid = (t - sample_time(k)).abs() <= eps;
+            let tk = if on_grid { sample_time(k) } else { t };
+            if !on_grid && !self.late_warned {
+                log.log(
+                    Severity::Warning,
+                    WARN,
+                    &format!(
+                        "control sample of t0 + k*T_n = {} s taken late at the communication point t = {t} s: the communication points are not on the sample grid (T_n = {ts} s); samples are taken at the first point at or after their instant (warned once)",
+                        sample_time(self.k_next)
+                    ),
+                );
+                self.late_warned = true;
+                outcome = StepOutcome::Warning;
+            }
             match ctrl.step(tk, &m) {
                 Ok(out) => {
                     self.samples = self.samples.saturating_add(1);
@@ -183,23 +201,25 @@ impl<S: Spec> Model for ControllerFmu<S> {
             }
             self.k_next = ((t - self.t0) / ts + 1e-9).floor().max(0.0) as u64 + 1;
         }
-        // samples strictly inside (t, t + h) cannot see a new measurement: they are skipped
+        // of the sample instants in (t, t + h], the last is taken at t + h (late if it lies before);
+        // the others cannot see a measurement of their own: they are skipped
         let t_end = t + h;
-        if sample_time(self.k_next) < t_end - eps {
-            let next = ((t_end - self.t0) / ts - 1e-9).ceil().max(0.0) as u64;
+        let k_end = ((t_end - self.t0) / ts + 1e-9).floor().max(0.0) as u64;
+        if k_end > self.k_next {
             if !self.skip_warned {
                 log.log(
                     Severity::Warning,
                     WARN,
                     &format!(
-                        "communication step h = {h} s is longer than the sample period T_n = {ts} s: {} control sample(s) skipped per step; the controller samples once per communication step (warned once)",
-                        next - self.k_next
+                        "communication step h = {h} s is longer than the sample period T_n = {ts} s: {} control sample(s) skipped in [{}, {t_end}) s; the controller samples at most once per communication step (warned once)",
+                        k_end - self.k_next,
+                        sample_time(self.k_next)
                     ),
                 );
                 self.skip_warned = true;
                 outcome = StepOutcome::Warning;
             }
-            self.k_next = next;
+            self.k_next = k_end;
         }
         outcome
     }

@@ -229,3 +229,29 @@ fn bad_parameters_are_refused_at_exit_initialization_naming_the_parameter() {
         assert_eq!(c.d.exit(), ERROR, "MPC: {name} = {v} accepted");
     }
 }
+
+#[test]
+fn a_step_that_does_not_divide_the_sample_period_samples_late_but_every_period() {
+    // h = 0.03 s < T_n: no sample instant is skipped; each is taken at the first communication
+    // point at or after it (0.06, 0.12, 0.15, 0.21, ...), with one warning about late samples
+    let h = 0.03;
+    let p = PlantDrv::new(Case::NoOcdRan, 0.0);
+    let c = Ctl::<Lmpc>::new(false);
+    c.d.init(0.0);
+    let steps = 100; // 3 s: instants 0, 0.05, ..., 2.95
+    let mut prev = 0;
+    for j in 0..steps {
+        let t = j as f64 * h;
+        gs_step(&p, &c, t, h);
+        let n = c.int("samples");
+        let expected = (t / T_N + 1e-9).floor() as i32 + 1; // instants <= t
+        assert_eq!(n, expected, "t = {t}: samples taken");
+        assert!(n - prev <= 1);
+        prev = n;
+    }
+    let logs = c.d.logs();
+    assert!(!logs.iter().any(|r| r.message.contains("skipped")), "{logs:#?}");
+    let late: Vec<_> = logs.iter().filter(|r| r.status == WARNING).collect();
+    assert_eq!(late.len(), 1, "{late:#?}");
+    assert!(late[0].message.contains("late"), "{}", late[0].message);
+}
