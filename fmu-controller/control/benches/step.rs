@@ -7,6 +7,14 @@ use rdmv_control::{ControlParams, Controller, Measured, Variant};
 use rdmv_plant::{Case, Initial, Plant, PlantParams};
 use std::time::{Duration, Instant};
 
+/// CPU time of this thread (immune to preemption by other processes on a loaded machine).
+fn thread_cpu() -> f64 {
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: clock_gettime writes into the timespec we own.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
 fn pct(v: &mut [f64], q: f64) -> f64 {
     v.sort_by(f64::total_cmp);
     v[((v.len() - 1) as f64 * q).round() as usize]
@@ -26,18 +34,20 @@ impl Loop {
         Self { plant, ctl, k: 0 }
     }
     /// One sample; returns (whole step seconds, per-OCP seconds).
-    fn step(&mut self, variant: Variant) -> (f64, [f64; 4], [u32; 4]) {
+    fn step(&mut self, variant: Variant) -> (f64, [f64; 4], [u32; 4], f64) {
         if self.k >= 3000 {
             *self = Loop::new(variant);
         }
         let o = self.plant.outputs();
         let m = Measured::from_fn(|n| o.get(n).unwrap());
+        let c0 = thread_cpu();
         let t0 = Instant::now();
         let out = self.ctl.step(self.k as f64 * 0.05, &m).unwrap();
         let dt = t0.elapsed().as_secs_f64();
+        let dc = thread_cpu() - c0;
         self.plant.step(out.tau2, out.tau3, 0.05).unwrap();
         self.k += 1;
-        (dt, out.solve_time, out.iterations)
+        (dt, out.solve_time, out.iterations, dc)
     }
 }
 
@@ -46,11 +56,13 @@ fn report() {
     for variant in [Variant::Lmpc, Variant::Mpc] {
         let mut l = Loop::new(variant);
         let mut whole = Vec::new();
+        let mut cpu = Vec::new();
         let mut ocp: [Vec<f64>; 4] = Default::default();
         let mut its: [Vec<f64>; 4] = Default::default();
         for _ in 0..3000 {
-            let (w, s, it) = l.step(variant);
+            let (w, s, it, c) = l.step(variant);
             whole.push(w);
+            cpu.push(c);
             for i in 0..4 {
                 ocp[i].push(s[i]);
                 its[i].push(it[i] as f64);
@@ -64,6 +76,8 @@ fn report() {
         }
         println!("{variant:?} whole step           median {:.3} ms  p99 {:.3} ms  max {:.3} ms  (target median <= 0.5 ms)",
             pct(&mut whole, 0.5) * 1e3, pct(&mut whole, 0.99) * 1e3, pct(&mut whole, 1.0) * 1e3);
+        println!("{variant:?} whole step CPU time median {:.3} ms  p99 {:.3} ms (thread CPU clock: what an idle machine would show)",
+            pct(&mut cpu, 0.5) * 1e3, pct(&mut cpu, 0.99) * 1e3);
     }
 }
 
