@@ -62,11 +62,17 @@ fn start_time_not_zero_samples_on_its_own_grid() {
     let c = Ctl::<Lmpc>::new(false);
     c.d.init(t0);
     let dir = rdmv_control::Controller::new(Variant::Lmpc, ControlParams::defaults(Variant::Lmpc), rdmv_plant::PlantParams::default()).unwrap();
-    for k in 0..3 {
-        c.sample(t0 + k as f64 * T_N, T_N, &seq[k]);
+    for (k, m) in seq.iter().enumerate() {
+        c.sample(t0 + k as f64 * T_N, T_N, m);
         let r = dir.reference().at(t0 + k as f64 * T_N);
         assert_eq!(c.real("ref.x").to_bits(), r.x.to_bits());
         assert_eq!(c.real("ref.y").to_bits(), r.y.to_bits());
+    }
+    // the closed loop from t0 (current and reference at absolute time) = the crates' loop
+    let fmu = fmu_loop::<Lmpc>(Case::OcdRan, t0, 60);
+    let dir = direct(Variant::Lmpc, Case::OcdRan, t0, T_N, 60);
+    for (k, ((y, u), (m, ud, _))) in fmu.iter().zip(&dir).enumerate() {
+        assert_eq!((bits(y), bits(u)), (bits(m), bits(ud)), "t0 = {t0}: step {k} differs");
     }
 }
 
@@ -108,13 +114,13 @@ fn non_finite_inputs_are_refused_with_a_logged_error() {
 use fmi2::testing::Driver;
 
 /// GS closed loop through the layer: taus and measurements per step; asserts all outputs finite.
-fn fmu_loop<C: fmi2::Model>(case: Case, steps: usize) -> Vec<([f64; 22], [f64; 7])> {
-    let p = PlantDrv::new(case, 0.0);
+fn fmu_loop<C: fmi2::Model>(case: Case, t0: f64, steps: usize) -> Vec<([f64; 22], [f64; 7])> {
+    let p = PlantDrv::new(case, t0);
     let c = Ctl::<C>::new(false);
-    c.d.init(0.0);
+    c.d.init(t0);
     let mut out = Vec::new();
     for k in 0..steps {
-        let (st, u, y) = gs_step(&p, &c, k as f64 * T_N, T_N);
+        let (st, u, y) = gs_step(&p, &c, t0 + k as f64 * T_N, T_N);
         assert_eq!(st, OK, "{:#?}", c.d.logs());
         assert!(c.all_outputs().iter().all(|x| x.is_finite()), "non-finite output at step {k}");
         out.push((y, u));
@@ -124,7 +130,7 @@ fn fmu_loop<C: fmi2::Model>(case: Case, steps: usize) -> Vec<([f64; 22], [f64; 7
 
 fn check_against_direct<C: fmi2::Model>(variant: Variant) {
     let steps = 200; // 10 s (debug build)
-    let fmu = fmu_loop::<C>(Case::NoOcdRan, steps);
+    let fmu = fmu_loop::<C>(Case::NoOcdRan, 0.0, steps);
     let dir = direct(variant, Case::NoOcdRan, 0.0, T_N, steps);
     for (k, ((y, u), (m, ud, _))) in fmu.iter().zip(&dir).enumerate() {
         assert_eq!(bits(y), bits(m), "{variant:?}: measurements differ at step {k}");
@@ -173,9 +179,7 @@ fn fmu_state_restore_mid_run_continues_bit_for_bit() {
         let again = run(n);
         assert_eq!(first, again, "the restored run differs");
     }
-    for s in [sp] {
-        p.d.free_state(s);
-    }
+    p.d.free_state(sp);
     c.d.free_state(sc);
     c.d.free_state(sc2);
 }
