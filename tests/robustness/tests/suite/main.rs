@@ -1,2 +1,7 @@
 //! The robustness suite of issue 6 (see tests/robustness/README.md).
-mod probe;
+mod concurrency;
+mod determinism;
+mod fuzz;
+mod long_run;
+mod memory;
+mod physics;
