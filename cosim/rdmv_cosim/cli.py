@@ -220,6 +220,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--out", default="batch-metrics.csv")
     common(s, single=False)
     s.set_defaults(fn=cmd_batch)
+
+    from .learning import add_parsers as _learning_parsers  # fig45, theorem2, table5 (issue 7)
+    _learning_parsers(sub, common)
     return p
 
 
