@@ -19,6 +19,7 @@ fn trajectory(kind: Kind, seed: i32) -> Vec<Vec<u64>> {
 
 #[test]
 fn same_seed_same_trajectory_bit_for_bit() {
+    let _x = exclusive(); // RSS and timings are measured process-wide
     for kind in [Kind::Lmpc, Kind::Mpc] {
         let a = trajectory(kind, 3);
         let b = trajectory(kind, 3);
@@ -30,6 +31,7 @@ fn same_seed_same_trajectory_bit_for_bit() {
 
 #[test]
 fn save_restore_at_any_step_continues_bit_for_bit() {
+    let _x = exclusive(); // RSS and timings are measured process-wide
     let mut g = Gen(6);
     let mut checks = 0;
     for kind in [Kind::Lmpc, Kind::Mpc] {

@@ -1040,3 +1040,48 @@ fn fuzz_call_sequences() {
         Err(e) => panic!("{e}"),
     }
 }
+
+/// FMU states across instances and FMUs: another FMU's state or buffer is refused with a
+/// log line; another instance of the same FMU may take it (and continues bit for bit).
+#[test]
+fn fmu_states_across_instances_and_fmus() {
+    let _x = exclusive();
+    let insts: Vec<Inst> = KINDS.iter().map(|k| Inst::new(*k, "x", false).unwrap()).collect();
+    let mut states = Vec::new();
+    let mut bufs = Vec::new();
+    for i in &insts {
+        assert_eq!(i.init(0.0), OK);
+        assert!(i.step(0.0, 0.05) <= WARNING);
+        let mut s: *mut c_void = std::ptr::null_mut();
+        unsafe { assert_eq!((i.api.get_fmu_state)(i.c, &mut s), OK) };
+        states.push(s);
+        bufs.push(i.serialize());
+    }
+    for (a, ia) in insts.iter().enumerate() {
+        for b in 0..3 {
+            if a == b {
+                continue;
+            }
+            let n = ia.log_len();
+            let st = unsafe { (ia.api.set_fmu_state)(ia.c, states[b]) };
+            assert_eq!(st, ERROR, "{:?} took a {:?} state", ia.kind, insts[b].kind);
+            assert_eq!(ia.restore(&bufs[b]), ERROR, "{:?} took a {:?} buffer", ia.kind, insts[b].kind);
+            assert!(ia.recs_since(n).iter().filter(|r| r.status == ERROR).count() >= 2, "refusals without log lines");
+            unsafe { assert_eq!((ia.api.reset)(ia.c), OK) };
+        }
+    }
+    for (i, mut s) in insts.iter().zip(states) {
+        // a second instance of the same FMU continues from the first one's state
+        let twin = Inst::new(i.kind, "twin", false).unwrap();
+        unsafe { assert_eq!((twin.api.set_fmu_state)(twin.c, s), OK) };
+        let mut a = Inst::new(i.kind, "a", false).unwrap();
+        unsafe { assert_eq!((a.api.set_fmu_state)(a.c, s), OK) };
+        assert!(twin.step(0.05, 0.05) <= WARNING && a.step(0.05, 0.05) <= WARNING);
+        let vrs: Vec<u32> = i.kind.description().variables.iter().filter(|v| v.base_type() == BaseType::Real && !is_wall_clock(&v.name)).map(|v| v.value_reference).collect();
+        let bits = |x: &Inst| x.get_reals(&vrs).1.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&twin), bits(&a));
+        unsafe { assert_eq!((i.api.free_fmu_state)(i.c, &mut s), OK) };
+        a = twin;
+        drop(a);
+    }
+}

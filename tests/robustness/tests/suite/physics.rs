@@ -15,6 +15,7 @@ fn real_outputs(kind: Kind) -> Vec<u32> {
 
 #[test]
 fn plant_with_extreme_inputs_discards_with_a_log_and_never_outputs_nan() {
+    let _x = exclusive(); // RSS and timings are measured process-wide
     let names = rdmv_names();
     let tau: Vec<u32> = names.tau.iter().map(|n| Kind::Plant.vr(n)).collect();
     let outs = real_outputs(Kind::Plant);
@@ -63,6 +64,7 @@ fn plant_with_extreme_inputs_discards_with_a_log_and_never_outputs_nan() {
 
 #[test]
 fn controllers_far_from_their_model_stay_bounded_and_finite() {
+    let _x = exclusive(); // RSS and timings are measured process-wide
     let names = rdmv_names();
     for kind in [Kind::Lmpc, Kind::Mpc] {
         let md = kind.description();
@@ -120,6 +122,7 @@ fn controllers_far_from_their_model_stay_bounded_and_finite() {
 /// A huge step or start time returns promptly (regression: the plant looped forever).
 #[test]
 fn huge_steps_and_start_times_return_promptly() {
+    let _x = exclusive(); // RSS and timings are measured process-wide
     for kind in KINDS {
         for (t0, h) in [(0.0, 1e300), (0.0, 1e7), (1e300, 0.05), (1e15, 0.05)] {
             let i = Inst::new(kind, "h", false).unwrap();
