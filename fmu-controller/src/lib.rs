@@ -116,7 +116,11 @@ fn write_output(out: &Output, z_ref: f64, samples: i32, values: &mut Values) {
         .chain(out.nu3_bar)
         .chain(out.f_hat2)
         .chain(out.f_hat3)
-        .chain(out.solve_time);
+        .chain(out.f_tilde2)
+        .chain(out.f_tilde3)
+        .chain(out.solve_time)
+        .collect::<Vec<f64>>();
+    debug_assert_eq!(reals.len(), v.diag.len(), "one value per Real diagnostic of the table");
     for (vr, x) in v.diag.iter().zip(reals) {
         values.real[*vr] = x;
     }
@@ -124,7 +128,9 @@ fn write_output(out: &Output, z_ref: f64, samples: i32, values: &mut Values) {
         .status
         .into_iter()
         .chain(out.ki_window.map(|n| n.min(i32::MAX as usize) as i32))
-        .chain([out.fallbacks.min(i32::MAX as u64) as i32, samples]);
+        .chain([out.fallbacks.min(i32::MAX as u64) as i32, samples])
+        .collect::<Vec<i32>>();
+    debug_assert_eq!(ints.len(), v.int_diag.len(), "one value per Integer diagnostic of the table");
     for (vr, x) in v.int_diag.iter().zip(ints) {
         values.integer[*vr] = x;
     }

@@ -32,6 +32,10 @@ pub struct Output {
     /// f_hat of the TROV and the HROV (eq. 48), or the nominal increment (eq. 78) for the MPC.
     pub f_hat2: [f64; 4],
     pub f_hat3: [f64; 5],
+    /// The measured nonlinear dynamics f~ of eq. 47 recorded at this sample (the increment over
+    /// the last period); LMPC only, zero for the MPC and before the first record.
+    pub f_tilde2: [f64; 4],
+    pub f_tilde3: [f64; 5],
     /// Solve time in s of OCP 43, 44, 55, 58.
     pub solve_time: [f64; 4],
     /// Status code (qp::status_code) of OCP 43, 44, 55, 58.
@@ -343,11 +347,13 @@ impl Controller {
                 if let (Some(x2p), Some(t2p)) = (self.state.x2_prev, applied2) {
                     let (ax, bu) = (cache.lmpc2.spec.a.clone() * nalgebra::DVector::from_row_slice(&x2p), cache.lmpc2.spec.b.clone() * nalgebra::DVector::from_row_slice(&t2p));
                     let f = measured_f(&x2, ax.as_slice(), bu.as_slice());
+                    out.f_tilde2.copy_from_slice(&f);
                     self.state.learner2.record(Sample { s: [&x2p[..], &t2p[..]].concat(), f });
                 }
                 if let (Some(x3p), Some(t3p)) = (self.state.x3_prev, applied3) {
                     let (ax, bu) = (cache.lmpc3.spec.a.clone() * nalgebra::DVector::from_row_slice(&x3p), cache.lmpc3.spec.b.clone() * nalgebra::DVector::from_row_slice(&t3p));
                     let f = measured_f(&x3, ax.as_slice(), bu.as_slice());
+                    out.f_tilde3.copy_from_slice(&f);
                     self.state.learner3.record(Sample { s: [&x3p[..], &t3p[..]].concat(), f });
                 }
                 // query at s(k) = (X(k), U(k-1)): U(k) is the decision, the last input stands in
