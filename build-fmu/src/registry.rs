@@ -16,6 +16,6 @@ pub struct Fmu {
 pub const FMUS: &[Fmu] = &[
     Fmu { package: "dahlquist", lib: "dahlquist", description: tables::dahlquist::description, docs: &[] },
     Fmu { package: "fmu-plant", lib: "rdmv_plant_fmu", description: tables::plant::description, docs: &["fmu-plant/MODEL.md"] },
-    Fmu { package: "rdmv-lmpc", lib: "rdmv_lmpc", description: tables::controller::lmpc, docs: &[] },
-    Fmu { package: "rdmv-mpc", lib: "rdmv_mpc", description: tables::controller::mpc, docs: &[] },
+    Fmu { package: "rdmv-lmpc", lib: "rdmv_lmpc", description: tables::controller::lmpc, docs: &["fmu-controller/CONTROLLER.md"] },
+    Fmu { package: "rdmv-mpc", lib: "rdmv_mpc", description: tables::controller::mpc, docs: &["fmu-controller/CONTROLLER.md"] },
 ];
