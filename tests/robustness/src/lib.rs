@@ -340,6 +340,14 @@ pub fn rss_bytes() -> u64 {
     pages * 4096
 }
 
+/// CPU time of the calling thread in seconds (insensitive to other processes' load).
+pub fn thread_cpu_seconds() -> f64 {
+    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: a valid out-pointer
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
 /// One process-wide lock: tests that measure memory or time run alone.
 pub fn exclusive() -> std::sync::MutexGuard<'static, ()> {
     static L: Mutex<()> = Mutex::new(());

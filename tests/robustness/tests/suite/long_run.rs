@@ -1,9 +1,9 @@
-//! (6) A long run: the closed loop plant + LMPC along the reference of eq. 77 (straight then
-//! sine, for as long as the run lasts) stays bounded, with flat memory and per-step time.
+//! (6) A long run: the closed loop plant + LMPC along the sine reference of eq. 77 (x_r = V t,
+//! y_r = A sin(omega t), for as long as the run lasts) stays bounded, with flat memory and per-step time.
 //!
 //! CI: 10 simulated minutes (12,000 steps of 0.05 s, ~30 s). Full: `RDMV_LONG_HOURS=24
 //! cargo test -p rdmv-robustness --release -- long_run --nocapture` (1.73 million steps,
-//! ~70 min at ~2.4 ms per step).
+//! ~1 h at ~2 ms per step). Per-step time is the thread's CPU time (other load does not count).
 use rdmv_robustness::*;
 use std::sync::atomic::Ordering::Relaxed;
 use std::time::Instant;
@@ -33,12 +33,12 @@ fn closed_loop_long_run_stays_bounded_with_flat_memory_and_step_time() {
     let (mut max_err, mut max_hrov_gap, mut max_tension, mut max_window) = (0.0f64, 0.0f64, 0.0f64, 0);
     let clock = Instant::now();
     for _ in 0..blocks {
-        let t0 = Instant::now();
+        let t0 = thread_cpu_seconds();
         for _ in 0..BLOCK {
             let s = l.step();
             assert!(s <= WARNING, "step at t = {} returned {s}", l.t);
         }
-        block_ms.push(t0.elapsed().as_secs_f64() * 1e3 / BLOCK as f64);
+        block_ms.push((thread_cpu_seconds() - t0) * 1e3 / BLOCK as f64);
         rss.push(rss_bytes());
         let (_, p) = l.plant.get_reals(&pos);
         let (_, r) = l.ctrl.get_reals(&refs);
@@ -50,13 +50,13 @@ fn closed_loop_long_run_stays_bounded_with_flat_memory_and_step_time() {
         max_window = max_window.max(k[0].max(k[1]));
     }
     let q = blocks / 4;
-    let first = median(&mut block_ms[..q].to_vec());
-    let last = median(&mut block_ms[blocks - q..].to_vec());
+    let quarters: Vec<f64> = (0..4).map(|i| median(&mut block_ms[i * q..(i + 1) * q].to_vec())).collect();
+    let (first, last) = (quarters[0], quarters[3]);
     let rss_first = rss[q - 1];
     let rss_last = *rss.last().unwrap();
     let (_, k) = l.ctrl.get_integers(&ints);
     println!(
-        "long run: {:.2} simulated hours ({} steps) in {:.0} s; per-step median {first:.3} ms (first quarter) / {last:.3} ms (last); \
+        "long run: {:.2} simulated hours ({} steps) in {:.0} s; per-step CPU time, median by quarter {quarters:.3?} ms; \
          RSS {:.1} MiB -> {:.1} MiB; max position error to the reference {max_err:.3} m, MRT-HROV gap {max_hrov_gap:.2} m, \
          |tension| <= {max_tension:.0} N, KI window <= {max_window}, fallbacks {}, log lines {}",
         l.t / 3600.0,
