@@ -25,9 +25,10 @@ pub trait Spec: Clone + Send + 'static {
     fn description() -> &'static ModelDescription;
 }
 
-/// Defines the variant's [`Spec`] and exports the FMI functions of its cdylib.
+/// Defines a [`Spec`] type for a variant and its description (no symbols exported: tests
+/// that link several FMUs into one binary use this).
 #[macro_export]
-macro_rules! export_controller {
+macro_rules! controller_spec {
     ($name:ident, $variant:expr, $description:path) => {
         /// The controller variant of this FMU.
         #[derive(Debug, Clone, Copy)]
@@ -39,6 +40,14 @@ macro_rules! export_controller {
                 MD.get_or_init($description)
             }
         }
+    };
+}
+
+/// Defines the variant's [`Spec`] and exports the FMI functions of its cdylib (once per cdylib).
+#[macro_export]
+macro_rules! export_controller {
+    ($name:ident, $variant:expr, $description:path) => {
+        $crate::controller_spec!($name, $variant, $description);
         /// This FMU's model.
         pub type Fmu = $crate::ControllerFmu<$name>;
         ::fmi2::export_fmi2!(Fmu);

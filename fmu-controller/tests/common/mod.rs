@@ -9,8 +9,12 @@ use model_description::tables::plant::INPUTS;
 use rdmv_control::{ControlParams, Controller, Measured, Output, Variant, MEASURED_NAMES};
 use rdmv_plant::{Case, Initial, Plant, PlantParams};
 
-pub type Lmpc = rdmv_lmpc::Fmu;
-pub type Mpc = rdmv_mpc::Fmu;
+// the Spec types without the cdylibs' exported symbols: a test binary links one set of
+// fmi2* symbols only (the plant's), two would clash at link time
+fmu_controller::controller_spec!(LmpcSpec, rdmv_control::Variant::Lmpc, model_description::tables::controller::lmpc);
+fmu_controller::controller_spec!(MpcSpec, rdmv_control::Variant::Mpc, model_description::tables::controller::mpc);
+pub type Lmpc = fmu_controller::ControllerFmu<LmpcSpec>;
+pub type Mpc = fmu_controller::ControllerFmu<MpcSpec>;
 pub type PlantFmu = rdmv_plant_fmu::PlantFmu;
 pub const OK: fmi2Status = fmi2Status::fmi2OK;
 pub const WARNING: fmi2Status = fmi2Status::fmi2Warning;
