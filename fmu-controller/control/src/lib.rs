@@ -18,6 +18,7 @@ pub mod measured;
 pub mod params;
 pub mod qp;
 pub mod reference;
+pub mod single_rov;
 
 pub use controller::{ControlError, Controller, Output};
 pub use measured::{Measured, MEASURED_NAMES};

@@ -1,0 +1,302 @@
+//! Section 4.1 (Table 2): the degenerate case, a single ROV (the HROV without the two-force
+//! member) doing depth and yaw control under the ocean current, with an LMPC of the same design:
+//! a DMPC-like OCP (like OCP 43 on the kinematics psi(k+1) = psi(k) + T r) for the virtual yaw
+//! rate (eq. 45: an increment on the measured r), and an OCP-58-like LMPC (cost 56, constraint 57)
+//! tracking (u, v, r, z) -> (0, 0, r_bar, z_r) with the KI-learned f_hat (eqs. 47-52).
+//!
+//! Our choices (the paper gives neither the ROV of [38] nor its references):
+//! - plant: the HROV of eqs. 23, 29, 33 with T_link = 0 (no link), the 10 % mismatch on the
+//!   hydrodynamics, explicit-Euler substeps like the RDMV plant; state (u, v, r, w, z, psi);
+//! - current: eq. 76's h_e2 terms on surge, sway, yaw (with the ROV's own u, v, r) and h_e3 on
+//!   heave ("complex unknown external ocean current"), noise as Section 4 (T*[-0.05, 0.05], heave
+//!   T*[-0.01, 0.01]);
+//! - references: z_r = z_amp sin(z_omega t) (default 0.5 m, 0.05 rad/s) and
+//!   psi_r = atan(0.25 cos(0.05 t)) (the heading of eq. 77's path);
+//! - weights: Table 4's HROV LMPC (Q_n3, P_n3, Q_z, P_z, R_n3), the MRT DMPC's yaw weights
+//!   (Q_l1[3], P_l1[3], R_l1[3]) and the HROV's yaw-rate increment bound dnu3_max[3].
+
+use crate::kinky_inference::{measured_f, KiWindow, Npl, Sample};
+use crate::lmpc::{fallback_input, Lmpc, LmpcSpec};
+use crate::params::{ControlParams, Variant};
+use crate::qp::status_usable;
+use nalgebra::{DMatrix, DVector};
+use rdmv_plant::disturbance::{current_hrov, current_trov, Case, NoiseSource};
+use rdmv_plant::hrov;
+use rdmv_plant::params::PlantParams;
+
+/// Indices of the single ROV's state.
+pub const U: usize = 0;
+pub const V: usize = 1;
+pub const R: usize = 2;
+pub const W: usize = 3;
+pub const Z: usize = 4;
+pub const PSI: usize = 5;
+
+/// The single ROV's plant (the HROV without the link).
+pub struct SingleRovPlant {
+    pub p: PlantParams,
+    pub case: Case,
+    pub x: [f64; 6],
+    pub t: f64,
+    noise: NoiseSource,
+    w: [f64; 4],
+}
+
+impl SingleRovPlant {
+    pub fn new(p: PlantParams, case: Case, seed: u64, x0: [f64; 6]) -> Self {
+        let mut noise = NoiseSource::new(seed);
+        let (_, w3) = noise.draw(&p, case);
+        Self { p, case, x: x0, t: 0.0, noise, w: [w3[0], w3[1], w3[2], w3[3]] }
+    }
+
+    /// Nonlinear hydrodynamics g (eq. 33 with T_link = 0) on (u, v, r, w).
+    pub fn hydro(p: &PlantParams, x: &[f64]) -> [f64; 4] {
+        hrov::forces(p, x[U], x[V], x[R], x[W], 0.0, 0.0, 0.0, x[PSI]).hydro
+    }
+
+    /// The current accelerations on (u, v, r, w) (our choice, module doc).
+    pub fn current(&self, x: &[f64], t: f64) -> [f64; 4] {
+        if !self.case.has_current() {
+            return [0.0; 4];
+        }
+        let a = current_trov(&self.p, x[U], x[V], x[R], t);
+        let b = current_hrov(&self.p, x[W], t);
+        [a[0], a[1], a[2], b[3]]
+    }
+
+    fn rhs(&self, x: &[f64; 6], t: f64, tau: &[f64; 4]) -> [f64; 6] {
+        let p = &self.p;
+        let m = hrov::mass(p);
+        let d = hrov::linear_damping(p);
+        let g = Self::hydro(p, x);
+        let he = self.current(x, t);
+        // rows (u, v, r, w); inputs (FX, FY, FZ, TN): FX -> u, FY -> v, TN -> r, FZ -> w
+        let f_in = [tau[0], tau[1], tau[3], tau[2]];
+        let rows = [U, V, R, W];
+        let mut dx = [0.0; 6];
+        for i in 0..4 {
+            let xi = x[rows[i]];
+            dx[rows[i]] = (d[i] * xi + (1.0 + p.mismatch) * g[i] + f_in[i]) / m[i] + he[i] + self.w[i] / p.t_period;
+        }
+        dx[Z] = x[W];
+        dx[PSI] = x[R];
+        dx
+    }
+
+    /// One period T with the input held, Euler substeps <= `substep`; draws the next noise.
+    pub fn step(&mut self, tau: &[f64; 4]) {
+        let tp = self.p.t_period;
+        let n = ((tp / self.p.substep) - 1e-9).ceil().max(1.0) as usize;
+        let hs = tp / n as f64;
+        for i in 0..n {
+            let dx = self.rhs(&self.x, self.t + i as f64 * hs, tau);
+            for j in 0..6 {
+                self.x[j] += hs * dx[j];
+            }
+        }
+        self.t += tp;
+        let (_, w3) = self.noise.draw(&self.p, self.case);
+        self.w = [w3[0], w3[1], w3[2], w3[3]];
+    }
+}
+
+/// The learned term: KI (LMPC), the nominal g (MPC of eq. 78) or nothing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Model {
+    Ki,
+    Nominal,
+}
+
+/// References of the single-ROV scenario (module doc).
+#[derive(Clone, Copy, Debug)]
+pub struct SingleRovRef {
+    pub z_amp: f64,
+    pub z_omega: f64,
+}
+
+impl SingleRovRef {
+    pub fn z(&self, t: f64) -> f64 {
+        self.z_amp * (self.z_omega * t).sin()
+    }
+    pub fn psi(&self, t: f64) -> f64 {
+        (0.25 * (0.05 * t).cos()).atan()
+    }
+}
+
+/// The single ROV's controller: yaw planner (OCP 43-like) + LMPC (OCP 58-like) with KI.
+pub struct SingleRovController {
+    pub model: Model,
+    pub reference: SingleRovRef,
+    planner: Lmpc,
+    lmpc: Lmpc,
+    /// A3, B3 of eq. 29 (the KI's eq. 47)
+    a5: DMatrix<f64>,
+    b5: DMatrix<f64>,
+    ki: KiWindow,
+    p: PlantParams,
+    t_n: f64,
+    x_prev: Option<[f64; 5]>,
+    tau_last: [f64; 4],
+    plan: Option<Vec<Vec<f64>>>,
+    pub fallbacks: u64,
+}
+
+fn dm<const A: usize, const B: usize>(m: &nalgebra::SMatrix<f64, A, B>) -> DMatrix<f64> {
+    DMatrix::from_fn(A, B, |i, j| m[(i, j)])
+}
+
+impl SingleRovController {
+    pub fn new(model: Model, plant: PlantParams, reference: SingleRovRef) -> Self {
+        let c = ControlParams::defaults(Variant::Lmpc);
+        // planner state (psi, psi_r): the reference advances by the f entry T psi_r' (held over
+        // the horizon = linear extrapolation of psi_r), tracked output psi - psi_r -> 0
+        let planner = Lmpc::new(LmpcSpec {
+            n: c.n_l,
+            a: DMatrix::identity(2, 2),
+            b: DMatrix::from_row_slice(2, 1, &[c.t_l, 0.0]),
+            c: DMatrix::from_row_slice(1, 2, &[1.0, -1.0]),
+            q: vec![c.q_l1[2]],
+            p: vec![c.p_l1[2]],
+            r: vec![c.r_l1[2]],
+            r_speed_units: false,
+            u_min: vec![-0.5],
+            u_max: vec![0.5],
+            du_max: vec![c.dnu3_max[2]],
+            max_iter: c.qp_max_iter,
+            tol: c.qp_tol,
+        });
+        // LMPC state (u, v, r, w, z, z_r), tracked outputs (u, v, r, z - z_r) -> (0, 0, r_bar, 0):
+        // cost 56's e_z. z_r is held over the horizon at z_r(t + T) (OCP 58's constant z_r): its
+        // f entry is 0. Extrapolating it like psi_r (f entry T z_r') made the heave loop oscillate
+        // (depth avg 0.13 m, seed 1): not kept.
+        let (a3, b3) = rdmv_plant::nominal::hrov_ab(&plant, c.t_n);
+        let mut a6 = DMatrix::identity(6, 6);
+        let mut b6 = DMatrix::zeros(6, 4);
+        for i in 0..5 {
+            for j in 0..5 {
+                a6[(i, j)] = a3[(i, j)];
+            }
+            for j in 0..4 {
+                b6[(i, j)] = b3[(i, j)];
+            }
+        }
+        let mut sel = DMatrix::zeros(4, 6);
+        for (i, &r) in [0usize, 1, 2, 4].iter().enumerate() {
+            sel[(i, r)] = 1.0;
+        }
+        sel[(3, 5)] = -1.0;
+        let lmpc = Lmpc::new(LmpcSpec {
+            n: c.n_n,
+            a: a6,
+            b: b6,
+            c: sel,
+            q: vec![c.q_n3[0], c.q_n3[1], c.q_n3[2], c.q_z],
+            p: vec![c.p_n3[0], c.p_n3[1], c.p_n3[2], c.p_z],
+            r: c.r_n3.to_vec(),
+            r_speed_units: c.r_speed_units,
+            u_min: c.tau3_min.to_vec(),
+            u_max: c.tau3_max.to_vec(),
+            du_max: c.dtau3_max.to_vec(),
+            max_iter: c.qp_max_iter,
+            tol: c.qp_tol,
+        });
+        Self {
+            model,
+            reference,
+            planner,
+            lmpc,
+            a5: dm(&a3),
+            b5: dm(&b3),
+            ki: KiWindow::new(c.n_ki3, c.l_n3, c.e_bar3),
+            p: plant,
+            t_n: c.t_n,
+            x_prev: None,
+            tau_last: [0.0; 4],
+            plan: None,
+            fallbacks: 0,
+        }
+    }
+
+    /// One sample at time t with the measured state (u, v, r, w, z, psi): the input tau.
+    pub fn step(&mut self, t: f64, x: &[f64; 6]) -> [f64; 4] {
+        // virtual yaw rate (eq. 45 form: the planner's first input, an increment on measured r)
+        let h = self.t_n;
+        let dpsi_r = self.reference.psi(t + h) - self.reference.psi(t);
+        let (pl, sol) = self.planner.solve(&[x[PSI], self.reference.psi(t)], &[0.0, dpsi_r], &[0.0], &[x[R]]);
+        let r_bar = if status_usable(sol.status) { pl[0][0] } else { x[R] };
+        let x5 = [x[U], x[V], x[R], x[W], x[Z]];
+        let f = match self.model {
+            Model::Ki => {
+                if let Some(xp) = self.x_prev {
+                    let ax = &self.a5 * DVector::from_row_slice(&xp);
+                    let bu = &self.b5 * DVector::from_row_slice(&self.tau_last);
+                    let ft = measured_f(&x5, ax.as_slice(), bu.as_slice());
+                    self.ki.record(Sample { s: [&xp[..], &self.tau_last[..]].concat(), f: ft });
+                }
+                let mut f = vec![0.0; 5];
+                self.ki.predict(&[&x5[..], &self.tau_last[..]].concat(), &mut f);
+                f
+            }
+            Model::Nominal => {
+                let g = SingleRovPlant::hydro(&self.p, x);
+                let m = hrov::mass(&self.p);
+                vec![self.t_n * g[0] / m[0], self.t_n * g[1] / m[1], self.t_n * g[2] / m[2], self.t_n * g[3] / m[3], 0.0]
+            }
+        };
+        let x6 = [x5[0], x5[1], x5[2], x5[3], x5[4], self.reference.z(t + h)];
+        let f6 = [f[0], f[1], f[2], f[3], f[4], 0.0];
+        let y = [0.0, 0.0, r_bar, 0.0];
+        let (plan, sol) = self.lmpc.solve(&x6, &f6, &y, &self.tau_last);
+        let c = ControlParams::defaults(Variant::Lmpc);
+        let tau: Vec<f64> = if status_usable(sol.status) && plan[0].iter().all(|v| v.is_finite()) {
+            let u = plan[0].clone();
+            self.plan = Some(plan);
+            u.iter()
+                .enumerate()
+                .map(|(j, &v)| v.clamp((self.tau_last[j] - c.dtau3_max[j]).max(c.tau3_min[j]), (self.tau_last[j] + c.dtau3_max[j]).min(c.tau3_max[j])))
+                .collect()
+        } else {
+            self.fallbacks += 1;
+            fallback_input(self.plan.as_deref(), &self.tau_last, &c.tau3_min, &c.tau3_max, &c.dtau3_max)
+        };
+        self.x_prev = Some(x5);
+        self.tau_last = [tau[0], tau[1], tau[2], tau[3]];
+        self.tau_last
+    }
+}
+
+/// Table 2's figures of one run: (avg, max) |z - z_r| in m and |psi - psi_r| in degrees.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Table2 {
+    pub depth_avg: f64,
+    pub depth_max: f64,
+    pub yaw_avg_deg: f64,
+    pub yaw_max_deg: f64,
+    pub fallbacks: u64,
+}
+
+/// Run the single-ROV scenario for `duration` s (starting on the references at rest).
+pub fn run(model: Model, case: Case, seed: u64, duration: f64, reference: SingleRovRef, mut trace: Option<&mut Vec<[f64; 9]>>) -> Table2 {
+    let p = PlantParams::default();
+    let x0 = [0.0, 0.0, 0.0, 0.0, reference.z(0.0), reference.psi(0.0)];
+    let mut plant = SingleRovPlant::new(p.clone(), case, seed, x0);
+    let mut ctrl = SingleRovController::new(model, p.clone(), reference);
+    let n = (duration / p.t_period).round() as usize;
+    let (mut sz, mut sy, mut mz, mut my) = (0.0, 0.0, 0.0f64, 0.0f64);
+    for k in 0..n {
+        let t = k as f64 * p.t_period;
+        let x = plant.x;
+        let ez = (x[Z] - reference.z(t)).abs();
+        let ey = (x[PSI] - reference.psi(t)).abs().to_degrees();
+        sz += ez;
+        sy += ey;
+        mz = mz.max(ez);
+        my = my.max(ey);
+        let tau = ctrl.step(t, &x);
+        if let Some(tr) = trace.as_deref_mut() {
+            tr.push([t, x[Z], reference.z(t), x[PSI], reference.psi(t), tau[0], tau[1], tau[2], tau[3]]);
+        }
+        plant.step(&tau);
+    }
+    Table2 { depth_avg: sz / n as f64, depth_max: mz, yaw_avg_deg: sy / n as f64, yaw_max_deg: my, fallbacks: ctrl.fallbacks }
+}
