@@ -345,16 +345,122 @@ def table5_text(ours: tuple[dict, dict]) -> str:
     return "\n".join(lines)
 
 
+def samples_csv(r, system: int, path) -> str:
+    """The sample stream of a run for the offline tools (`lacki`, example `table5`): rows
+    s(j) = (X(j), U(j)), f~ of the transition j (the measured value, see `learned`)."""
+    lr = learned(r, system)
+    x, u = state_input(r, system)
+    m = len(lr.time)
+    np.savetxt(path, np.column_stack([x[:m], u[:m], lr.measured]), delimiter=",", fmt="%.17g")
+    return str(path)
+
+
+def _repo_root():
+    from pathlib import Path
+    return Path(__file__).resolve().parents[2]
+
+
+def ki_cost(r, out_dir, repeats: int = 20) -> dict | None:
+    """Time per record + predict of the two learners on this run's sample streams, measured by
+    the controller crate's example `table5` (`cargo run --release`); None without cargo."""
+    import shutil
+    import subprocess
+    from pathlib import Path
+
+    if shutil.which("cargo") is None:
+        return None
+    res = {}
+    for sysn, l_n in ((2, 0.5578), (3, 0.7957)):
+        ns = len(SYSTEMS[sysn][0]) + len(SYSTEMS[sysn][1])
+        csv = samples_csv(r, sysn, Path(out_dir) / f"samples{sysn}.csv")
+        cmd = ["cargo", "run", "--release", "-q", "-p", "rdmv-control", "--example", "table5", "--",
+               csv, str(ns), str(int(_ctrl_param(r, f"N_ki{sysn}", 5))), str(_ctrl_param(r, "ki.dist_eps", 0.05)),
+               str(int(_ctrl_param(r, "ki.dist_cap", 13))), str(l_n), str(repeats)]
+        p = subprocess.run(cmd, cwd=_repo_root(), capture_output=True, text=True)
+        if p.returncode != 0:
+            print(f"(example table5 failed: {p.stderr.strip()[-300:]})")
+            return None
+        for line in p.stdout.splitlines():
+            w = line.split()
+            res[(sysn, w[0])] = {w[i]: float(w[i + 1]) for i in range(1, len(w) - 1, 2)}
+    return res
+
+
 def cmd_table5(args) -> int:
-    runs = []
+    from pathlib import Path
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    runs, res = [], []
     for method in (0, 1):
         r, wall = _run(args, {"ki.method": method})
-        runs.append(npl_summary(r, wall))
+        r.to_csv(out / f"lmpc_ki_method{method}.csv")
+        runs.append(r)
+        res.append(npl_summary(r, wall))
     print(f"Table 5: enhanced NPL (ki.method = 0, sliding window eq. 51) vs comparative NPL "
           f"(ki.method = 1, distance-based selection of [18], our reading), LMPC {args.case} seed {args.seed}, "
           f"{args.duration:g} s (the paper's Table 5 is on the stabilization example of [18])")
-    print(table5_text(tuple(runs)))
+    print(table5_text(tuple(res)))
+    print("(solve times are the four QPs only: the KI prediction is outside them; the wall time is "
+          "the whole co-simulation on a shared machine)")
+    cost = None if args.no_cargo else ki_cost(runs[0], out)
+    if cost:
+        for sysn in (2, 3):
+            w, d = cost[(sysn, "window")], cost[(sysn, "distance")]
+            print(f"KI record + predict per call, {'TROV' if sysn == 2 else 'HROV'} stream of this run (example table5): "
+                  f"window {w['per_call_s'] * 1e6:.3f} us ({w['mean_samples']:.2f} samples avg) vs distance "
+                  f"{d['per_call_s'] * 1e6:.3f} us ({d['mean_samples']:.2f} samples avg) -> "
+                  f"{'as paper (proposed faster)' if w['per_call_s'] < d['per_call_s'] else 'NOT as paper'}")
     return 0
+
+
+def cmd_table2(args) -> int:
+    """Table 2 (Section 4.1) by the controller crate's example `table2`, trace plotted."""
+    import shutil
+    import subprocess
+    from pathlib import Path
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    if shutil.which("cargo") is None:
+        print("error: table2 needs cargo (the single-ROV loop is the Rust example rdmv-control/table2)")
+        return 2
+    from .scenario import CASES
+    trace = out / "table2_trace.csv"
+    cmd = ["cargo", "run", "--release", "-q", "-p", "rdmv-control", "--example", "table2", "--",
+           str(args.duration), args.seeds, str(CASES.index(args.case)), str(trace)]
+    p = subprocess.run(cmd, cwd=_repo_root(), capture_output=True, text=True)
+    print(p.stdout, end="")
+    if p.returncode != 0:
+        print(p.stderr[-2000:])
+        return p.returncode
+    print("plot:", fig_table2(trace, out / "table2.png"))
+    return 0
+
+
+def fig_table2(trace, path) -> str:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    d = np.loadtxt(trace, delimiter=",", skiprows=1, ndmin=2)
+    t = d[:, 0]
+    fig, ax = plt.subplots(3, 1, figsize=(11, 8), sharex=True)
+    ax[0].plot(t, d[:, 2], "k:", label="z_r"); ax[0].plot(t, d[:, 1], label="z")
+    ax[0].set_ylabel("depth z (m)"); ax[0].legend(fontsize=8)
+    a = ax[1]
+    a.plot(t, np.degrees(d[:, 3] - d[:, 4]), lw=0.8, label="psi - psi_r")
+    a.plot(t, d[:, 1] - d[:, 2], lw=0.8, label="z - z_r (m)")
+    a.set_ylabel("deviation (deg / m)"); a.legend(fontsize=8)
+    for j, n in enumerate(("FX", "FY", "FZ", "TN")):
+        ax[2].plot(t, d[:, 5 + j], lw=0.8, label=n)
+    ax[2].set(xlabel="t (s)", ylabel="input (N, N m)"); ax[2].legend(fontsize=8)
+    fig.suptitle("Table 2 scenario: single ROV, LMPC with KI (seed of the first run)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return str(path)
 
 
 def add_parsers(sub, common) -> None:
@@ -376,4 +482,8 @@ def add_parsers(sub, common) -> None:
     s.add_argument("--lacki-stride", type=int, default=1, help="use every n-th row for L*")
     base(s, "theorem2", cmd_theorem2, "")
     s = sub.add_parser("table5", help="Table 5: enhanced vs comparative NPL on the same run")
+    s.add_argument("--no-cargo", action="store_true", help="skip the KI timing by the Rust example")
     base(s, "table5", cmd_table5, "")
+    s = sub.add_parser("table2", help="Table 2: single ROV depth/yaw control (Rust example table2)")
+    s.add_argument("--seeds", default="1,2,3,4,5")
+    base(s, "table2", cmd_table2, "")
