@@ -3,9 +3,12 @@
 //! Builds every FMU's cdylib in release mode (one cargo invocation), then
 //! writes `<target>/fmu/<modelIdentifier>.fmu`: `modelDescription.xml` from the
 //! FMU's table, `binaries/linux64/<modelIdentifier>.so`, `documentation/`.
+//! Then, for the plant and each controller that closes a loop with it, an SSP 1.0 system
+//! `<target>/fmu/<controller>_system.ssp` (`ssp.rs`) that fmpy's `simulate_ssp` runs.
 //! `<target>` is `$CARGO_TARGET_DIR` or the workspace's `target/`.
 mod pack;
 mod registry;
+mod ssp;
 mod symbols;
 
 use std::path::PathBuf;
@@ -68,12 +71,19 @@ fn run() -> Result<(), String> {
         }
     }
     std::fs::create_dir_all(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut packed = Vec::new();
     for (md, f) in &fmus {
         let so = target.join("release").join(format!("lib{}.so", f.lib));
         symbols::check_exports(&so)?;
         let path = out.join(format!("{}.fmu", md.model_identifier));
         pack::write_fmu(&path, md, &so, &root, f.docs)?;
         println!("{}", path.display());
+        packed.push((path, md));
+    }
+    // the coupled systems as SSP 1.0 files: the plant with each controller that closes a loop
+    let refs: Vec<_> = packed.iter().map(|(p, md)| (p.as_path(), &**md)).collect();
+    for ssp in ssp::write_systems(&out, "rdmv_plant", &refs).map_err(|e| format!("SSP: {e}"))? {
+        println!("{}", ssp.display());
     }
     Ok(())
 }
