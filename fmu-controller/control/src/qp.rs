@@ -27,6 +27,13 @@ pub fn status_code(s: SolverStatus) -> i32 {
     }
 }
 
+/// clarabel's iterative refinement of each KKT solve, off: on these small dense, well-scaled QPs
+/// (<= 28 variables, <= 112 rows) the refinement's residual products cost ~40 % of the solve time
+/// and change the closed-loop figures only in the fourth significant digit (the 1e-7 stopping
+/// tolerance `qp.tol` dominates the solution's error). Measured (bench `step`, LMPC, same session):
+/// whole step median 0.85 ms with refinement, 0.52 ms without; the same iteration counts.
+pub const ITERATIVE_REFINEMENT: bool = false;
+
 /// Code for a failure before clarabel ran (setup or data update refused).
 pub const STATUS_SETUP_ERROR: i32 = 12;
 
@@ -102,6 +109,7 @@ impl DenseQp {
             .tol_gap_rel(tol)
             .tol_feas(tol)
             .tol_ktratio(tol.sqrt().min(1e-6))
+            .iterative_refinement_enable(ITERATIVE_REFINEMENT)
             .build()
             .expect("valid clarabel settings");
         Self { n, g: dense_to_csc(g), h_pattern: upper_dense_pattern(n), settings, solver: None, vals: Vec::new() }
