@@ -188,3 +188,22 @@ def test_table5_mse_direction(runs):
     a = L.npl_summary(*runs[0])
     b = L.npl_summary(*runs[1])
     assert a["mse"] < 0.97 * b["mse"]
+
+
+@fmus
+@pytest.mark.skipif(__import__("shutil").which("cargo") is None, reason="cargo absent")
+def test_table5_ki_cost_grows_with_the_samples(runs, tmp_path):
+    """Section 4.3: the KI prediction's cost grows with the number of samples. Timed by the
+    example rdmv-control/table5 on this run's sample streams. The whole-run times (QP solves,
+    wall) are printed only: they differ by the machine's load, not by the learner (the four QPs
+    dominate; alternating runs gave 5.35/4.99 s for method 1 and 5.93/4.77 s for method 0)."""
+    a = L.npl_summary(*runs[0])
+    b = L.npl_summary(*runs[1])
+    print(f"solve time {a['solve_time']:.2f} vs {b['solve_time']:.2f} s, wall {a['wall']:.2f} vs {b['wall']:.2f} s")
+    cost = L.ki_cost(runs[0][0], tmp_path, repeats=10)
+    assert cost is not None
+    for sysn in (2, 3):
+        w, d = cost[(sysn, "window")], cost[(sysn, "distance")]
+        print(f"system {sysn}: window {w}, distance {d}")
+        assert w["final_samples"] == 5 and d["final_samples"] > w["final_samples"]
+        assert w["per_call_s"] < d["per_call_s"]

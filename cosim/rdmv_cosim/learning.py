@@ -321,6 +321,11 @@ def cmd_theorem2(args) -> int:
               f"worst error/bound {th.worst_ratio_step:.3f} -> {'holds' if ok_s else 'VIOLATED'} at every step")
         print(f"     sup bound (L_n+L*)/L_n p + 2 e_bar = {th.bound_sup:.3e}, "
               f"worst error/bound {th.worst_ratio_sup:.4f} -> {'holds' if ok_p else 'VIOLATED'}")
+        if th.meas_err_max > th.e_bar:
+            print(f"     note: the measured f~ departs from f by up to {th.meas_err_max:.3e} > e_bar (the plant's "
+                  "substeps and the current's change within a period add to the noise): Theorem 2's noise "
+                  "assumption |f~ - f| <= e_bar holds only approximately; with e_bar = that departure the "
+                  f"worst per-step ratio is {np.max(th.error / (th.bound_step + 2 * (th.meas_err_max - th.e_bar))):.3f}")
         worst = max(worst, th.worst_ratio_step)
     print("  paper: 'the absolute value of the NPL estimated error is less than the conservative "
           "upper bound in Theorem 2' (Section 4.3)")
