@@ -433,7 +433,7 @@ def cmd_table2(args) -> int:
     from .scenario import CASES
     trace = out / "table2_trace.csv"
     cmd = ["cargo", "run", "--release", "-q", "-p", "rdmv-control", "--example", "table2", "--",
-           str(args.duration), args.seeds, str(CASES.index(args.case)), str(trace)]
+           str(args.duration), args.seeds, str(CASES.index(args.case)), str(trace), str(args.z_amp)]
     p = subprocess.run(cmd, cwd=_repo_root(), capture_output=True, text=True)
     print(p.stdout, end="")
     if p.returncode != 0:
@@ -491,4 +491,5 @@ def add_parsers(sub, common) -> None:
     base(s, "table5", cmd_table5, "")
     s = sub.add_parser("table2", help="Table 2: single ROV depth/yaw control (Rust example table2)")
     s.add_argument("--seeds", default="1,2,3,4,5")
+    s.add_argument("--z-amp", type=float, default=0.5, help="depth reference amplitude (m), 0 = hold depth")
     base(s, "table2", cmd_table2, "")

@@ -1,8 +1,8 @@
 //! Table 2 (Section 4.1): a single ROV (the HROV without the link) doing depth and yaw control
 //! under the ocean current with the LMPC of the same design (single_rov.rs), beside the paper.
 //!
-//! Usage: `cargo run --release -p rdmv-control --example table2 -- [duration] [seeds] [case] [trace.csv]`
-//! (defaults 150 s, seeds 1,2,3,4,5, case 2 = OcdRan). The trace of the first seed's LMPC run:
+//! Usage: `cargo run --release -p rdmv-control --example table2 -- [duration] [seeds] [case] [trace.csv] [z_amp]`
+//! (defaults 150 s, seeds 1,2,3,4,5, case 2 = OcdRan, depth reference amplitude 0.5 m; 0 = hold depth). The trace of the first seed's LMPC run:
 //! t, z, z_r, psi, psi_r, FX, FY, FZ, TN.
 
 use rdmv_control::single_rov::{run, Model, SingleRovRef};
@@ -19,8 +19,9 @@ fn main() {
             std::process::exit(2);
         }
     };
-    let reference = SingleRovRef { z_amp: 0.5, z_omega: 0.05 };
-    println!("Table 2: single ROV, depth z_r = 0.5 sin(0.05 t) m, yaw psi_r = atan(0.25 cos(0.05 t)), case {}, {duration} s", case.name());
+    let z_amp: f64 = a.get(5).and_then(|s| s.parse().ok()).unwrap_or(0.5);
+    let reference = SingleRovRef { z_amp, z_omega: 0.05 };
+    println!("Table 2: single ROV, depth z_r = {z_amp} sin(0.05 t) m, yaw psi_r = atan(0.25 cos(0.05 t)), case {}, {duration} s", case.name());
     println!("{:<34}{:>10}{:>10}{:>12}{:>12}{:>10}", "method", "depth avg", "depth max", "yaw avg", "yaw max", "fallbacks");
     println!("{:<34}{:>10}{:>10}{:>12}{:>12}", "", "(m)", "(m)", "(deg)", "(deg)");
     let mut trace = Vec::new();
