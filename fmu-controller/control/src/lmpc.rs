@@ -65,11 +65,15 @@ impl Lmpc {
         let w: Vec<f64> = (0..n).flat_map(|i| if i + 1 == n { spec.p.clone() } else { spec.q.clone() }).collect();
         let rbar: Vec<f64> = (0..npen * nu).map(|k| r_eff[k % nu]).collect();
         let h = (gtwg(&cd.gamma, &w) + gtwg(&d_pen, &rbar)) * 2.0;
-        let mut g = DMatrix::zeros(4 * nv, nv);
+        // G = [I; -I; D; -D] with D the increment rows i = 1..N-1: the increment from the applied
+        // input (i = 0) bounds U(0) alone, so it is merged into U(0)'s box rows (same feasible set,
+        // 2 nu rows fewer)
+        let ninc = nv - nu;
+        let mut g = DMatrix::zeros(2 * nv + 2 * ninc, nv);
         g.view_mut((0, 0), (nv, nv)).fill_with_identity();
         g.view_mut((nv, 0), (nv, nv)).copy_from(&(-DMatrix::<f64>::identity(nv, nv)));
-        g.view_mut((2 * nv, 0), (nv, nv)).copy_from(&d_all);
-        g.view_mut((3 * nv, 0), (nv, nv)).copy_from(&(-&d_all));
+        g.view_mut((2 * nv, 0), (ninc, nv)).copy_from(&d_all.rows(nu, ninc));
+        g.view_mut((2 * nv + ninc, 0), (ninc, nv)).copy_from(&(-d_all.rows(nu, ninc)));
         let qp = DenseQp::new(nv, &g, spec.max_iter, spec.tol);
         Self { spec, r_eff, cd, h, d_pen, g, qp }
     }
@@ -110,14 +114,22 @@ impl Lmpc {
             }
             q -= self.d_pen.transpose() * rd0 * 2.0;
         }
-        let mut hb = DVector::zeros(4 * nv);
+        // rows as in `new`: box (U(0)'s intersected with |U(0) - U(-1)| <= dU_max), then the
+        // increments i = 1..N-1
+        let ninc = nv - nu;
+        let mut hb = DVector::zeros(2 * nv + 2 * ninc);
         for k in 0..nv {
             let j = k % nu;
-            hb[k] = self.spec.u_max[j];
-            hb[nv + k] = -self.spec.u_min[j];
-            let d0 = if k < nu { up[j] } else { 0.0 };
-            hb[2 * nv + k] = self.spec.du_max[j] + d0;
-            hb[3 * nv + k] = self.spec.du_max[j] - d0;
+            let (lo, hi, du) = (self.spec.u_min[j], self.spec.u_max[j], self.spec.du_max[j]);
+            if k < nu {
+                hb[k] = hi.min(up[j] + du);
+                hb[nv + k] = -lo.max(up[j] - du);
+            } else {
+                hb[k] = hi;
+                hb[nv + k] = -lo;
+                hb[2 * nv + k - nu] = du;
+                hb[2 * nv + ninc + k - nu] = du;
+            }
         }
         (q, hb)
     }
