@@ -61,6 +61,14 @@ impl PlanarDmpc {
         let hb = DVector::from_fn(2 * nv, |i, _| u_max[i % 3]);
         let mut me = Self { n, t, q, p, r, u_max, qp: DenseQp::new(nv, &g, max_iter, tol), canonical_h: DMatrix::zeros(0, 0), hb };
         me.canonical_h = me.hessian(0.0).0;
+        // H's structural pattern over every heading (Remark 1: H depends on psi through J(psi));
+        // the entries are trigonometric polynomials in psi, so their union of nonzeros over a few
+        // generic headings is the structure (dw couples only with itself: the yaw rows)
+        let mut pattern = me.canonical_h.abs();
+        for psi in [0.3, 0.7, 1.3, 2.1, 2.9, -0.5, -1.7, -2.6] {
+            pattern += me.hessian(psi).0.abs();
+        }
+        me.qp = DenseQp::with_pattern(nv, &g, Some(&pattern), max_iter, tol);
         me
     }
 

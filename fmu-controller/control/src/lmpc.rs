@@ -74,7 +74,9 @@ impl Lmpc {
         g.view_mut((nv, 0), (nv, nv)).copy_from(&(-DMatrix::<f64>::identity(nv, nv)));
         g.view_mut((2 * nv, 0), (ninc, nv)).copy_from(&d_all.rows(nu, ninc));
         g.view_mut((2 * nv + ninc, 0), (ninc, nv)).copy_from(&(-d_all.rows(nu, ninc)));
-        let qp = DenseQp::new(nv, &g, spec.max_iter, spec.tol);
+        // H is constant: its own nonzeros are the pattern (with the diagonal A, B of eqs. 28-29
+        // the input channels decouple, H is block diagonal per channel after permutation)
+        let qp = DenseQp::with_pattern(nv, &g, Some(&h), spec.max_iter, spec.tol);
         Self { spec, r_eff, cd, h, d_pen, g, qp }
     }
 

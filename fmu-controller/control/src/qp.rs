@@ -55,7 +55,9 @@ pub struct QpSolution {
     pub iterations: u32,
 }
 
-/// A QP of fixed size and fixed constraint matrix G; H, q, h change between solves.
+/// A QP of fixed size and fixed constraint matrix G; H, q, h change between solves. H is passed
+/// dense; clarabel sees only its sparsity pattern (fixed at construction), so structural zeros
+/// (decoupled input channels) cost nothing in the KKT factorization.
 pub struct DenseQp {
     n: usize,
     g: CscMatrix<f64>,
@@ -63,15 +65,21 @@ pub struct DenseQp {
     settings: DefaultSettings<f64>,
     solver: Option<DefaultSolver<f64>>,
     vals: Vec<f64>,
+    /// H's pattern values last given to the solver (update_P skipped when unchanged).
+    last_vals: Vec<f64>,
 }
 
-fn upper_dense_pattern(n: usize) -> CscMatrix<f64> {
+/// The upper triangle of H's sparsity pattern: the diagonal and every (i, j) where `pattern` or
+/// its transpose is nonzero (`None`: dense).
+fn upper_pattern(n: usize, pattern: Option<&DMatrix<f64>>) -> CscMatrix<f64> {
     let mut colptr = Vec::with_capacity(n + 1);
     let mut rowval = Vec::with_capacity(n * (n + 1) / 2);
     colptr.push(0);
     for j in 0..n {
         for i in 0..=j {
-            rowval.push(i);
+            if i == j || pattern.is_none_or(|p| p[(i, j)] != 0.0 || p[(j, i)] != 0.0) {
+                rowval.push(i);
+            }
         }
         colptr.push(rowval.len());
     }
@@ -99,6 +107,13 @@ fn dense_to_csc(m: &DMatrix<f64>) -> CscMatrix<f64> {
 impl DenseQp {
     /// A QP with n variables and the constant constraint matrix G (rows = inequalities).
     pub fn new(n: usize, g: &DMatrix<f64>, max_iter: u32, tol: f64) -> Self {
+        Self::with_pattern(n, g, None, max_iter, tol)
+    }
+
+    /// As `new`, with H's sparsity pattern: the nonzeros of `pattern` (symmetrized, diagonal
+    /// always included). Every H given to `solve` must be zero outside it (else the solve is
+    /// refused with STATUS_SETUP_ERROR).
+    pub fn with_pattern(n: usize, g: &DMatrix<f64>, pattern: Option<&DMatrix<f64>>, max_iter: u32, tol: f64) -> Self {
         assert_eq!(g.ncols(), n);
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
@@ -112,7 +127,7 @@ impl DenseQp {
             .iterative_refinement_enable(ITERATIVE_REFINEMENT)
             .build()
             .expect("valid clarabel settings");
-        Self { n, g: dense_to_csc(g), h_pattern: upper_dense_pattern(n), settings, solver: None, vals: Vec::new() }
+        Self { n, g: dense_to_csc(g), h_pattern: upper_pattern(n, pattern), settings, solver: None, vals: Vec::new(), last_vals: Vec::new() }
     }
 
     pub fn n(&self) -> usize {
@@ -123,13 +138,25 @@ impl DenseQp {
         self.g.m
     }
 
-    fn upper_vals(&mut self, h: &DMatrix<f64>) {
+    /// H's upper-triangle values on the pattern (symmetrized); false if H is nonzero outside it.
+    fn upper_vals(&mut self, h: &DMatrix<f64>) -> bool {
         self.vals.clear();
+        let p = &self.h_pattern;
+        let mut inside = true;
         for j in 0..self.n {
+            let rows = &p.rowval[p.colptr[j]..p.colptr[j + 1]];
+            let mut next = 0;
             for i in 0..=j {
-                self.vals.push(0.5 * (h[(i, j)] + h[(j, i)]));
+                let v = 0.5 * (h[(i, j)] + h[(j, i)]);
+                if rows.get(next) == Some(&i) {
+                    self.vals.push(v);
+                    next += 1;
+                } else if v != 0.0 {
+                    inside = false;
+                }
             }
         }
+        inside
     }
 
     /// Solve with H (symmetric positive semidefinite), q, h. `canonical_h` is used once to build
@@ -146,9 +173,12 @@ impl DenseQp {
             iterations: 0,
         };
         if self.solver.is_none() {
-            self.upper_vals(canonical_h);
+            if !self.upper_vals(canonical_h) {
+                return fail(t0, self.n);
+            }
             let mut p = self.h_pattern.clone();
             p.nzval.copy_from_slice(&self.vals);
+            self.last_vals.clone_from(&self.vals);
             let zq = vec![0.0; self.n];
             let cones = [SupportedConeT::NonnegativeConeT(m)];
             let b0: Vec<f64> = hb.iter().map(|v| v.abs().max(1.0)).collect();
@@ -157,10 +187,18 @@ impl DenseQp {
                 Err(_) => return fail(t0, self.n),
             }
         }
-        self.upper_vals(h);
-        let solver = self.solver.as_mut().expect("built above");
-        if solver.update_P(&self.vals).is_err() || solver.update_q(&q.as_slice().to_vec()).is_err() || solver.update_b(&hb.as_slice().to_vec()).is_err() {
+        if !self.upper_vals(h) {
             return fail(t0, self.n);
+        }
+        let solver = self.solver.as_mut().expect("built above");
+        // the same P as in the solver already (the LMPC's constant H): no update needed
+        let p_same = self.vals == self.last_vals;
+        if (!p_same && solver.update_P(&self.vals).is_err()) || solver.update_q(&q.as_slice().to_vec()).is_err() || solver.update_b(&hb.as_slice().to_vec()).is_err() {
+            self.last_vals.clear();
+            return fail(t0, self.n);
+        }
+        if !p_same {
+            self.last_vals.clone_from(&self.vals);
         }
         solver.solve();
         let status = status_code(solver.solution.status);
@@ -172,5 +210,38 @@ impl DenseQp {
             seconds: t0.elapsed().as_secs_f64(),
             iterations: solver.info.iterations,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The sparse pattern gives the dense solution; an H nonzero outside the pattern is refused.
+    #[test]
+    fn pattern_solves_like_dense_and_refuses_off_pattern() {
+        let n = 4;
+        let g = DMatrix::<f64>::identity(n, n);
+        // two decoupled 2x2 blocks
+        let h = DMatrix::from_row_slice(4, 4, &[4.0, 1.0, 0.0, 0.0, 1.0, 3.0, 0.0, 0.0, 0.0, 0.0, 2.0, 0.5, 0.0, 0.0, 0.5, 5.0]);
+        let q = DVector::from_row_slice(&[-1.0, 2.0, -3.0, 1.0]);
+        let hb = DVector::from_element(n, 0.2);
+        let mut dense = DenseQp::new(n, &g, 100, 1e-9);
+        let mut sparse = DenseQp::with_pattern(n, &g, Some(&h), 100, 1e-9);
+        assert_eq!(sparse.h_pattern.nzval.len(), 6);
+        let (a, b) = (dense.solve(&h, &h, &q, &hb), sparse.solve(&h, &h, &q, &hb));
+        assert_eq!((a.status, b.status), (1, 1));
+        for i in 0..n {
+            assert!((a.x[i] - b.x[i]).abs() < 1e-7, "{:?} {:?}", a.x, b.x);
+        }
+        // the same H again (update_P skipped) gives the same solution bit for bit
+        let c = sparse.solve(&h, &h, &q, &hb);
+        assert_eq!(b.x, c.x);
+        let mut h2 = h.clone();
+        h2[(0, 3)] = 0.1;
+        h2[(3, 0)] = 0.1;
+        assert_eq!(sparse.solve(&h, &h2, &q, &hb).status, STATUS_SETUP_ERROR);
+        // and recovers on a valid H
+        assert_eq!(sparse.solve(&h, &h, &q, &hb).x, c.x);
     }
 }
