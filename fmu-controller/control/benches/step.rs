@@ -69,10 +69,15 @@ fn report() {
             }
         }
         let names = ["OCP 43 (DMPC MRT)", "OCP 44 (DMPC HROV)", "OCP 55 (TROV)", "OCP 58 (HROV)"];
+        // Table 9 (avg/max ms) lists the TROV (-2) and HROV (-3) OCPs of each variant; the DMPC is not timed there
+        let paper: [&str; 4] = match variant {
+            Variant::Lmpc => ["-", "-", "LMPC-2 12.14/15.85", "LMPC-3 13.14/15.85"],
+            Variant::Mpc => ["-", "-", "MPC-2 11.38/14.74", "MPC-3 12.87/15.21"],
+        };
         for i in 0..4 {
             let mean = ocp[i].iter().sum::<f64>() / 3000.0;
-            println!("{variant:?} {:20} median {:.3} ms  p99 {:.3} ms  mean {:.3} ms  max {:.3} ms  iterations median {}", names[i],
-                pct(&mut ocp[i], 0.5) * 1e3, pct(&mut ocp[i], 0.99) * 1e3, mean * 1e3, pct(&mut ocp[i], 1.0) * 1e3, pct(&mut its[i], 0.5));
+            println!("{variant:?} {:20} median {:.3} ms  p99 {:.3} ms  mean {:.3} ms  max {:.3} ms  iterations median {}  | paper Table 9 avg/max ms: {}", names[i],
+                pct(&mut ocp[i], 0.5) * 1e3, pct(&mut ocp[i], 0.99) * 1e3, mean * 1e3, pct(&mut ocp[i], 1.0) * 1e3, pct(&mut its[i], 0.5), paper[i]);
         }
         println!("{variant:?} whole step           median {:.3} ms  p99 {:.3} ms  max {:.3} ms  (target median <= 0.5 ms)",
             pct(&mut whole, 0.5) * 1e3, pct(&mut whole, 0.99) * 1e3, pct(&mut whole, 1.0) * 1e3);

@@ -345,13 +345,13 @@ impl Controller {
                 let applied2 = if delayed { self.state.tau2_last.map(|_| self.state.tau2_last2.unwrap_or([0.0; 3])) } else { self.state.tau2_last };
                 let applied3 = if delayed { self.state.tau3_last.map(|_| self.state.tau3_last2.unwrap_or([0.0; 4])) } else { self.state.tau3_last };
                 if let (Some(x2p), Some(t2p)) = (self.state.x2_prev, applied2) {
-                    let (ax, bu) = (cache.lmpc2.spec.a.clone() * nalgebra::DVector::from_row_slice(&x2p), cache.lmpc2.spec.b.clone() * nalgebra::DVector::from_row_slice(&t2p));
+                    let (ax, bu) = (&cache.lmpc2.spec.a * nalgebra::DVector::from_row_slice(&x2p), &cache.lmpc2.spec.b * nalgebra::DVector::from_row_slice(&t2p));
                     let f = measured_f(&x2, ax.as_slice(), bu.as_slice());
                     out.f_tilde2.copy_from_slice(&f);
                     self.state.learner2.record(Sample { s: [&x2p[..], &t2p[..]].concat(), f });
                 }
                 if let (Some(x3p), Some(t3p)) = (self.state.x3_prev, applied3) {
-                    let (ax, bu) = (cache.lmpc3.spec.a.clone() * nalgebra::DVector::from_row_slice(&x3p), cache.lmpc3.spec.b.clone() * nalgebra::DVector::from_row_slice(&t3p));
+                    let (ax, bu) = (&cache.lmpc3.spec.a * nalgebra::DVector::from_row_slice(&x3p), &cache.lmpc3.spec.b * nalgebra::DVector::from_row_slice(&t3p));
                     let f = measured_f(&x3, ax.as_slice(), bu.as_slice());
                     out.f_tilde3.copy_from_slice(&f);
                     self.state.learner3.record(Sample { s: [&x3p[..], &t3p[..]].concat(), f });
