@@ -8,24 +8,16 @@ communication points 0, h, ..., 150 s.
 """
 from __future__ import annotations
 
-import ctypes
 import math
-import threading
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pytest
-from fmpy import calloc, extract, free, read_model_description
-from fmpy.fmi2 import (
-    FMU2Slave,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-)
-from fmpy.logging import addLoggerProxy
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import FMU2Slave
+from fmi_log import Log
 
 CONTROLLERS = ("rdmv_lmpc", "rdmv_mpc")
 DURATION = 150.0
@@ -46,30 +38,6 @@ MPC_PATH_BOUND = 50.0
 
 
 # --------------------------------------------------------------------------- FMUs
-
-
-@dataclass
-class Log:
-    """The FMUs' log messages, through fmpy's native printf proxy."""
-
-    records: list[tuple[str, int, str, str]] = field(default_factory=list)
-
-    def __post_init__(self):
-        self.lock = threading.Lock()
-        cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(self._log)
-        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        addLoggerProxy(ctypes.byref(cb))
-        self.callbacks = cb
-
-    def _log(self, env, instance, status, category, message):
-        dec = lambda b: b.decode("utf-8", "replace") if b else ""
-        with self.lock:
-            self.records.append((dec(instance), status, dec(category), dec(message)))
-
-    def problems(self, min_status: int = 1):
-        return [r for r in self.records if r[1] >= min_status]
 
 
 class Fmu:

@@ -9,21 +9,14 @@ import ctypes
 import math
 import threading
 import zipfile
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 import pytest
-from fmpy import calloc, extract, free, read_model_description, simulate_fmu
+from fmpy import extract, read_model_description, simulate_fmu
 from fmpy.fmi1 import FMICallException
-from fmpy.fmi2 import (
-    FMU2Slave,
-    fmi2CallbackAllocateMemoryTYPE,
-    fmi2CallbackFreeMemoryTYPE,
-    fmi2CallbackFunctions,
-    fmi2CallbackLoggerTYPE,
-)
-from fmpy.logging import addLoggerProxy
+from fmpy.fmi2 import FMU2Slave
+from fmi_log import Log
 from fmpy.validation import validate_fmu
 
 FMI2_ERROR = 3
@@ -31,38 +24,6 @@ BASE_TYPE = {"Real": "Real", "Integer": "Integer", "Enumeration": "Integer", "Bo
 
 
 # --------------------------------------------------------------------------- helpers
-
-
-@dataclass
-class Record:
-    instance: str
-    status: int
-    category: str
-    message: str
-
-
-@dataclass
-class Log:
-    """Collects the FMU's log messages through fmpy's native printf proxy."""
-
-    records: list[Record] = field(default_factory=list)
-
-    def __post_init__(self):
-        self.lock = threading.Lock()
-        cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(self._log)
-        cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        addLoggerProxy(ctypes.byref(cb))
-        self.callbacks = cb
-
-    def _log(self, env, instance, status, category, message):
-        dec = lambda b: b.decode("utf-8", "replace") if b else ""
-        with self.lock:
-            self.records.append(Record(dec(instance), status, dec(category), dec(message)))
-
-    def errors_since(self, n: int) -> list[Record]:
-        return [r for r in self.records[n:] if r.status >= FMI2_ERROR]
 
 
 class Fmu:
