@@ -4,12 +4,10 @@
 //! rate (eq. 45: an increment on the measured r), and an OCP-58-like LMPC (cost 56, constraint 57)
 //! tracking (u, v, r, z) -> (0, 0, r_bar, z_r) with the KI-learned f_hat (eqs. 47-52).
 //!
-//! Our choices (the paper gives neither the ROV of [38] nor its references):
-//! - plant: the HROV of eqs. 23, 29, 33 with T_link = 0 (no link), the 10 % mismatch on the
-//!   hydrodynamics, explicit-Euler substeps like the RDMV plant; state (u, v, r, w, z, psi);
-//! - current: eq. 76's h_e2 terms on surge, sway, yaw (with the ROV's own u, v, r) and h_e3 on
-//!   heave ("complex unknown external ocean current"), noise as Section 4 (T*[-0.05, 0.05], heave
-//!   T*[-0.01, 0.01]);
+//! The plant (the HROV of eqs. 23, 29, 33 with T_link = 0, current and noise) is
+//! `rdmv_plant::single_rov`; this module holds the controller and the cross-check loop [`run`].
+//!
+//! Our choices (the paper gives neither the ROV of [38] nor its references; CONTROLLER.md):
 //! - references: z_r = z_amp sin(z_omega t) (default 0.5 m, 0.05 rad/s) and
 //!   psi_r = atan(0.25 cos(0.05 t)) (the heading of eq. 77's path);
 //! - weights: Table 4's HROV LMPC (Q_n3, P_n3, Q_z, P_z, R_n3), the MRT DMPC's yaw weights
@@ -20,95 +18,22 @@ use crate::lmpc::{fallback_input, Lmpc, LmpcSpec};
 use crate::params::{ControlParams, Variant};
 use crate::qp::status_usable;
 use nalgebra::{DMatrix, DVector};
-use rdmv_plant::disturbance::{current_hrov, current_trov, Case, NoiseSource};
+use serde::{Deserialize, Serialize};
+use rdmv_plant::disturbance::Case;
 use rdmv_plant::hrov;
 use rdmv_plant::params::PlantParams;
 
-/// Indices of the single ROV's state.
-pub const U: usize = 0;
-pub const V: usize = 1;
-pub const R: usize = 2;
-pub const W: usize = 3;
-pub const Z: usize = 4;
-pub const PSI: usize = 5;
-
-/// The single ROV's plant (the HROV without the link).
-pub struct SingleRovPlant {
-    pub p: PlantParams,
-    pub case: Case,
-    pub x: [f64; 6],
-    pub t: f64,
-    noise: NoiseSource,
-    w: [f64; 4],
-}
-
-impl SingleRovPlant {
-    pub fn new(p: PlantParams, case: Case, seed: u64, x0: [f64; 6]) -> Self {
-        let mut noise = NoiseSource::new(seed);
-        let (_, w3) = noise.draw(&p, case);
-        Self { p, case, x: x0, t: 0.0, noise, w: [w3[0], w3[1], w3[2], w3[3]] }
-    }
-
-    /// Nonlinear hydrodynamics g (eq. 33 with T_link = 0) on (u, v, r, w).
-    pub fn hydro(p: &PlantParams, x: &[f64]) -> [f64; 4] {
-        hrov::forces(p, x[U], x[V], x[R], x[W], 0.0, 0.0, 0.0, x[PSI]).hydro
-    }
-
-    /// The current accelerations on (u, v, r, w) (our choice, module doc).
-    pub fn current(&self, x: &[f64], t: f64) -> [f64; 4] {
-        if !self.case.has_current() {
-            return [0.0; 4];
-        }
-        let a = current_trov(&self.p, x[U], x[V], x[R], t);
-        let b = current_hrov(&self.p, x[W], t);
-        [a[0], a[1], a[2], b[3]]
-    }
-
-    fn rhs(&self, x: &[f64; 6], t: f64, tau: &[f64; 4]) -> [f64; 6] {
-        let p = &self.p;
-        let m = hrov::mass(p);
-        let d = hrov::linear_damping(p);
-        let g = Self::hydro(p, x);
-        let he = self.current(x, t);
-        // rows (u, v, r, w); inputs (FX, FY, FZ, TN): FX -> u, FY -> v, TN -> r, FZ -> w
-        let f_in = [tau[0], tau[1], tau[3], tau[2]];
-        let rows = [U, V, R, W];
-        let mut dx = [0.0; 6];
-        for i in 0..4 {
-            let xi = x[rows[i]];
-            dx[rows[i]] = (d[i] * xi + (1.0 + p.mismatch) * g[i] + f_in[i]) / m[i] + he[i] + self.w[i] / p.t_period;
-        }
-        dx[Z] = x[W];
-        dx[PSI] = x[R];
-        dx
-    }
-
-    /// One period T with the input held, Euler substeps <= `substep`; draws the next noise.
-    pub fn step(&mut self, tau: &[f64; 4]) {
-        let tp = self.p.t_period;
-        let n = ((tp / self.p.substep) - 1e-9).ceil().max(1.0) as usize;
-        let hs = tp / n as f64;
-        for i in 0..n {
-            let dx = self.rhs(&self.x, self.t + i as f64 * hs, tau);
-            for j in 0..6 {
-                self.x[j] += hs * dx[j];
-            }
-        }
-        self.t += tp;
-        let (_, w3) = self.noise.draw(&self.p, self.case);
-        self.w = [w3[0], w3[1], w3[2], w3[3]];
-    }
-}
+pub use rdmv_plant::single_rov::{SingleRovPlant, PSI, R, U, V, W, Z};
 
 /// The learned term: KI (LMPC), the nominal g (MPC of eq. 78) or nothing.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Model {
     Ki,
     Nominal,
 }
 
 /// References of the single-ROV scenario (module doc).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SingleRovRef {
     pub z_amp: f64,
     pub z_omega: f64,
@@ -124,14 +49,14 @@ impl SingleRovRef {
 }
 
 /// The single ROV's controller: yaw planner (OCP 43-like) + LMPC (OCP 58-like) with KI.
+///
+/// Serializable (the FMU's state): the QP objects are a cache rebuilt from the parameters.
+#[derive(Serialize, Deserialize)]
 pub struct SingleRovController {
     pub model: Model,
     pub reference: SingleRovRef,
-    planner: Lmpc,
-    lmpc: Lmpc,
-    /// A3, B3 of eq. 29 (the KI's eq. 47)
-    a5: DMatrix<f64>,
-    b5: DMatrix<f64>,
+    #[serde(skip)]
+    cache: Option<Box<Cache>>,
     ki: KiWindow,
     p: PlantParams,
     t_n: f64,
@@ -141,12 +66,38 @@ pub struct SingleRovController {
     pub fallbacks: u64,
 }
 
+/// The QPs and model matrices: derived from the parameters, never serialized.
+struct Cache {
+    planner: Lmpc,
+    lmpc: Lmpc,
+    /// A3, B3 of eq. 29 (the KI's eq. 47)
+    a5: DMatrix<f64>,
+    b5: DMatrix<f64>,
+}
+
+impl Clone for SingleRovController {
+    fn clone(&self) -> Self {
+        Self {
+            model: self.model,
+            reference: self.reference,
+            cache: None,
+            ki: self.ki.clone(),
+            p: self.p.clone(),
+            t_n: self.t_n,
+            x_prev: self.x_prev,
+            tau_last: self.tau_last,
+            plan: self.plan.clone(),
+            fallbacks: self.fallbacks,
+        }
+    }
+}
+
 fn dm<const A: usize, const B: usize>(m: &nalgebra::SMatrix<f64, A, B>) -> DMatrix<f64> {
     DMatrix::from_fn(A, B, |i, j| m[(i, j)])
 }
 
-impl SingleRovController {
-    pub fn new(model: Model, plant: PlantParams, reference: SingleRovRef) -> Self {
+impl Cache {
+    fn new(plant: &PlantParams) -> Self {
         let c = ControlParams::defaults(Variant::Lmpc);
         // planner state (psi, psi_r): the reference advances by the f entry T psi_r' (held over
         // the horizon = linear extrapolation of psi_r), tracked output psi - psi_r -> 0
@@ -169,7 +120,7 @@ impl SingleRovController {
         // cost 56's e_z. z_r is held over the horizon at z_r(t + T) (OCP 58's constant z_r): its
         // f entry is 0. Extrapolating it like psi_r (f entry T z_r') made the heave loop oscillate
         // (depth avg 0.13 m, seed 1): not kept.
-        let (a3, b3) = rdmv_plant::nominal::hrov_ab(&plant, c.t_n);
+        let (a3, b3) = rdmv_plant::nominal::hrov_ab(plant, c.t_n);
         let mut a6 = DMatrix::identity(6, 6);
         let mut b6 = DMatrix::zeros(6, 4);
         for i in 0..5 {
@@ -200,13 +151,17 @@ impl SingleRovController {
             max_iter: c.qp_max_iter,
             tol: c.qp_tol,
         });
+        Cache { planner, lmpc, a5: dm(&a3), b5: dm(&b3) }
+    }
+}
+
+impl SingleRovController {
+    pub fn new(model: Model, plant: PlantParams, reference: SingleRovRef) -> Self {
+        let c = ControlParams::defaults(Variant::Lmpc);
         Self {
             model,
             reference,
-            planner,
-            lmpc,
-            a5: dm(&a3),
-            b5: dm(&b3),
+            cache: Some(Box::new(Cache::new(&plant))),
             ki: KiWindow::new(c.n_ki3, c.l_n3, c.e_bar3),
             p: plant,
             t_n: c.t_n,
@@ -219,17 +174,25 @@ impl SingleRovController {
 
     /// One sample at time t with the measured state (u, v, r, w, z, psi): the input tau.
     pub fn step(&mut self, t: f64, x: &[f64; 6]) -> [f64; 4] {
+        let mut cache = self.cache.take().unwrap_or_else(|| Box::new(Cache::new(&self.p)));
+        let tau = self.step_with(&mut cache, t, x);
+        self.cache = Some(cache);
+        tau
+    }
+
+    /// The sample of [`Self::step`] with the QP objects at hand.
+    fn step_with(&mut self, cache: &mut Cache, t: f64, x: &[f64; 6]) -> [f64; 4] {
         // virtual yaw rate (eq. 45 form: the planner's first input, an increment on measured r)
         let h = self.t_n;
         let dpsi_r = self.reference.psi(t + h) - self.reference.psi(t);
-        let (pl, sol) = self.planner.solve(&[x[PSI], self.reference.psi(t)], &[0.0, dpsi_r], &[0.0], &[x[R]]);
+        let (pl, sol) = cache.planner.solve(&[x[PSI], self.reference.psi(t)], &[0.0, dpsi_r], &[0.0], &[x[R]]);
         let r_bar = if status_usable(sol.status) { pl[0][0] } else { x[R] };
         let x5 = [x[U], x[V], x[R], x[W], x[Z]];
         let f = match self.model {
             Model::Ki => {
                 if let Some(xp) = self.x_prev {
-                    let ax = &self.a5 * DVector::from_row_slice(&xp);
-                    let bu = &self.b5 * DVector::from_row_slice(&self.tau_last);
+                    let ax = &cache.a5 * DVector::from_row_slice(&xp);
+                    let bu = &cache.b5 * DVector::from_row_slice(&self.tau_last);
                     let ft = measured_f(&x5, ax.as_slice(), bu.as_slice());
                     self.ki.record(Sample { s: [&xp[..], &self.tau_last[..]].concat(), f: ft });
                 }
@@ -246,7 +209,7 @@ impl SingleRovController {
         let x6 = [x5[0], x5[1], x5[2], x5[3], x5[4], self.reference.z(t + h)];
         let f6 = [f[0], f[1], f[2], f[3], f[4], 0.0];
         let y = [0.0, 0.0, r_bar, 0.0];
-        let (plan, sol) = self.lmpc.solve(&x6, &f6, &y, &self.tau_last);
+        let (plan, sol) = cache.lmpc.solve(&x6, &f6, &y, &self.tau_last);
         let c = ControlParams::defaults(Variant::Lmpc);
         let tau: Vec<f64> = if status_usable(sol.status) && plan[0].iter().all(|v| v.is_finite()) {
             let u = plan[0].clone();

@@ -8,6 +8,7 @@ pub mod nominal;
 pub mod outputs;
 pub mod params;
 pub mod plant;
+pub mod single_rov;
 pub mod soil;
 pub mod trov;
 
