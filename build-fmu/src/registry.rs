@@ -18,4 +18,6 @@ pub const FMUS: &[Fmu] = &[
     Fmu { package: "fmu-plant", lib: "rdmv_plant_fmu", description: tables::plant::description, docs: &["fmu-plant/MODEL.md"] },
     Fmu { package: "rdmv-lmpc", lib: "rdmv_lmpc", description: tables::controller::lmpc, docs: &["fmu-controller/CONTROLLER.md"] },
     Fmu { package: "rdmv-mpc", lib: "rdmv_mpc", description: tables::controller::mpc, docs: &["fmu-controller/CONTROLLER.md"] },
+    Fmu { package: "rdmv-single-rov", lib: "rdmv_single_rov", description: tables::single_rov::plant, docs: &["fmu-plant/MODEL.md"] },
+    Fmu { package: "rdmv-single-rov-lmpc", lib: "rdmv_single_rov_lmpc", description: tables::single_rov::controller, docs: &["fmu-controller/CONTROLLER.md"] },
 ];
