@@ -1,5 +1,6 @@
 """The learning results of the paper (issue 7) on our FMUs: Figs. 4-5 (f_hat vs the true and
-the measured f), Theorem 2's bound (eq. 70) at every step, Table 5 (enhanced vs comparative NPL).
+the measured f), Theorem 2's bound (eq. 70) at every step, Table 5 (enhanced vs comparative NPL), Table 2 (the
+single-ROV FMU pair, and its equality with the Rust loop rdmv_control::single_rov::run).
 
 The unit tests (alignment of the recorded rows, the LACKI port, the window distances) need no
 FMU. The FMU tests run the paper scenario (LMPC, OcdRan, 150 s, seed 1, Gauss-Seidel) once per
@@ -207,3 +208,64 @@ def test_table5_ki_cost_grows_with_the_samples(runs, tmp_path):
         print(f"system {sysn}: window {w}, distance {d}")
         assert w["final_samples"] == 5 and d["final_samples"] > w["final_samples"]
         assert w["per_call_s"] < d["per_call_s"]
+
+
+# ------------------------------------------------------------------ Table 2 (single ROV FMUs)
+
+def _single_rov_missing():
+    try:
+        for n in ("rdmv_single_rov", "rdmv_single_rov_lmpc"):
+            find_fmu(n)
+        return False
+    except CosimError:
+        return True
+
+
+single_rov_fmus = pytest.mark.skipif(_single_rov_missing(), reason="rdmv_single_rov(_lmpc).fmu absent: "
+                                     "build with `cargo run --release -p build-fmu`")
+
+
+@single_rov_fmus
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_table2_through_the_fmus(seed):
+    """Table 2 (Section 4.1): the single ROV under the current (OcdRan, 150 s, Gauss-Seidel), the
+    plant and controller FMUs coupled by names. Paper: depth avg < 0.01 m, max 0.01 m; yaw avg
+    0.05 deg (its max "0.01" < avg is a typo); the ROV of [38]: 0.04/0.05 m, 0.07/0.08 deg."""
+    lm = L.table2_stats(L.run_single_rov("lmpc", "OcdRan", seed))
+    mp = L.table2_stats(L.run_single_rov("mpc", "OcdRan", seed))
+    print(f"seed {seed}: LMPC {lm}; nominal MPC {mp}")
+    assert lm["fallbacks"] == 0
+    assert lm["depth_avg"] < 0.01 and lm["depth_max"] <= 0.01, lm
+    assert lm["yaw_avg_deg"] < 0.05, lm
+    assert lm["yaw_max_deg"] < 0.08, f"yaw max above [38]'s 0.08 deg: {lm}"
+    # the learned f_hat removes the current's yaw bias: 10x better than the nominal model (eq. 78)
+    assert lm["yaw_avg_deg"] * 10 < mp["yaw_avg_deg"], (lm, mp)
+
+
+@single_rov_fmus
+@pytest.mark.skipif(__import__("shutil").which("cargo") is None, reason="cargo absent")
+@pytest.mark.parametrize("z_amp", [0.5, 0.0])
+def test_table2_fmu_loop_equals_the_rust_run(tmp_path, z_amp):
+    """The FMU pair through the master is rdmv_control::single_rov::run: the trace of the example
+    table2 (its first seed's LMPC run, printed with 17 digits) equals the co-simulated one bit for
+    bit in z, z_r, psi, psi_r and the four inputs (the master's accumulated time differs from the
+    example's k T in the last bits only: the controller clocks on its grid k T_n)."""
+    import subprocess
+    duration = 30.0
+    trace = tmp_path / "rust.csv"
+    p = subprocess.run(["cargo", "run", "--release", "-q", "-p", "rdmv-control", "--example", "table2", "--",
+                        str(duration), "1", "2", str(trace), str(z_amp)], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr[-2000:]
+    rust = np.loadtxt(trace, delimiter=",", skiprows=1, ndmin=2)
+    r = L.run_single_rov("lmpc", "OcdRan", 1, duration, z_amp)
+    cols = ("rov.z", "ref.z", "rov.psi", "ref.psi", "tau.FX", "tau.FY", "tau.FZ", "tau.TN")
+    fmu = np.column_stack([r[c] for c in cols])[:-1]
+    assert rust.shape == (600, 9) and fmu.shape == (600, 8)
+    assert np.allclose(r.time[:-1], rust[:, 0], rtol=0, atol=1e-9)
+    for j, c in enumerate(cols):
+        assert np.array_equal(fmu[:, j], rust[:, j + 1]), f"{c}: max diff {np.abs(fmu[:, j] - rust[:, j + 1]).max()}"
+    # and the Table 2 figures of the example's printed row (4 decimals) are the runner's
+    row = next(ln for ln in p.stdout.splitlines() if ln.startswith("LMPC (KI) ours seed 1"))
+    st = L.table2_stats(r)
+    printed = [float(x) for x in row.split()[-5:-1]]
+    assert np.allclose(printed, [st["depth_avg"], st["depth_max"], st["yaw_avg_deg"], st["yaw_max_deg"]], atol=5.1e-5)
