@@ -61,7 +61,7 @@ pub unsafe fn instantiate<M: Model>(
             return Err("instanceName is NULL or empty".to_string());
         }
         let md = M::description();
-        let expected = md.guid();
+        let expected = guid_of(md);
         if fmu_guid.is_null() {
             return Err(format!("fmuGUID is NULL, expected {expected}"));
         }
@@ -90,6 +90,22 @@ pub unsafe fn instantiate<M: Model>(
         Ok(Err(msg)) => refuse(msg),
         Err(p) => refuse(format!("internal error (panic: {})", panic_message(&*p))),
     }
+}
+
+/// The GUID of a model's description, computed once per process: it hashes the whole XML,
+/// too slow to redo at every fmi2Instantiate. Descriptions are `'static`, so their address
+/// identifies them.
+fn guid_of(md: &'static model_description::ModelDescription) -> &'static str {
+    use std::sync::Mutex;
+    static CACHE: Mutex<Vec<(usize, &'static str)>> = Mutex::new(Vec::new());
+    let key = md as *const _ as usize;
+    let mut cache = CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((_, g)) = cache.iter().find(|(k, _)| *k == key) {
+        return g;
+    }
+    let g: &'static str = Box::leak(md.guid().into_boxed_str());
+    cache.push((key, g));
+    g
 }
 
 /// fmi2FreeInstance: frees everything the instance owns.
@@ -375,10 +391,18 @@ pub unsafe fn do_step<M: Model>(
                 inst.time
             ));
         }
+        // the Real values before the step: a step whose outputs come out non-finite is
+        // discarded with them restored, so a master never reads a NaN
+        let reals_before = inst.values.real.clone();
         let outcome = inst.model.do_step(&mut inst.values, current, h, &mut inst.log);
         let outcome = match outcome {
             StepOutcome::Ok | StepOutcome::Warning => match non_finite_output(inst) {
-                Some(name) => StepOutcome::Discard(format!("the model produced a non-finite output \"{name}\"")),
+                Some(name) => {
+                    inst.values.real = reals_before;
+                    StepOutcome::Discard(format!(
+                        "the model produced a non-finite output \"{name}\" (the outputs keep their values of t = {current})"
+                    ))
+                }
                 None => outcome,
             },
             other => other,

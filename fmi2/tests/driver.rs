@@ -89,9 +89,13 @@ fn model_error_is_fmi2_error_with_log() {
 fn a_nan_output_is_never_passed_on_as_ok() {
     let d = Driver::<Odd>::new(false).unwrap();
     d.init(0.0);
+    let y_before = d.get_real(&[Y]).unwrap()[0];
     assert_eq!(d.set_integer(&[MODE], &[3]), fmi2OK);
     assert_eq!(d.step(0.0, 1.0), fmi2Discard);
     assert!(d.logged("non-finite output \"y\""));
+    // the master reads the output of the last good point, never the NaN
+    let y = d.get_real(&[Y]).unwrap()[0];
+    assert!(y.is_finite() && y.to_bits() == y_before.to_bits(), "y = {y}, before {y_before}");
     let mut t = f64::NAN;
     let st = unsafe {
         fmi2::api::get_real_status::<Odd>(d.c, fmi2::ffi::fmi2StatusKind::fmi2LastSuccessfulTime as i32, &mut t)
