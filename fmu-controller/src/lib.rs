@@ -214,7 +214,7 @@ impl<S: Spec> Model for ControllerFmu<S> {
                 }
                 Err(e) => return StepOutcome::Error(format!("control sample at t = {t} refused: {e}")),
             }
-            self.k_next = ((t - self.t0) / ts + 1e-9).floor().max(0.0) as u64 + 1;
+            self.k_next = (((t - self.t0) / ts + 1e-9).floor().max(0.0) as u64).saturating_add(1);
         }
         // of the sample instants in (t, t + h], the last is taken at t + h (late if it lies before);
         // the others cannot see a measurement of their own: they are skipped

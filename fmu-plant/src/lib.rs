@@ -36,23 +36,6 @@ fn vrs() -> &'static Vrs {
     })
 }
 
-/// A step spans at most this many disturbance periods T (1e6 = 50,000 s at T = 0.05 s, about
-/// 10 s of computation): a longer one is discarded (the importer may retry shorter steps), so
-/// a huge finite h cannot hang the host in the plant's period loop.
-const MAX_PERIODS_PER_STEP: f64 = 1e6;
-/// Largest |t| / T: beyond it the period index k = floor(t / T) loses integer precision (and
-/// overflowed u64 at 1e300 s, looping the plant from t = 0), so such times are refused.
-const MAX_PERIOD_INDEX: f64 = (1u64 << 50) as f64;
-
-/// Refuses a time the plant's period grid cannot represent.
-fn check_time(t: f64, t_period: f64, what: &str) -> Result<(), String> {
-    if (t / t_period).abs() <= MAX_PERIOD_INDEX {
-        Ok(())
-    } else {
-        Err(format!("{what} = {t} s is beyond {MAX_PERIOD_INDEX:e} disturbance periods T = {t_period} s"))
-    }
-}
-
 /// The plant FMU's model: `None` until initialization is done.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct PlantFmu {
@@ -99,16 +82,14 @@ impl Model for PlantFmu {
         // initial unknowns: the outputs at the initial state the parameters define, at the
         // start time (the current outputs of eq. 76 depend on it), as exit_initialization gives
         let mut plant = build(values)?;
-        check_time(values.real[vrs().time], plant.params().t_period, "start time")?;
-        plant.start_at(values.real[vrs().time]);
+        plant.start_at(values.real[vrs().time]).map_err(|e| e.0)?;
         write_outputs(&plant, values);
         Ok(())
     }
 
     fn exit_initialization(&mut self, values: &mut Values, start_time: f64, log: &mut dyn Log) -> Result<(), String> {
         let mut plant = build(values)?;
-        check_time(start_time, plant.params().t_period, "start time")?;
-        plant.start_at(start_time);
+        plant.start_at(start_time).map_err(|e| e.0)?;
         write_outputs(&plant, values);
         log.log(
             Severity::Ok,
@@ -119,20 +100,10 @@ impl Model for PlantFmu {
         Ok(())
     }
 
-    fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &mut dyn Log) -> StepOutcome {
+    fn do_step(&mut self, values: &mut Values, _t: f64, h: f64, log: &mut dyn Log) -> StepOutcome {
         let Some(plant) = self.plant.as_mut() else {
             return StepOutcome::Error("plant not initialized".into());
         };
-        let tp = plant.params().t_period;
-        if h / tp > MAX_PERIODS_PER_STEP {
-            let why = format!("step h = {h} s spans more than {MAX_PERIODS_PER_STEP:e} disturbance periods T = {tp} s; use shorter steps");
-            log.log(Severity::Discard, "logPhysics", &format!("step refused, state kept: {why}"));
-            return StepOutcome::Discard(why);
-        }
-        if let Err(why) = check_time(t + h, tp, "step end") {
-            log.log(Severity::Discard, "logPhysics", &format!("step refused, state kept: {why}"));
-            return StepOutcome::Discard(why);
-        }
         let u = vrs().inputs.map(|vr| values.real[vr]);
         let tau2 = [u[0], u[1], u[2]];
         let tau3 = [u[3], u[4], u[5], u[6]];

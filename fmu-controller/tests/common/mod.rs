@@ -130,7 +130,7 @@ pub fn gs_step<C: Model>(p: &PlantDrv, c: &Ctl<C>, t: f64, h: f64) -> (fmi2Statu
 pub fn direct(variant: Variant, case: Case, t0: f64, h: f64, steps: usize) -> Vec<([f64; 22], [f64; 7], Output)> {
     let pp = PlantParams::default();
     let mut plant = Plant::new(pp.clone(), case, 1, &Initial::from_params(&pp)).expect("plant");
-    plant.start_at(t0);
+    plant.start_at(t0).expect("start time on the grid");
     let mut ctl = Controller::new(variant, ControlParams::defaults(variant), pp).expect("controller");
     let mut out = Vec::with_capacity(steps);
     for k in 0..steps {

@@ -45,6 +45,23 @@ impl std::fmt::Display for PlantError {
 }
 impl std::error::Error for PlantError {}
 
+/// A step spans at most this many disturbance periods T (1e6 = 50,000 s at T = 0.05 s, about
+/// 10 s of computation): a longer one is refused, so a huge finite h cannot hang the caller in
+/// the period loop of `advance`.
+pub const MAX_PERIODS_PER_STEP: f64 = 1e6;
+/// Largest |t| / T: beyond it the period index k = floor(t / T) loses integer precision (and
+/// overflowed u64 at 1e300 s, restarting the period loop from t = 0), so such times are refused.
+pub const MAX_PERIOD_INDEX: f64 = (1u64 << 50) as f64;
+
+/// Refuses a time the plant's period grid cannot represent.
+fn check_time(t: f64, t_period: f64, what: &str) -> Result<(), PlantError> {
+    if (t / t_period).abs() <= MAX_PERIOD_INDEX {
+        Ok(())
+    } else {
+        Err(PlantError(format!("{what} = {t} s is beyond {MAX_PERIOD_INDEX:e} disturbance periods T = {t_period} s")))
+    }
+}
+
 /// Initial state (parameters `init.*`): the MRT's pose and speed, the frame angle and the
 /// sinkage; the TROV, the HROV and the link follow consistently (HROV straight above the MRT,
 /// moving with it, at the tension that holds the sinkage).
@@ -199,13 +216,16 @@ impl Plant {
 
     /// Move the plant's clock to `t0` (a simulation that starts at t0 != 0): the current of
     /// eq. 76 depends on absolute time, and the noise periods stay on the grid k*T.
-    pub fn start_at(&mut self, t0: f64) {
+    /// Refuses a time the period grid cannot represent (see [`MAX_PERIOD_INDEX`]).
+    pub fn start_at(&mut self, t0: f64) -> Result<(), PlantError> {
+        check_time(t0, self.params.t_period, "start time")?;
         self.t = t0;
         // a start on the period grid begins a period, whatever the rounding of t0 / T
         // (the same 1e-9 tolerance `advance` uses for period boundaries)
         let q = t0 / self.params.t_period;
         let k = if (q - q.round()).abs() <= 1e-9 { q.round() } else { q.floor() };
         self.k = k.max(0.0) as u64;
+        Ok(())
     }
 
     pub fn params(&self) -> &PlantParams {
@@ -266,6 +286,13 @@ impl Plant {
         if !(h.is_finite() && h > 0.0) {
             return Err(PlantError(format!("step size h = {h} must be finite and > 0")));
         }
+        let tp = self.params.t_period;
+        if h / tp > MAX_PERIODS_PER_STEP {
+            return Err(PlantError(format!(
+                "step h = {h} s spans more than {MAX_PERIODS_PER_STEP:e} disturbance periods T = {tp} s; use shorter steps"
+            )));
+        }
+        check_time(self.t + h, tp, "step end")?;
         if !tau2.iter().chain(tau3.iter()).all(|v| v.is_finite()) {
             return Err(PlantError(format!("non-finite input tau2 = {tau2:?}, tau3 = {tau3:?}")));
         }

@@ -67,7 +67,7 @@ impl Setup {
     pub fn plant(&self, t0: f64) -> Plant {
         let p = self.params();
         let mut pl = Plant::new(p.clone(), self.case, self.seed as u64, &Initial::from_params(&p)).expect("valid plant");
-        pl.start_at(t0);
+        pl.start_at(t0).expect("start time on the grid");
         pl
     }
     /// Writes the parameters into an instantiated FMU.
