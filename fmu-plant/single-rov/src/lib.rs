@@ -36,6 +36,8 @@ fn vrs() -> &'static Vrs {
 
 /// A step spans at most this many periods T (50,000 s at T = 0.05 s): a longer one is discarded.
 const MAX_PERIODS_PER_STEP: f64 = 1e6;
+/// At most this many Euler substeps per period T (a tiny `substep` would hang the host).
+const MAX_SUBSTEPS: f64 = 1e5;
 /// Communication points must lie on the period grid within this fraction of T.
 const GRID_TOL: f64 = 1e-9;
 
@@ -52,6 +54,9 @@ fn build(values: &Values, start_time: f64) -> Result<SingleRovPlant, String> {
         values.real[v.params[i]]
     });
     params.validate()?;
+    if params.t_period / params.substep > MAX_SUBSTEPS {
+        return Err(format!("T / substep = {} / {} exceeds {MAX_SUBSTEPS:e} substeps per period", params.t_period, params.substep));
+    }
     let case = Case::from_code(values.integer[v.case] as i64)?;
     let seed = values.integer[v.seed];
     if seed < 0 {
