@@ -1,4 +1,4 @@
-//! Prints the parameter and output tables of MODEL.md (cargo run --example param_table).
+//! Prints the parameter and output tables of MODEL.md (cargo run -p rdmv-plant --example plant_tables).
 fn main() {
     println!("| name | symbol | unit | default | description | source |");
     println!("|---|---|---|---|---|---|");
