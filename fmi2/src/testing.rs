@@ -37,14 +37,21 @@ pub struct Record {
     pub status: fmi2Status,
     pub category: String,
     pub message: String,
-    /// The instance name the FMU passed.
+    /// The instance name the FMU passed, and its address (the FMU's own copy).
     pub name: String,
-    /// Whether the format was "%s" and the environment pointer the one given.
+    pub name_ptr: usize,
+    /// The componentEnvironment pointer the FMU passed back.
+    pub env: usize,
+    /// The printf format the FMU passed (the layer always passes "%s").
+    pub format: String,
+    /// Whether the format was "%s".
     pub well_formed: bool,
 }
 
-struct Env {
-    recs: Mutex<Vec<Record>>,
+/// What a test passes as componentEnvironment to [`recording_logger`]: the records land here.
+#[derive(Default)]
+pub struct Env {
+    pub recs: Mutex<Vec<Record>>,
 }
 
 unsafe extern "C" fn recorder(
@@ -65,6 +72,9 @@ unsafe extern "C" fn recorder(
         category: s(category),
         message: s(message),
         name: s(name),
+        name_ptr: name as usize,
+        env: env as usize,
+        format: s(format),
         well_formed: s(format) == "%s",
     };
     if let Ok(mut v) = e.recs.lock() {

@@ -1,13 +1,6 @@
 //! Test harness: calls the exported `fmi2*` functions of the dahlquist rlib
-//! directly, with a logger that records every message.
-//!
-//! The importer's logger is C-variadic, which stable Rust cannot define. The
-//! layer always calls it as `(env, name, status, category, "%s", message)`, so
-//! the test logger is a fixed 6-argument `extern "C"` function transmuted to
-//! the variadic pointer type. On the x86_64 System V and AArch64 Linux ABIs a
-//! variadic call passes these six pointer/int arguments exactly like a
-//! non-variadic one. TEST-ONLY: a real importer supplies a true variadic C
-//! function.
+//! directly, with the layer's recording logger (`fmi2::testing`, whose module doc
+//! explains the test-only ABI shim for the variadic logger).
 #![allow(dead_code)]
 
 use dahlquist::*;
@@ -17,53 +10,8 @@ use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
 use std::sync::Mutex;
 
-#[derive(Debug, Clone)]
-pub struct Rec {
-    pub env: usize,
-    pub name: String,
-    pub name_ptr: usize,
-    pub status: fmi2Status,
-    pub category: String,
-    pub format: String,
-    pub message: String,
-}
-
-/// What a test passes as componentEnvironment.
-pub struct Env {
-    pub recs: Mutex<Vec<Rec>>,
-}
-
-unsafe extern "C" fn recorder(
-    env: *mut c_void,
-    name: *const c_char,
-    status: fmi2Status,
-    category: *const c_char,
-    format: *const c_char,
-    message: *const c_char,
-) {
-    let s = |p: *const c_char| if p.is_null() { "<NULL>".to_string() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
-    let rec = Rec {
-        env: env as usize,
-        name: s(name),
-        name_ptr: name as usize,
-        status,
-        category: s(category),
-        format: s(format),
-        message: s(message),
-    };
-    let e = &*(env as *const Env);
-    e.recs.lock().unwrap().push(rec);
-}
-
-pub fn logger() -> fmi2CallbackLogger {
-    // SAFETY: see the module doc (test-only ABI shim).
-    unsafe {
-        std::mem::transmute::<
-            unsafe extern "C" fn(*mut c_void, *const c_char, fmi2Status, *const c_char, *const c_char, *const c_char),
-            fmi2CallbackLogger,
-        >(recorder)
-    }
-}
+// the layer's own test recorder (module doc of fmi2::testing: the same ABI shim)
+pub use fmi2::testing::{recording_logger as logger, Env, Record as Rec};
 
 pub fn guid() -> CString {
     use fmi2::Model;
