@@ -7,7 +7,7 @@
 //! nominal model's parameters `model.<name>` = `rdmv_plant::PLANT_PARAMS`). Only start values
 //! differ between the two: a master swaps them without rewiring.
 use crate::tables::plant::INPUTS as PLANT_INPUTS;
-use crate::{Builder, ModelDescription, Variability};
+use crate::{Builder, ModelDescription};
 use rdmv_control::{param_table, Variant, MEASURED_NAMES};
 use rdmv_plant::{OUTPUTS as PLANT_OUTPUTS, PLANT_PARAMS};
 
@@ -95,20 +95,8 @@ pub fn build(variant: Variant) -> ModelDescription {
     for (name, desc) in INT_DIAGNOSTICS {
         b.output_integer(name, desc);
     }
-    for p in param_table(variant) {
-        let unit = if p.unit == "1" || p.unit == "-" { "" } else { p.unit };
-        b.parameter_real(p.name, p.default, unit, &format!("{} [{}; {}]", p.description, p.symbol, p.source), Variability::Fixed);
-    }
-    for p in PLANT_PARAMS {
-        let unit = if p.unit == "1" { "" } else { p.unit };
-        b.parameter_real(
-            &format!("model.{}", p.name),
-            p.default,
-            unit,
-            &format!("controller's model: {} [{}; {}]", p.description, p.symbol, p.source),
-            Variability::Fixed,
-        );
-    }
+    super::parameter_rows(&mut b, &param_table(variant), "", "");
+    super::parameter_rows(&mut b, PLANT_PARAMS, "model.", "controller's model: ");
     b.build()
 }
 

@@ -8,3 +8,24 @@ pub mod single_rov;
 pub fn all() -> Vec<crate::ModelDescription> {
     vec![dahlquist::description(), plant::description(), controller::lmpc(), controller::mpc(), single_rov::plant(), single_rov::controller()]
 }
+
+/// Appends documented parameter rows (the physics and control crates' tables: name, symbol,
+/// unit, default, source) as fixed Real parameters named `<prefix><name>`; `what` starts
+/// each description. Unit "1" or "-" means dimensionless (no unit).
+pub(crate) fn parameter_rows<'a>(
+    b: &mut crate::Builder,
+    rows: impl IntoIterator<Item = &'a rdmv_plant::Param>,
+    prefix: &str,
+    what: &str,
+) {
+    for p in rows {
+        let unit = if p.unit == "1" || p.unit == "-" { "" } else { p.unit };
+        b.parameter_real(
+            &format!("{prefix}{}", p.name),
+            p.default,
+            unit,
+            &format!("{what}{} [{}; {}]", p.description, p.symbol, p.source),
+            crate::Variability::Fixed,
+        );
+    }
+}

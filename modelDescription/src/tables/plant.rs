@@ -58,10 +58,7 @@ pub fn description() -> ModelDescription {
     b.parameter_enum("case", "Case", DEFAULT_CASE.code() as i32, "Disturbance case of Fig. 7");
     b.parameter_integer("seed", DEFAULT_SEED, "Seed of the process-noise stream (ChaCha8)", Variability::Fixed);
     b.parameter_enum("integrator", "Integrator", Integrator::Discrete.code() as i32, "Integration option");
-    for p in PLANT_PARAMS {
-        let unit = if p.unit == "1" { "" } else { p.unit };
-        b.parameter_real(p.name, p.default, unit, &format!("{} [{}; {}]", p.description, p.symbol, p.source), Variability::Fixed);
-    }
+    super::parameter_rows(&mut b, PLANT_PARAMS, "", "");
     b.build()
 }
 

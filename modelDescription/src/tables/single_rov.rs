@@ -43,13 +43,6 @@ fn case_enum(b: &mut Builder) {
     );
 }
 
-fn plant_params(b: &mut Builder, prefix: &str, what: &str) {
-    for p in PLANT_PARAMS {
-        let unit = if p.unit == "1" { "" } else { p.unit };
-        b.parameter_real(&format!("{prefix}{}", p.name), p.default, unit, &format!("{what}{} [{}; {}]", p.description, p.symbol, p.source), Variability::Fixed);
-    }
-}
-
 /// The description of `rdmv_single_rov` (the plant).
 pub fn plant() -> ModelDescription {
     let mut b = Builder::new(
@@ -72,7 +65,7 @@ pub fn plant() -> ModelDescription {
     b.parameter_integer("seed", 1, "Seed of the process-noise stream (ChaCha8)", Variability::Fixed);
     b.parameter_real("z0", 0.0, "m", "initial depth coordinate z(0) (on z_r(0) = 0)", Variability::Fixed);
     b.parameter_real("psi0", psi0_default(), "rad", "initial heading psi(0) (on psi_r(0) = atan 0.25)", Variability::Fixed);
-    plant_params(&mut b, "", "");
+    super::parameter_rows(&mut b, PLANT_PARAMS, "", "");
     b.build()
 }
 
@@ -108,7 +101,7 @@ pub fn controller() -> ModelDescription {
     b.parameter_enum("variant", "Variant", 0, "learned term of the controller's model");
     b.parameter_real("ref.z_amp", 0.5, "m", "depth reference amplitude z_amp (our choice; 0 = hold depth)", Variability::Fixed);
     b.parameter_real("ref.z_omega", 0.05, "rad/s", "depth reference angular frequency z_omega (our choice)", Variability::Fixed);
-    plant_params(&mut b, "model.", "controller's model: ");
+    super::parameter_rows(&mut b, PLANT_PARAMS, "model.", "controller's model: ");
     b.build()
 }
 
