@@ -86,10 +86,8 @@ impl PlanarDmpc {
         (h * 2.0, cd)
     }
 
-    /// Solve for the increments U(0..N) from chi(0) = chi0, linearized at chi0's psi, tracking
-    /// refs[i-1] = (x, y, psi, u) at i = 1..N. Returns the plan and the raw solution.
-    pub fn solve(&mut self, chi0: &Chi, refs: &[[f64; 4]]) -> (Vec<[f64; 3]>, QpSolution) {
-        assert_eq!(refs.len(), self.n);
+    /// The condensed cost 1/2 U'HU + q'U of eq. 41/42 at chi0 (linearized at its psi) for refs.
+    fn cost(&self, chi0: &Chi, refs: &[[f64; 4]]) -> (DMatrix<f64>, DVector<f64>) {
         let (h, cd) = self.hessian(chi0[2]);
         let w = self.weights();
         let x0 = DVector::from_row_slice(chi0);
@@ -99,6 +97,14 @@ impl PlanarDmpc {
             *v *= w[i];
         }
         let q = cd.gamma.transpose() * e0 * 2.0;
+        (h, q)
+    }
+
+    /// Solve for the increments U(0..N) from chi(0) = chi0, linearized at chi0's psi, tracking
+    /// refs[i-1] = (x, y, psi, u) at i = 1..N. Returns the plan and the raw solution.
+    pub fn solve(&mut self, chi0: &Chi, refs: &[[f64; 4]]) -> (Vec<[f64; 3]>, QpSolution) {
+        assert_eq!(refs.len(), self.n);
+        let (h, q) = self.cost(chi0, refs);
         let sol = self.qp.solve(&self.canonical_h, &h, &q, &self.hb);
         let plan = (0..self.n).map(|i| [sol.x[3 * i], sol.x[3 * i + 1], sol.x[3 * i + 2]]).collect();
         (plan, sol)
@@ -106,15 +112,7 @@ impl PlanarDmpc {
 
     /// The QP data of the last call's shape, for tests: (H, q, G, h) at chi0/refs.
     pub fn qp_data(&self, chi0: &Chi, refs: &[[f64; 4]]) -> (DMatrix<f64>, DVector<f64>, DMatrix<f64>, DVector<f64>) {
-        let (h, cd) = self.hessian(chi0[2]);
-        let w = self.weights();
-        let x0 = DVector::from_row_slice(chi0);
-        let r = DVector::from_iterator(4 * self.n, refs.iter().flat_map(|r| r.iter().copied()));
-        let mut e0 = &cd.phi * x0 - r;
-        for (i, v) in e0.iter_mut().enumerate() {
-            *v *= w[i];
-        }
-        let q = cd.gamma.transpose() * e0 * 2.0;
+        let (h, q) = self.cost(chi0, refs);
         let nv = 3 * self.n;
         let mut g = DMatrix::zeros(2 * nv, nv);
         g.view_mut((0, 0), (nv, nv)).fill_with_identity();
