@@ -224,21 +224,7 @@ impl Controller {
             max_iter: p.qp_max_iter,
             tol: p.qp_tol,
         });
-        let lmpc3 = Lmpc::new(LmpcSpec {
-            n: p.n_n,
-            a: a3,
-            b: b3,
-            c: select(&[0, 1, 2, 4], 5),
-            q: vec![p.q_n3[0], p.q_n3[1], p.q_n3[2], p.q_z],
-            p: vec![p.p_n3[0], p.p_n3[1], p.p_n3[2], p.p_z],
-            r: p.r_n3.to_vec(),
-            r_speed_units: p.r_speed_units,
-            u_min: p.tau3_min.to_vec(),
-            u_max: p.tau3_max.to_vec(),
-            du_max: p.dtau3_max.to_vec(),
-            max_iter: p.qp_max_iter,
-            tol: p.qp_tol,
-        });
+        let lmpc3 = Lmpc::new(LmpcSpec::hrov(&p, a3, b3, select(&[0, 1, 2, 4], 5)));
         Cache { dmpc1, dmpc3, lmpc2, lmpc3 }
     }
 

@@ -29,6 +29,28 @@ pub struct LmpcSpec {
     pub tol: f64,
 }
 
+impl LmpcSpec {
+    /// OCP 58's specification for the HROV (cost 56, constraint 57) from the parameters, on the
+    /// model (a, b) with the output selection c of (u3, v3, w3, z) (eq. 56).
+    pub fn hrov(p: &crate::params::ControlParams, a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>) -> Self {
+        LmpcSpec {
+            n: p.n_n,
+            a,
+            b,
+            c,
+            q: vec![p.q_n3[0], p.q_n3[1], p.q_n3[2], p.q_z],
+            p: vec![p.p_n3[0], p.p_n3[1], p.p_n3[2], p.p_z],
+            r: p.r_n3.to_vec(),
+            r_speed_units: p.r_speed_units,
+            u_min: p.tau3_min.to_vec(),
+            u_max: p.tau3_max.to_vec(),
+            du_max: p.dtau3_max.to_vec(),
+            max_iter: p.qp_max_iter,
+            tol: p.qp_tol,
+        }
+    }
+}
+
 /// One condensed LMPC QP.
 pub struct Lmpc {
     pub spec: LmpcSpec,

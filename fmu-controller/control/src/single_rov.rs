@@ -136,21 +136,7 @@ impl Cache {
             sel[(i, r)] = 1.0;
         }
         sel[(3, 5)] = -1.0;
-        let lmpc = Lmpc::new(LmpcSpec {
-            n: c.n_n,
-            a: a6,
-            b: b6,
-            c: sel,
-            q: vec![c.q_n3[0], c.q_n3[1], c.q_n3[2], c.q_z],
-            p: vec![c.p_n3[0], c.p_n3[1], c.p_n3[2], c.p_z],
-            r: c.r_n3.to_vec(),
-            r_speed_units: c.r_speed_units,
-            u_min: c.tau3_min.to_vec(),
-            u_max: c.tau3_max.to_vec(),
-            du_max: c.dtau3_max.to_vec(),
-            max_iter: c.qp_max_iter,
-            tol: c.qp_tol,
-        });
+        let lmpc = Lmpc::new(LmpcSpec::hrov(&c, a6, b6, sel));
         Cache { planner, lmpc, a5: dm(&a3), b5: dm(&b3) }
     }
 }
