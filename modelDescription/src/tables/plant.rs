@@ -22,15 +22,8 @@ pub const DEFAULT_CASE: Case = Case::OcdRan;
 /// Default seed of the noise stream.
 pub const DEFAULT_SEED: i32 = 1;
 
-/// The description of `rdmv_plant`.
-pub fn description() -> ModelDescription {
-    let mut b = Builder::new(
-        "rdmv_plant",
-        "rdmv_plant",
-        "RDMV plant (TROV + MRT + HROV, steel frame, two-force member, soil interaction) of Section 2, \
-         with the ocean current, parametric uncertainty and process noise of Section 4",
-    );
-    b.log_category("logPhysics", "Plant diagnostics: refused states, integration details");
+/// The `Case` enumeration (the disturbance cases of Fig. 7), shared by the plants' tables.
+pub(crate) fn case_enumeration(b: &mut Builder) {
     b.enumeration(
         "Case",
         &[
@@ -40,6 +33,18 @@ pub fn description() -> ModelDescription {
             ("OcdRanGs", Case::OcdRanGs.code() as i32, "ocean current + non-zero-mean Gaussian noise (clipped to the bound)"),
         ],
     );
+}
+
+/// The description of `rdmv_plant`.
+pub fn description() -> ModelDescription {
+    let mut b = Builder::new(
+        "rdmv_plant",
+        "rdmv_plant",
+        "RDMV plant (TROV + MRT + HROV, steel frame, two-force member, soil interaction) of Section 2, \
+         with the ocean current, parametric uncertainty and process noise of Section 4",
+    );
+    b.log_category("logPhysics", "Plant diagnostics: refused states, integration details");
+    case_enumeration(&mut b);
     b.enumeration(
         "Integrator",
         &[

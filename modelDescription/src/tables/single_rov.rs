@@ -31,18 +31,6 @@ pub fn psi0_default() -> f64 {
     0.25f64.atan()
 }
 
-fn case_enum(b: &mut Builder) {
-    b.enumeration(
-        "Case",
-        &[
-            ("NoOcdRan", Case::NoOcdRan.code() as i32, "no ocean current, no noise (parametric mismatch only)"),
-            ("Ocd", Case::Ocd.code() as i32, "ocean current of eq. 76"),
-            ("OcdRan", Case::OcdRan.code() as i32, "ocean current + uniform bounded process noise"),
-            ("OcdRanGs", Case::OcdRanGs.code() as i32, "ocean current + non-zero-mean Gaussian noise (clipped to the bound)"),
-        ],
-    );
-}
-
 /// The description of `rdmv_single_rov` (the plant).
 pub fn plant() -> ModelDescription {
     let mut b = Builder::new(
@@ -52,7 +40,7 @@ pub fn plant() -> ModelDescription {
          with the ocean current and process noise of Section 4",
     );
     b.log_category("logPhysics", "Plant diagnostics: refused states and steps");
-    case_enum(&mut b);
+    super::plant::case_enumeration(&mut b);
     b.default_experiment(0.0, Some(150.0), 0.05);
     b.add("time", "Simulation time", Causality::Independent, Variability::Continuous, None, Type::Real { start: None, unit: Some("s"), min: None, max: None });
     for (name, unit, desc) in INPUTS {
