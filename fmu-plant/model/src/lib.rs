@@ -15,4 +15,4 @@ pub mod trov;
 pub use disturbance::Case;
 pub use outputs::{OutputVar, Outputs, OUTPUTS};
 pub use params::{Integrator, Param, PlantParams, PLANT_PARAMS};
-pub use plant::{Initial, Plant, PlantError, NX};
+pub use plant::{default_trim, Initial, Plant, PlantError, NX};

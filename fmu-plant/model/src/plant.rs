@@ -458,3 +458,15 @@ impl Plant {
         }
     }
 }
+
+/// The default plant (default parameters, case NoOcdRan) at its default initial state (eq. 77 at
+/// t = 0): its outputs and the inputs that hold it (`Plant::equilibrium_inputs`, signed zeros
+/// made +0). The FMUs' input start values: the plant's inputs start at this trim, so it runs on
+/// its own holding its initial state, and the controllers' inputs (the plant's outputs) start
+/// at these outputs, so a Jacobi master's first step sees the plant as it is.
+pub fn default_trim() -> (Outputs, [f64; 3], [f64; 4]) {
+    let p = PlantParams::default();
+    let plant = Plant::new(p.clone(), Case::NoOcdRan, 0, &Initial::from_params(&p)).expect("the default plant is valid");
+    let (tau2, tau3) = plant.equilibrium_inputs();
+    (plant.outputs(), tau2.map(|v| v + 0.0), tau3.map(|v| v + 0.0))
+}

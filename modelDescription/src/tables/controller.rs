@@ -82,9 +82,13 @@ pub fn build(variant: Variant) -> ModelDescription {
     let mut b = Builder::new(id, id, what);
     b.log_category("logSolver", "QP solver diagnostics: statuses, fallbacks, timing");
     b.default_experiment(0.0, Some(150.0), 0.05);
+    // inputs start at the default plant's initial outputs (a Jacobi master's first step, taken
+    // before any exchange, then sees the plant as it starts)
+    let (initial, _, _) = rdmv_plant::default_trim();
     for name in MEASURED_NAMES {
         let o = PLANT_OUTPUTS.iter().find(|o| o.name == name).expect("a measured value is a plant output");
-        b.input_real(name, 0.0, o.unit, &format!("measured: {}", o.description));
+        let start = initial.get(name).expect("a plant output") + 0.0;
+        b.input_real(name, start, o.unit, &format!("measured: {}; starts at the default plant's initial value", o.description));
     }
     for (name, unit, desc) in PLANT_INPUTS {
         b.output_real(name, unit, desc);

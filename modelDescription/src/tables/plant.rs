@@ -54,8 +54,11 @@ pub fn description() -> ModelDescription {
     );
     b.default_experiment(0.0, Some(150.0), 0.05);
     b.add("time", "Simulation time", Causality::Independent, Variability::Continuous, None, Type::Real { start: None, unit: Some("s"), min: None, max: None });
-    for (name, unit, desc) in INPUTS {
-        b.input_real(name, 0.0, unit, desc);
+    // inputs start at the trim that holds the default initial state (no current, no noise):
+    // the plant run on its own holds its initial state, with zero thrust the HROV would let go
+    let (_, tau2, tau3) = rdmv_plant::default_trim();
+    for ((name, unit, desc), start) in INPUTS.into_iter().zip(tau2.into_iter().chain(tau3)) {
+        b.input_real(name, start, unit, &format!("{desc}; starts at the trim of the default initial state"));
     }
     for o in OUTPUTS.iter().filter(|o| o.name != "time") {
         b.output_real(o.name, o.unit, o.description);
