@@ -314,7 +314,12 @@ impl Controller {
         // ---- previous inputs (first sample: zero, the HROV's heave balancing the link force)
         let tau2_last = self.state.tau2_last.unwrap_or([0.0; 3]);
         let tau3_last = self.state.tau3_last.unwrap_or_else(|| {
-            let fz = if p.init_balance_link { m.link_tension * m.link_phi.cos() * m.link_theta.cos() } else { 0.0 };
+            let fz = match p.init_balance_link {
+                1 => m.link_tension * m.link_phi.cos() * m.link_theta.cos(),
+                // the model's balance at the reference sinkage, link vertical (eq. 2, MODEL.md 3.3)
+                2 => rdmv_plant::soil::tension_from_sinkage(&self.plant, p.ref_sinkage, 0.0, 0.0),
+                _ => 0.0,
+            };
             [0.0, 0.0, fz.clamp(p.tau3_min[2], p.tau3_max[2]), 0.0]
         });
         let x2 = m.x2();

@@ -133,7 +133,7 @@ pub const CONTROL_PARAMS: &[Param] = &[
     p("qp.max_iter", "-", "1", 100.0, "clarabel iteration limit per QP", "our choice"),
     p("qp.tol", "-", "1", 1e-7, "clarabel gap and feasibility tolerance (abs and rel) per QP", "our choice (inputs need ~1e-6 relative accuracy; clarabel's default 1e-8)"),
     p("input_delay", "-", "1", 0.0, "samples between the controller's output and its application to the plant: 0 Gauss-Seidel master (controller, then plant), 1 Jacobi master (the plant steps on the previous exchange); with 1 the KI samples (eq. 47) use the input actually applied over the last period (the output before the last)", "our choice (co-simulation masters, issue 4)"),
-    p("init.balance_link", "-", "1", 1.0, "1: the first previous HROV input is the static balance of the measured link force (FZ = T_link cos(phi) cos(theta)); 0: zero", "our choice (the scenario starts at the heave equilibrium)"),
+    p("init.balance_link", "-", "1", 2.0, "the first previous HROV heave input FZ: 2 the model's static balance of the link at the reference sinkage (T_link of the model's soil closure at dz_r, link vertical); 1 the balance of the measured link force T_link cos(phi) cos(theta); 0 zero", "our choice (the scenario starts at the heave equilibrium); 2 by default: a Jacobi master's first step can come before any exchange (fmpy's simulate_ssp feeds zeros), and with the plastic soil closure a heave thrust ramped up from 0 at 3 N/step lets the MRT sink 0.16 m"),
 ];
 
 /// Rows of Table 6 (nominal MPC) that differ from Table 4.
@@ -231,7 +231,7 @@ pub struct ControlParams {
     pub qp_max_iter: u32,
     pub qp_tol: f64,
     pub input_delay: u32,
-    pub init_balance_link: bool,
+    pub init_balance_link: u8,
 }
 
 fn arr<const K: usize>(get: &impl Fn(&str) -> f64, base: &str) -> [f64; K] {
@@ -295,7 +295,7 @@ impl ControlParams {
             qp_max_iter: g("qp.max_iter").round().clamp(0.0, 1e6) as u32,
             qp_tol: g("qp.tol"),
             input_delay: g("input_delay").round().clamp(0.0, 10.0) as u32,
-            init_balance_link: g("init.balance_link") != 0.0,
+            init_balance_link: g("init.balance_link").round().clamp(0.0, 2.0) as u8,
         }
     }
 
