@@ -200,3 +200,33 @@ def test_batch_command_equals_single_runs(tmp_path, capsys):
 def test_budget_report(table, capsys):
     show(capsys, f"paper suite: {table['_runs']} runs of 150 s in {table['_wall']:.1f} s wall "
                  f"on {os.cpu_count()} cores")
+
+
+def test_sinkage_beside_table_8_under_both_soil_closures(table, capsys):
+    """Issue 10: the sinkage both controllers hold through the FMUs, beside Table 8, under the
+    plant's default (plastic) soil closure, seeds 1-5, and under the elastic one (seed 1, the
+    closure before issue 10, `soil.closure = 0`, where the sediment holds the sinkage itself)."""
+    elastic = {r["controller"]: r for r in run_batch(
+        [Scenario(controller=c, case="OcdRan", seed=1, duration=DURATION, step=STEP,
+                  plant_params={"soil.closure": 0.0}) for c in ("lmpc", "mpc")], progress=False)}
+    lines = ["MRT sinkage deviation avg/max (m), OcdRan, 150 s, Gauss-Seidel, through the FMUs",
+             "  paper Table 8: LMPC 0.01/0.02, MPC 0.02/0.04"]
+    failures = []
+    for s in SEEDS:
+        row = []
+        for c in ("lmpc", "mpc"):
+            m = gs(table, c, "OcdRan", s)
+            row.append(f"{c.upper()} {m['sinkage_avg']:.4f}/{m['sinkage_max']:.4f}")
+        lines.append(f"  plastic (default), seed {s}: " + "  ".join(row))
+        m = gs(table, "lmpc", "OcdRan", s)
+        if not (m["sinkage_avg"] <= 0.02 and m["sinkage_max"] <= 0.04):
+            failures.append(f"seed {s}: LMPC sinkage {m['sinkage_avg']:.4f}/{m['sinkage_max']:.4f} > 0.02/0.04")
+    for c in ("lmpc", "mpc"):
+        assert elastic[c]["error"] == "", elastic[c]["error"]
+    lines.append("  elastic, seed 1: " + "  ".join(
+        f"{c.upper()} {elastic[c]['sinkage_avg']:.4f}/{elastic[c]['sinkage_max']:.4f}" for c in ("lmpc", "mpc")))
+    show(capsys, "\n".join(lines))
+    assert not failures, "; ".join(failures)
+    # the closure is the plant's: under the elastic one the soil spring holds the MPC's sinkage
+    # too, under the plastic one the MPC's heave control shows (Table 8's comparison means something)
+    assert gs(table, "mpc", "OcdRan", 1)["sinkage_avg"] > 3 * elastic["mpc"]["sinkage_avg"]

@@ -155,7 +155,11 @@ fn communication_steps_of_10_50_100_ms_give_the_same_trajectory() {
 fn a_step_that_is_not_a_divisor_of_t_keeps_the_noise_on_the_period_grid() {
     // 0.0375 s does not divide T = 0.05 s: the period pieces get other substeps (O(substep)
     // differences) but the noise sequence is the one of the T grid.
-    let s = Setup::new(Case::OcdRan, 5);
+    // On the elastic soil closure: open loop, the plastic closure's heave is neutral (no soil
+    // spring), and its drift over 6 s amplifies the O(substep) differences beyond the Euler error
+    // this test compares them with; the noise grid, asserted bit for bit, does not depend on it.
+    let mut s = Setup::new(Case::OcdRan, 5);
+    s.reals = vec![("soil.closure", 0.0)];
     let a = s.fmu(0.0, false);
     let b = s.fmu(0.0, false);
     let (ta, tb) = equilibrium();
@@ -178,7 +182,7 @@ fn a_step_that_is_not_a_divisor_of_t_keeps_the_noise_on_the_period_grid() {
     // the states differ by O(substep) Euler differences: less than the Euler error itself,
     // measured against a run with half the substep
     let mut fine = Setup::new(Case::OcdRan, 5);
-    fine.reals = vec![("substep", 0.0025)];
+    fine.reals = vec![("soil.closure", 0.0), ("substep", 0.0025)];
     let f = fine.fmu(0.0, false);
     set_inputs(&f, ta, tb);
     for k in 0..120 {

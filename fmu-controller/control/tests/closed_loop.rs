@@ -5,9 +5,9 @@
 
 mod common;
 
-use common::{run, Metrics};
+use common::{run, run_plant, Metrics};
 use rdmv_control::{ControlParams, Variant};
-use rdmv_plant::Case;
+use rdmv_plant::{Case, PlantParams};
 
 fn show(v: Variant, case: Case, seed: u64, m: &Metrics) {
     println!(
@@ -61,5 +61,43 @@ fn paper_scenario_lmpc_vs_mpc() {
             }
         }
     }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+#[test]
+#[cfg_attr(debug_assertions, ignore = "150 s x 12 runs: run with cargo test --release")]
+fn heave_control_holds_the_sinkage_the_plastic_sediment_does_not() {
+    // issue 10: under the default (plastic) soil closure the sediment does not hold the sinkage:
+    // with the HROV's heave thrust frozen at its trim the sinkage drifts by centimetres under
+    // eq. 76's heave current and noise; the LMPC's heave control holds it. Under the elastic
+    // closure the soil spring holds it either way (printed for comparison).
+    println!("paper Table 8 sinkage avg/max: LMPC 0.01/0.02, MPC 0.02/0.04");
+    let lp = ControlParams::defaults(Variant::Lmpc);
+    let plastic = PlantParams::default();
+    assert_eq!(plastic.soil_closure, 1.0);
+    let mut elastic = PlantParams::default();
+    elastic.soil_closure = 0.0;
+    let mut failures = Vec::new();
+    for seed in 1..=5 {
+        let c = run_plant(Variant::Lmpc, Case::OcdRan, seed, 150.0, lp.clone(), false, plastic.clone(), false);
+        let f = run_plant(Variant::Lmpc, Case::OcdRan, seed, 150.0, lp.clone(), false, plastic.clone(), true);
+        assert!(c.error.is_none() && f.error.is_none(), "{:?} {:?}", c.error, f.error);
+        println!(
+            "plastic, seed {seed}: sinkage controlled {:.4}/{:.4} m, FZ frozen at trim {:.4}/{:.4} m (ratio {:.0}x)",
+            c.sink.0, c.sink.1, f.sink.0, f.sink.1, f.sink.0 / c.sink.0.max(1e-12)
+        );
+        if !(f.sink.0 >= 0.005 && f.sink.0 >= 10.0 * c.sink.0) {
+            failures.push(format!("seed {seed}: frozen {:.4} vs controlled {:.4}", f.sink.0, c.sink.0));
+        }
+        if !(c.sink.0 <= 0.02 && c.sink.1 <= 0.04) {
+            failures.push(format!("seed {seed}: LMPC sinkage {:.4}/{:.4} above 0.02/0.04", c.sink.0, c.sink.1));
+        }
+    }
+    let c = run_plant(Variant::Lmpc, Case::OcdRan, 1, 150.0, lp.clone(), false, elastic.clone(), false);
+    let f = run_plant(Variant::Lmpc, Case::OcdRan, 1, 150.0, lp, false, elastic, true);
+    println!(
+        "elastic, seed 1: sinkage controlled {:.4}/{:.4} m, FZ frozen at trim {:.4}/{:.4} m (the soil spring holds it)",
+        c.sink.0, c.sink.1, f.sink.0, f.sink.1
+    );
     assert!(failures.is_empty(), "{failures:#?}");
 }

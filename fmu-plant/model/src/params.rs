@@ -148,6 +148,9 @@ define_params! {
     (hn_ur, "hrov.N_ur", "N'_ur", "kg.m", -13.6, "HROV Coriolis coefficient (C3)", CHOSEN_HROV_HYDRO),
     // ---- chosen: soil scaling ----
     (soil_force_scale, "soil.force_scale", "-", "1", 1e-3, "scale on the bulldozing resistance F_Rb of eq. 21 (full-scale sediment constants onto the scale model)", "our reading: with SI units eq. 21 gives ~1.9 kN at dz = 0.04 m, 60x the TROV thrust limit; 1e-3 reads the printed numbers in N (NOTES)"),
+    (soil_closure, "soil.closure", "-", "1", 1.0, "vertical soil closure (MODEL.md 3.3): 0 elastic, the quasi-static pressure-sinkage law p(dz) of eqs. 17-20 (support b l p(dz), a 3.9 kN/m spring on the heave); 1 plastic, the sediment under the sliding MRT yields: support b l p(dz_0) at the settled sinkage, hardening only with the overburden, soil.force_scale b l r_s N_q (58 N/m)", "our reading (issue 10): with the elastic law the sediment holds the sinkage by itself (0.3 mm under the heave disturbances with FZ frozen), the paper's MPC sinkage max 0.08 m is unreachable; a towed MRT slides (Sec. 2, assumption 3), so the sediment under it is at shear failure (eq. 20's tau mobilized) and has no elastic reserve"),
+    (soil_settled_sinkage, "soil.settled_sinkage", "dz_0", "m", 0.04, "plastic closure: the sinkage at which the MRT has settled in the sediment at the start; the support there is the pressure-sinkage law's b l p(dz_0)", "eq. 77 (dz_r = 0.04 m): the scenario starts settled at its reference sinkage"),
+    (trov_yaw_damping_rate, "trov.yaw_damping_rate", "-", "1", 0.0, "rate the TROV's yaw damping N_r, N_rr acts on: 0 delta' = omega2 (eqs. 4, 10 as printed), 1 the TROV's yaw rate relative to the water psi1' + delta'", "the paper (eqs. 4, 10); 1 is the physical reading (MODEL.md 3.10): at the path's peak curvature it adds 6.8 N m against a TN2 margin of 8.4 N m"),
     (soil_compaction_scale, "soil.compaction_scale", "-", "1", 1.0, "scale on the compaction resistance F_Rc (eq. 17 read as b * integral of p)", "our choice: the pressure-sinkage law is already the scale model's own (p from W/(b l)), ~1.7 N at dz = 0.04 m"),
     // ---- chosen: regularization of sg() and the integrator ----
     (eps_w1, "reg.eps_w1", "eps_omega", "rad/s", 5e-3, "regularization of sg(omega1) in eq. 15: sg(x) ~ tanh(x/eps)", "our choice: well below the path's peak MRT yaw rate 0.0125 rad/s, so M_o2 acts nearly as Coulomb friction, yet stable with 5 ms Euler substeps"),
@@ -204,6 +207,14 @@ impl PlantParams {
             if v < 0.0 {
                 return Err(format!("parameter {n} = {v} must be >= 0"));
             }
+        }
+        for (n, v) in [("soil.closure", self.soil_closure), ("trov.yaw_damping_rate", self.trov_yaw_damping_rate)] {
+            if v != 0.0 && v != 1.0 {
+                return Err(format!("parameter {n} = {v} must be 0 or 1"));
+            }
+        }
+        if self.soil_settled_sinkage <= 0.0 {
+            return Err(format!("parameter soil.settled_sinkage = {} must be > 0 (the MRT settled in the sediment)", self.soil_settled_sinkage));
         }
         if self.phi_soil >= std::f64::consts::FRAC_PI_2 {
             return Err(format!("parameter Phi = {} rad must be below pi/2", self.phi_soil));

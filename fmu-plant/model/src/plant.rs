@@ -121,7 +121,7 @@ pub fn aux(p: &PlantParams, x: &[f64; NX]) -> Aux {
     let (phi, theta) = (x[ix::PHI], x[ix::THETA]);
     // eq. 2: the sinkage from geometry; pressure-sinkage law -> support -> tension
     let sinkage = kinematics::sinkage(phi, theta, x[ix::Z], p.l1, p.h);
-    let support = soil::support_from_sinkage(p, sinkage);
+    let support = soil::support(p, sinkage);
     let t_link = (p.w_mrt - support) / (phi.cos() * theta.cos());
     let (u1, v1) = kinematics::mrt_speeds(x[ix::U2], x[ix::V2], x[ix::DELTA]);
     let w1 = kinematics::mrt_yaw_rate(u1, x[ix::DELTA], p.l2);
@@ -272,6 +272,13 @@ impl Plant {
             return Err(PlantError(format!(
                 "two-force member angle (phi = {phi:.4}, theta = {theta:.4} rad) beyond max_link_angle = {lim} at t = {:.4}",
                 self.t
+            )));
+        }
+        let sinkage = self.aux().sinkage;
+        if sinkage > self.params.h {
+            return Err(PlantError(format!(
+                "MRT sinkage {sinkage:.4} m beyond its height h = {} m at t = {:.4}: the MRT is buried (outside the model)",
+                self.params.h, self.t
             )));
         }
         if !self.state_is_finite() {

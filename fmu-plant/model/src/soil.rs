@@ -68,14 +68,56 @@ pub fn sinkage_from_support(pp: &PlantParams, support: f64) -> f64 {
     (p - e_coef(tau)) / f_coef(tau)
 }
 
-/// Free (static) sinkage of the MRT with zero link tension (m).
+/// Free (static) sinkage of the MRT with zero link tension under the elastic closure (m).
 pub fn static_sinkage(pp: &PlantParams) -> f64 {
     sinkage_from_support(pp, pp.w_mrt)
 }
 
-/// Link tension closure: W - T cos(phi) cos(theta) = p b l (N). Negative = compression.
+/// The vertical soil closure (`soil.closure`, MODEL.md 3.3): how the sediment's support on the
+/// MRT depends on the sinkage.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Closure {
+    /// 0: the quasi-static pressure-sinkage law, support b l p(dz) (a stiff spring on the heave).
+    Elastic,
+    /// 1: the sediment under the sliding MRT yields: support b l p(dz_0) + k_y (dz - dz_0).
+    Plastic,
+}
+
+impl Closure {
+    /// The closure a parameter set chooses (validated to 0 or 1).
+    pub fn of(pp: &PlantParams) -> Self {
+        if pp.soil_closure == 0.0 { Closure::Elastic } else { Closure::Plastic }
+    }
+}
+
+/// Depth factor of the bearing capacity from the paper's N_c (eq. 22): N_q = 1 + N_c tan(Phi),
+/// Prandtl's relation N_c = (N_q - 1) cot(Phi) solved for N_q.
+pub fn depth_bearing_factor(pp: &PlantParams) -> f64 {
+    1.0 + pp.n_c * pp.phi_soil.tan()
+}
+
+/// Plastic closure: the yielding sediment's support grows with depth only through the
+/// overburden, k_y = soil.force_scale b l r_s N_q (N/m), scaled like eq. 21's soil forces.
+pub fn plastic_hardening(pp: &PlantParams) -> f64 {
+    pp.soil_force_scale * pp.b * pp.l * pp.r_s * depth_bearing_factor(pp)
+}
+
+/// Support force of the sediment on the MRT at sinkage dz under the chosen closure (N, >= 0).
+/// Plastic: b l p(dz_0) + k_y (dz - dz_0) in contact (dz > 0), 0 once the MRT is lifted out.
+pub fn support(pp: &PlantParams, dz: f64) -> f64 {
+    match Closure::of(pp) {
+        Closure::Elastic => support_from_sinkage(pp, dz),
+        Closure::Plastic if dz <= 0.0 => 0.0,
+        Closure::Plastic => {
+            let dz0 = pp.soil_settled_sinkage;
+            (support_from_sinkage(pp, dz0) + plastic_hardening(pp) * (dz - dz0)).max(0.0)
+        }
+    }
+}
+
+/// Link tension closure: W - T cos(phi) cos(theta) = support(dz) (N). Negative = compression.
 pub fn tension_from_sinkage(pp: &PlantParams, dz: f64, phi: f64, theta: f64) -> f64 {
-    (pp.w_mrt - support_from_sinkage(pp, dz)) / (phi.cos() * theta.cos())
+    (pp.w_mrt - support(pp, dz)) / (phi.cos() * theta.cos())
 }
 
 /// Support force from the link tension (eq. 17 text): F = W - T cos(phi) cos(theta) (N, >= 0).

@@ -50,16 +50,19 @@ pub fn forces(
     theta: f64,
     psi1: f64,
 ) -> TrovForces {
+    let (u1, _v1) = kinematics::mrt_speeds(u2, v2, delta);
+    let w1 = kinematics::mrt_yaw_rate(u1, delta, pp.l2);
+    // the rate the yaw damping acts on (`trov.yaw_damping_rate`): w2 = delta' as printed, or the
+    // TROV's yaw rate relative to the water psi1' + delta'; N_r's part beyond N_r w2 goes to g2
+    let r_yaw = w2 + pp.trov_yaw_damping_rate * w1;
     // eq. 31, third term (hydrodynamics eq. 10-11 and eq. 9's I1 u2^2 delta / L2^2)
     let hydro = [
         (pp.x_vr + pp.m2) * v2 * w2 + pp.x_rr * w2 * w2 + pp.x_uu * u2.abs() * u2,
         pp.y_uv * u2 * v2 + (pp.y_ur - pp.m2) * u2 * w2 + pp.y_vv * v2.abs() * v2,
         pp.n_uv * u2 * v2 + pp.n_ur * u2 * w2 + pp.i1 * u2 * u2 * delta / (pp.l2 * pp.l2)
-            + pp.n_rr * w2.abs() * w2,
+            + pp.n_rr * r_yaw.abs() * r_yaw + pp.n_r * (r_yaw - w2),
     ];
     // eq. 15-22: soil; the support force F = W - T cos(phi) cos(theta) sets the pressure
-    let (u1, _v1) = kinematics::mrt_speeds(u2, v2, delta);
-    let w1 = kinematics::mrt_yaw_rate(u1, delta, pp.l2);
     let support = soil::support_from_tension(pp, t_link, phi, theta);
     let p_kpa = soil::pressure_from_support(pp, support);
     let f_r = soil::longitudinal_resistance(pp, p_kpa, sinkage);

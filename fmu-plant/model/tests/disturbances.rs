@@ -204,22 +204,30 @@ fn mismatch_changes_the_plant_not_the_nominal_model() {
 
 #[test]
 fn snapshot_roundtrip_continues_bit_identically() {
-    let p = params();
-    let (mut a, _) = scenario(&p, Case::OcdRanGs, 11, 5.0, 0.05);
-    let bytes = postcard::to_allocvec(&a).unwrap();
-    let mut b: Plant = postcard::from_bytes(&bytes).unwrap();
-    let (t2, t3) = a.equilibrium_inputs();
-    let ra = run(&mut a, 5.0, 0.05, |_| (t2, t3));
-    let rb = run(&mut b, 5.0, 0.05, |_| (t2, t3));
-    assert_eq!(ra, rb);
-    println!("snapshot: {} bytes", bytes.len());
+    // both soil closures; open loop the member falls over after 8.35 s under the plastic one
+    // (9 s under the elastic one), so 4 + 4 s there
+    for (closure, secs) in [(0.0, 5.0), (1.0, 4.0)] {
+        let mut p = params();
+        p.soil_closure = closure;
+        let (mut a, _) = scenario(&p, Case::OcdRanGs, 11, secs, 0.05);
+        let bytes = postcard::to_allocvec(&a).unwrap();
+        let mut b: Plant = postcard::from_bytes(&bytes).unwrap();
+        let (t2, t3) = a.equilibrium_inputs();
+        let ra = run(&mut a, secs, 0.05, |_| (t2, t3));
+        let rb = run(&mut b, secs, 0.05, |_| (t2, t3));
+        assert_eq!(ra, rb);
+        println!("soil.closure {closure}: snapshot {} bytes", bytes.len());
+    }
 }
 
 #[test]
 fn any_step_size_lands_on_the_same_period_grid() {
     // FMU steps that are not multiples of T: the noise stays on the T grid and the trajectory
-    // matches the T-step run up to the integration error of differently split substeps
-    let p = params();
+    // matches the T-step run up to the integration error of differently split substeps.
+    // Elastic soil closure: open loop, the plastic closure's neutral heave amplifies the O(substep)
+    // differences beyond this bound (the noise grid does not depend on the closure).
+    let mut p = params();
+    p.soil_closure = 0.0;
     let (a, _) = scenario(&p, Case::OcdRan, 4, 3.0, 0.05);
     let (b, _) = scenario(&p, Case::OcdRan, 4, 3.0, 0.0125);
     let mut c = plant(&p, Case::OcdRan, 4, &rdmv_plant::Initial::from_params(&p));
@@ -244,8 +252,10 @@ fn any_step_size_lands_on_the_same_period_grid() {
 #[test]
 fn a_falling_link_is_a_clear_error_and_leaves_the_plant_unchanged() {
     // zero thrust under the current: nothing holds the neutrally buoyant HROV up, the two-force
-    // member falls over; the plant must stop with a message, not produce NaN
-    let p = params();
+    // member falls over; the plant must stop with a message, not produce NaN. Elastic soil
+    // closure (the MRT rests at its free sinkage); the plastic one: `a_buried_mrt_is_...` below
+    let mut p = params();
+    p.soil_closure = 0.0;
     let mut pl = plant(&p, Case::Ocd, 1, &initial(&p, 0.0, 0.0, rdmv_plant::soil::static_sinkage(&p)));
     let mut err = None;
     for _ in 0..20000 {
@@ -260,5 +270,30 @@ fn a_falling_link_is_a_clear_error_and_leaves_the_plant_unchanged() {
     let e = err.expect("the link should fall over within 1000 s");
     println!("error at t = {:.2} s: {e}", pl.time());
     assert!(e.0.contains("max_link_angle"));
+    assert!(pl.state_is_finite());
+}
+
+#[test]
+fn a_buried_mrt_is_a_clear_error_and_leaves_the_plant_unchanged() {
+    // plastic soil closure, the HROV lets go (FZ = 0): the yielding sediment carries b l p(dz_0)
+    // + k_y (dz - dz_0), the MRT sinks towards dz_0 + 82.44 N / 57.8 N/m = 1.47 m and the plant
+    // stops with a message when the sinkage passes the MRT's height h
+    let p = params();
+    assert_eq!(p.soil_closure, 1.0);
+    let mut pl = plant(&p, Case::NoOcdRan, 1, &initial(&p, 0.0, 0.0, 0.04));
+    let mut err = None;
+    for _ in 0..2000 {
+        let before = pl.clone();
+        if let Err(e) = pl.step([0.0; 3], [0.0; 4], 0.05) {
+            assert_eq!(pl.state(), before.state());
+            assert_eq!(pl.time(), before.time());
+            err = Some(e);
+            break;
+        }
+    }
+    let e = err.expect("the MRT should pass h within 100 s");
+    println!("error at t = {:.2} s: {e}", pl.time());
+    assert!(e.0.contains("buried"), "{e}");
+    assert!(pl.outputs().mrt_sinkage <= p.h);
     assert!(pl.state_is_finite());
 }

@@ -22,9 +22,19 @@ pub fn run(variant: Variant, case: Case, seed: u64, duration: f64, cp: ControlPa
 /// `jacobi`: the plant steps on the controller output of the previous communication point
 /// (one sample of delay), as under a Jacobi master; else Gauss-Seidel (controller, then plant).
 pub fn run_master(variant: Variant, case: Case, seed: u64, duration: f64, cp: ControlParams, jacobi: bool) -> Metrics {
-    let pp = PlantParams::default();
+    run_plant(variant, case, seed, duration, cp, jacobi, PlantParams::default(), false)
+}
+
+/// The closed loop on a given plant parameter set; `freeze_fz`: the HROV's heave thrust FZ is
+/// held at its trim (the value that balances the link at the initial state) instead of the
+/// controller's, the measure of how much heave control matters (issue 10).
+#[allow(clippy::too_many_arguments)]
+pub fn run_plant(
+    variant: Variant, case: Case, seed: u64, duration: f64, cp: ControlParams, jacobi: bool, pp: PlantParams, freeze_fz: bool,
+) -> Metrics {
     let t = cp.t_l;
     let mut plant = Plant::new(pp.clone(), case, seed, &Initial::from_params(&pp)).expect("plant");
+    let fz_trim = plant.equilibrium_inputs().1[2];
     let mut ctl = Controller::new(variant, cp, pp).expect("controller");
     let n = (duration / t).round() as usize;
     let mut m = Metrics::default();
@@ -65,7 +75,7 @@ pub fn run_master(variant: Variant, case: Case, seed: u64, duration: f64, cp: Co
                 out.f_hat3[0], out.f_hat3[1], o.f3_1, o.f3_2, o.trov_delta, out.nu2_bar[2]).unwrap();
         }
         m.fallbacks = out.fallbacks;
-        let (u2, u3) = if jacobi {
+        let (u2, mut u3) = if jacobi {
             // the plant FMU starts from zero inputs until the first exchange
             let h = held.unwrap_or(([0.0; 3], [0.0; 4]));
             held = Some((out.tau2, out.tau3));
@@ -73,6 +83,9 @@ pub fn run_master(variant: Variant, case: Case, seed: u64, duration: f64, cp: Co
         } else {
             (out.tau2, out.tau3)
         };
+        if freeze_fz {
+            u3[2] = fz_trim;
+        }
         if let Err(e) = plant.step(u2, u3, t) {
             m.error = Some(format!("plant at t = {tk}: {e}"));
             break;
