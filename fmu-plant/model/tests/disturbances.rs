@@ -249,6 +249,20 @@ fn any_step_size_lands_on_the_same_period_grid() {
     assert!((oa.trov_u - oc.trov_u).abs() < 1e-5);
 }
 
+/// Steps of 0.05 s with zero input until the plant refuses one (at most `steps`): the refusal,
+/// with the plant checked to be exactly as before the refused step.
+fn first_error_with_zero_input(pl: &mut Plant, steps: usize) -> Option<rdmv_plant::PlantError> {
+    for _ in 0..steps {
+        let before = pl.clone();
+        if let Err(e) = pl.step([0.0; 3], [0.0; 4], 0.05) {
+            assert_eq!(pl.state(), before.state());
+            assert_eq!(pl.time(), before.time());
+            return Some(e);
+        }
+    }
+    None
+}
+
 #[test]
 fn a_falling_link_is_a_clear_error_and_leaves_the_plant_unchanged() {
     // zero thrust under the current: nothing holds the neutrally buoyant HROV up, the two-force
@@ -257,17 +271,7 @@ fn a_falling_link_is_a_clear_error_and_leaves_the_plant_unchanged() {
     let mut p = params();
     p.soil_closure = 0.0;
     let mut pl = plant(&p, Case::Ocd, 1, &initial(&p, 0.0, 0.0, rdmv_plant::soil::static_sinkage(&p)));
-    let mut err = None;
-    for _ in 0..20000 {
-        let before = pl.clone();
-        if let Err(e) = pl.step([0.0; 3], [0.0; 4], 0.05) {
-            assert_eq!(pl.state(), before.state());
-            assert_eq!(pl.time(), before.time());
-            err = Some(e);
-            break;
-        }
-    }
-    let e = err.expect("the link should fall over within 1000 s");
+    let e = first_error_with_zero_input(&mut pl, 20000).expect("the link should fall over within 1000 s");
     println!("error at t = {:.2} s: {e}", pl.time());
     assert!(e.0.contains("max_link_angle"));
     assert!(pl.state_is_finite());
@@ -281,17 +285,7 @@ fn a_buried_mrt_is_a_clear_error_and_leaves_the_plant_unchanged() {
     let p = params();
     assert_eq!(p.soil_closure, 1.0);
     let mut pl = plant(&p, Case::NoOcdRan, 1, &initial(&p, 0.0, 0.0, 0.04));
-    let mut err = None;
-    for _ in 0..2000 {
-        let before = pl.clone();
-        if let Err(e) = pl.step([0.0; 3], [0.0; 4], 0.05) {
-            assert_eq!(pl.state(), before.state());
-            assert_eq!(pl.time(), before.time());
-            err = Some(e);
-            break;
-        }
-    }
-    let e = err.expect("the MRT should pass h within 100 s");
+    let e = first_error_with_zero_input(&mut pl, 2000).expect("the MRT should pass h within 100 s");
     println!("error at t = {:.2} s: {e}", pl.time());
     assert!(e.0.contains("buried"), "{e}");
     assert!(pl.outputs().mrt_sinkage <= p.h);
