@@ -128,6 +128,7 @@ fn write_output(out: &Output, z_ref: f64, samples: i32, values: &mut Values) {
         .chain(out.f_tilde2)
         .chain(out.f_tilde3)
         .chain(out.solve_time)
+        .chain(out.saturation)
         .collect::<Vec<f64>>();
     debug_assert_eq!(reals.len(), v.diag.len(), "one value per Real diagnostic of the table");
     for (vr, x) in v.diag.iter().zip(reals) {

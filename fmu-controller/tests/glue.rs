@@ -259,3 +259,41 @@ fn a_step_that_does_not_divide_the_sample_period_samples_late_but_every_period()
     assert_eq!(late.len(), 1, "{late:#?}");
     assert!(late[0].message.contains("late"), "{}", late[0].message);
 }
+
+/// Authority diagnostics (issue 11 item 5): on a path tighter than the paper's (y_r = 5 sin(0.08 t),
+/// eq. 77 with ref.omega = 0.08) the TROV's yaw torque saturates at its 85 N.m bound, the
+/// `authority.tau2.TN` output shows it (far more often than on the paper's path) and a warning
+/// names it, once per saturation episode; on the paper's path (OcdRan, 150 s) no saturation warning.
+#[test]
+fn authority_outputs_and_the_saturation_warning_name_the_yaw_torque_on_a_tight_path() {
+    let run = |omega: Option<f64>, steps: usize| -> (Vec<String>, f64, usize, f64) {
+        let p = PlantDrv::new(Case::OcdRan, 0.0);
+        let c = Ctl::<Lmpc>::new(false); // warnings reach the importer with logging off
+        assert_eq!(c.d.setup(0.0), OK);
+        if let Some(w) = omega {
+            assert_eq!(c.set_param("ref.omega", w), OK);
+        }
+        assert_eq!(c.d.enter(), OK);
+        assert_eq!(c.d.exit(), OK, "{:#?}", c.d.logs());
+        let (mut tn_max, mut warned_steps, mut tn_mean) = (0.0f64, 0, 0.0);
+        for k in 0..steps {
+            let (st, _, _) = gs_step(&p, &c, k as f64 * T_N, T_N);
+            warned_steps += (st == WARNING) as usize;
+            let f = c.real("authority.tau2.TN");
+            assert!((0.0..=1.0).contains(&f), "a fraction: {f}");
+            tn_max = tn_max.max(f);
+            tn_mean += f / steps as f64;
+        }
+        let w = c.d.logs().into_iter().filter(|r| r.status == WARNING && r.message.contains("saturated")).map(|r| r.message).collect();
+        (w, tn_max, warned_steps, tn_mean)
+    };
+    let (w, tn_max, warned_steps, tn_mean) = run(Some(0.08), 500); // 25 s
+    println!("tight path (omega 0.08, 25 s): TN2 fraction max {tn_max}, mean {tn_mean}, {} saturation warnings in {warned_steps} warned steps:\n{}", w.len(), w.join("\n"));
+    assert!(tn_max >= 0.9, "TN2 sits at its bound on the tight path: fraction max {tn_max}");
+    assert!(w.iter().any(|m| m.contains("tau2.TN")), "the warning names the yaw torque: {w:#?}");
+    assert!(w.len() <= 10 && warned_steps <= 10, "one warning per episode, not every sample: {} warnings, {warned_steps} steps", w.len());
+    let (w, paper_max, _, paper_mean) = run(None, 3000); // the paper's path, 150 s
+    println!("paper's path (150 s): TN2 fraction max {paper_max}, mean {paper_mean}");
+    assert!(tn_mean > 5.0 * paper_mean, "TN2 saturates far more often on the tight path: mean fraction {tn_mean} vs {paper_mean}");
+    assert!(w.is_empty(), "no saturation warning on the paper's path: {w:#?}");
+}

@@ -27,8 +27,15 @@ fn main() {
                 println!(
                     "{variant:?} {:9} seed {seed}: path {:.4}/{:.4}  sink {:.4}/{:.4}  sync {:.4}/{:.4}  fallbacks {} steps {} ({:.1} s){}",
                     case.name(), m.path.0, m.path.1, m.sink.0, m.sink.1, m.sync.0, m.sync.1, m.fallbacks, m.steps,
-                    t0.elapsed().as_secs_f64(), m.error.map(|e| format!("  ERROR {e}")).unwrap_or_default()
+                    t0.elapsed().as_secs_f64(), m.error.as_ref().map(|e| format!("  ERROR {e}")).unwrap_or_default()
                 );
+                println!(
+                    "    step {:.3}/{:.3} ms, OCP 55+58 {:.3}/{:.3} ms, re-solves/step {:.2}, saturation max {:?}, warnings {}",
+                    1e3 * m.step_time.0, 1e3 * m.step_time.1, 1e3 * m.lmpc_time.0, 1e3 * m.lmpc_time.1, m.resolves, m.saturation_max.map(|f| (f * 100.0).round() / 100.0), m.warnings.len()
+                );
+                for (t, w) in &m.warnings {
+                    println!("    t = {t:.2}: {w}");
+                }
                 if case == Case::NoOcdRan { break; } // deterministic: one seed is enough
             }
         }

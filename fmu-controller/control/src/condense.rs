@@ -9,6 +9,10 @@ pub struct Condensed {
     pub phi: DMatrix<f64>,
     pub gamma: DMatrix<f64>,
     pub psi: DMatrix<f64>,
+    /// The per-stage offset map: y(i) = ... + sum_{j < i} C A^(i-1-j) c(j) for a stage-varying
+    /// c(0..N-1) stacked (rows y(1..N), columns c(0), ..., c(N-1)); with c(j) = c for all j it
+    /// equals `psi` c (eq. 52 with f_hat(s(i|k)) per stage).
+    pub psi_stage: DMatrix<f64>,
 }
 
 /// Condense (A, B, C) over N steps.
@@ -19,6 +23,7 @@ pub fn condense(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, n: usize) 
     let mut phi = DMatrix::zeros(n * ny, nx);
     let mut gamma = DMatrix::zeros(n * ny, n * nu);
     let mut psi = DMatrix::zeros(n * ny, nx);
+    let mut psi_stage = DMatrix::zeros(n * ny, n * nx);
     // powers A^k, k = 0..n
     let mut pw = vec![DMatrix::<f64>::identity(nx, nx)];
     for k in 1..=n {
@@ -34,9 +39,10 @@ pub fn condense(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, n: usize) 
         psi.view_mut((r, 0), (ny, nx)).copy_from(&(c * &sum));
         for j in 0..i {
             gamma.view_mut((r, j * nu), (ny, nu)).copy_from(&cb[i - 1 - j]);
+            psi_stage.view_mut((r, j * nx), (ny, nx)).copy_from(&(c * &pw[i - 1 - j]));
         }
     }
-    Condensed { phi, gamma, psi }
+    Condensed { phi, gamma, psi, psi_stage }
 }
 
 /// Gamma' W Gamma for a diagonal W given as a vector.
@@ -46,4 +52,38 @@ pub fn gtwg(g: &DMatrix<f64>, w: &[f64]) -> DMatrix<f64> {
         row *= w[i];
     }
     g.transpose() * wg
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::DVector;
+
+    /// The per-stage offset map equals the held one for a constant offset, and a stage-varying
+    /// offset gives the outputs of the step-by-step recursion (eq. 52 per stage).
+    #[test]
+    fn psi_stage_matches_the_recursion() {
+        let a = DMatrix::from_row_slice(2, 2, &[0.9, 0.1, 0.0, 0.8]);
+        let b = DMatrix::from_row_slice(2, 1, &[0.0, 0.5]);
+        let c = DMatrix::from_row_slice(1, 2, &[1.0, 0.0]);
+        let n = 4;
+        let cd = condense(&a, &b, &c, n);
+        let f = DVector::from_row_slice(&[0.01, -0.02]);
+        let fs = DVector::from_iterator(2 * n, (0..n).flat_map(|_| f.iter().copied()));
+        assert!((&cd.psi_stage * &fs - &cd.psi * &f).amax() < 1e-15);
+        let fv: Vec<DVector<f64>> = (0..n).map(|i| DVector::from_row_slice(&[0.01 * i as f64, 0.02 - 0.003 * i as f64])).collect();
+        let u = DVector::from_row_slice(&[1.0, -0.5, 0.2, 0.3]);
+        let x0 = DVector::from_row_slice(&[0.3, -0.1]);
+        let mut x = x0.clone();
+        let mut y = Vec::new();
+        for i in 0..n {
+            x = &a * &x + &b * u[i] + &fv[i];
+            y.push((&c * &x)[0]);
+        }
+        let fs = DVector::from_iterator(2 * n, fv.iter().flat_map(|f| f.iter().copied()));
+        let yc = &cd.phi * x0 + &cd.gamma * u + &cd.psi_stage * fs;
+        for i in 0..n {
+            assert!((yc[i] - y[i]).abs() < 1e-14, "{i}: {} vs {}", yc[i], y[i]);
+        }
+    }
 }

@@ -48,6 +48,11 @@ pub struct Output {
     pub fallbacks: u64,
     /// Warnings of this sample (for the caller to log).
     pub warnings: Vec<String>,
+    /// Re-solves of OCP 55 and OCP 58 after the held solve (`lmpc.fhat_per_stage = 1`; 0 else).
+    pub resolves: [u32; 2],
+    /// Per actuator (tau2.FX, FY, TN, tau3.FX, FY, FZ, TN), the fraction of the last
+    /// `diag.window` samples at an input bound of eqs. 54/57 (`authority`).
+    pub saturation: [f64; 7],
 }
 
 /// A step refused.
@@ -84,6 +89,9 @@ struct State {
     learner2: Learner,
     learner3: Learner,
     fallbacks: u64,
+    /// Authority diagnostics (window of samples at a bound; absent in older snapshots).
+    #[serde(default)]
+    authority: crate::authority::Authority,
 }
 
 /// Derived objects (QP solvers, model matrices); rebuilt lazily, never serialized.
@@ -176,6 +184,7 @@ impl Controller {
             learner2: learner(&params, params.n_ki2, params.l_n2, params.e_bar2),
             learner3: learner(&params, params.n_ki3, params.l_n3, params.e_bar3),
             fallbacks: 0,
+            authority: Default::default(),
         };
         Ok(Self { variant, params, plant: plant_params, reference, state, cache: None })
     }
@@ -365,6 +374,15 @@ impl Controller {
 
         // ---- LMPC, OCP 55 (TROV)
         let (plan2, sol2) = cache.lmpc2.solve(&x2, &f2, &nu2_bar, &tau2_last);
+        let (plan2, sol2) = if p.fhat_per_stage && self.variant == Variant::Lmpc && status_usable(sol2.status) && plan2.iter().flatten().all(|v| v.is_finite()) {
+            let l = &self.state.learner2;
+            let r = cache.lmpc2.refine_per_stage(&x2, &f2, &|s, o| l.predict(s, o), &nu2_bar, &tau2_last, plan2, sol2, p.sqp_max, p.sqp_tol);
+            out.resolves[0] = r.resolves;
+            out.f_hat2.copy_from_slice(&r.f0);
+            (r.plan, r.sol)
+        } else {
+            (plan2, sol2)
+        };
         out.solve_time[2] = sol2.seconds;
         out.status[2] = sol2.status;
         out.iterations[2] = sol2.iterations;
@@ -382,6 +400,15 @@ impl Controller {
         let zr = self.z_ref();
         let y3 = [nu3_bar[0], nu3_bar[1], nu3_bar[2], zr];
         let (plan3, sol3l) = cache.lmpc3.solve(&x3, &f3, &y3, &tau3_last);
+        let (plan3, sol3l) = if p.fhat_per_stage && self.variant == Variant::Lmpc && status_usable(sol3l.status) && plan3.iter().flatten().all(|v| v.is_finite()) {
+            let l = &self.state.learner3;
+            let r = cache.lmpc3.refine_per_stage(&x3, &f3, &|s, o| l.predict(s, o), &y3, &tau3_last, plan3, sol3l, p.sqp_max, p.sqp_tol);
+            out.resolves[1] = r.resolves;
+            out.f_hat3.copy_from_slice(&r.f0);
+            (r.plan, r.sol)
+        } else {
+            (plan3, sol3l)
+        };
         out.solve_time[3] = sol3l.seconds;
         out.status[3] = sol3l.status;
         out.iterations[3] = sol3l.iterations;
@@ -398,6 +425,22 @@ impl Controller {
 
         out.tau2.copy_from_slice(&tau2);
         out.tau3.copy_from_slice(&tau3);
+
+        // ---- authority diagnostics: inputs at a bound of eqs. 54/57, path error e_p1 (Section 4)
+        {
+            let cat = |a: &[f64; 3], b: &[f64; 4]| -> [f64; 7] { core::array::from_fn(|j| if j < 3 { a[j] } else { b[j - 3] }) };
+            let last = cat(&tau2_last, &tau3_last);
+            let lo = cat(&p.tau2_min, &p.tau3_min);
+            let hi = cat(&p.tau2_max, &p.tau3_max);
+            let du = cat(&p.dtau2_max, &p.dtau3_max);
+            let last: [f64; 7] = core::array::from_fn(|j| last[j].clamp(lo[j], hi[j]));
+            let e_p1 = ((m.mrt_x - r0.x).powi(2) + (m.mrt_y - r0.y).powi(2)).sqrt();
+            let (frac, w) = self.state.authority.record(&cat(&out.tau2, &out.tau3), &last, &lo, &hi, &du, e_p1, &p);
+            out.saturation = frac;
+            if let Some(w) = w {
+                warn.push(w);
+            }
+        }
         self.state.plan1 = Some(plan1);
         self.state.plan3d = Some(plan3d);
         self.state.tau2_last2 = self.state.tau2_last;

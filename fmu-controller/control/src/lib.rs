@@ -5,10 +5,12 @@
 //! - [`kinky_inference`]: the enhanced NPL, eqs. 47-51, LACKI, the comparative NPL of [18];
 //! - [`lmpc`]: OCP 55 / 58 (costs 53, 56, constraints 54, 57) with the model eq. 52 or eq. 78;
 //! - [`controller`]: the whole sample (Fig. 3), variants LMPC and nominal MPC;
-//! - [`params`]: the one parameter table (Table 4, Table 6, our readings).
+//! - [`params`]: the one parameter table (Table 4, Table 6, our readings);
+//! - [`authority`]: the fraction of recent samples at an input bound (eqs. 54, 57), the saturation warning.
 //!
 //! See `fmu-controller/CONTROLLER.md` for every equation, reading and chosen value.
 
+pub mod authority;
 pub mod condense;
 pub mod controller;
 pub mod dmpc;

@@ -1,6 +1,7 @@
 //! The LMPC OCPs of Section 3.3: OCP 55 (TROV, cost 53, constraint 54) and OCP 58 (HROV,
 //! cost 56, constraint 57) with the transition model eq. 52, f_hat held over the horizon
-//! (computed once per horizon), condensed into a QP over the inputs U(0..N).
+//! (computed once per horizon), condensed into a QP over the inputs U(0..N); or, as an option
+//! (`lmpc.fhat_per_stage`), with f_hat evaluated along the predicted trajectory by sequential QPs.
 //! The nominal MPC uses the same OCP with f_hat replaced by the nominal g of eq. 78.
 
 use crate::condense::{condense, gtwg, Condensed};
@@ -118,14 +119,19 @@ impl Lmpc {
     }
 
     fn linear_terms(&self, x0: &[f64], f_hat: &[f64], y_ref: &[f64], u_prev: &[f64]) -> (DVector<f64>, DVector<f64>) {
+        let f = DVector::from_row_slice(f_hat);
+        self.linear_terms_offset(x0, &self.cd.psi * f, y_ref, u_prev)
+    }
+
+    /// As `linear_terms`, with the stacked output offset of f_hat (Psi f held, or Psi_stage F).
+    fn linear_terms_offset(&self, x0: &[f64], offset: DVector<f64>, y_ref: &[f64], u_prev: &[f64]) -> (DVector<f64>, DVector<f64>) {
         let (n, nu) = (self.spec.n, self.nu());
         let nv = n * nu;
         let ny = self.spec.c.nrows();
         let up = self.project_prev(u_prev);
         let x0 = DVector::from_row_slice(x0);
-        let f = DVector::from_row_slice(f_hat);
         let yr = DVector::from_fn(n * ny, |k, _| y_ref[k % ny]);
-        let mut e0 = &self.cd.phi * x0 + &self.cd.psi * f - yr;
+        let mut e0 = &self.cd.phi * x0 + offset - yr;
         for (k, v) in e0.iter_mut().enumerate() {
             let i = k / ny;
             *v *= if i + 1 == n { self.spec.p[k % ny] } else { self.spec.q[k % ny] };
@@ -167,12 +173,102 @@ impl Lmpc {
         (plan, sol)
     }
 
+    /// Solve OCP 55/58 with a stage-varying f_hat: X(i+1) = A X(i) + B U(i) + f(i), i = 0..N-1
+    /// (eq. 52 with f_hat(s(i|k)) per stage); `f_stages` holds N vectors of length nx.
+    pub fn solve_stages(&mut self, x0: &[f64], f_stages: &[Vec<f64>], y_ref: &[f64], u_prev: &[f64]) -> (Vec<Vec<f64>>, QpSolution) {
+        let fs = DVector::from_iterator(f_stages.len() * self.spec.a.nrows(), f_stages.iter().flat_map(|f| f.iter().copied()));
+        let (q, hb) = self.linear_terms_offset(x0, &self.cd.psi_stage * fs, y_ref, u_prev);
+        let sol = self.qp.solve(&self.h, &self.h, &q, &hb);
+        let nu = self.nu();
+        let plan = (0..self.spec.n).map(|i| sol.x[i * nu..(i + 1) * nu].to_vec()).collect();
+        (plan, sol)
+    }
+
+    /// The predicted states X(0..N-1) of a plan under the stage-varying model of eq. 52.
+    pub fn rollout(&self, x0: &[f64], f_stages: &[Vec<f64>], plan: &[Vec<f64>]) -> Vec<Vec<f64>> {
+        let mut x = DVector::from_row_slice(x0);
+        let mut out = Vec::with_capacity(plan.len());
+        for (i, u) in plan.iter().enumerate() {
+            out.push(x.iter().copied().collect());
+            x = &self.spec.a * &x + &self.spec.b * DVector::from_row_slice(u) + DVector::from_row_slice(&f_stages[i]);
+        }
+        out
+    }
+
+    /// The per-stage reading of eq. 52 (`lmpc.fhat_per_stage = 1`): starting from the held
+    /// solve's plan (`plan`, `sol`, solved with `f_held` at every stage), evaluate f_hat at the
+    /// predicted s(i|k) = (X(i|k), U(i|k)) along the plan, re-solve with it, and repeat at most
+    /// `max_resolves` times, stopping when f_hat along the trajectory moved by less than `tol`
+    /// (inf-norm). A re-solve that fails (status not usable, or a non-finite input) or a
+    /// non-finite f_hat ends the iteration with the last usable plan. The returned solution's
+    /// time and iterations are summed over all the solves; `resolves` counts the re-solves.
+    #[allow(clippy::too_many_arguments)]
+    pub fn refine_per_stage(
+        &mut self,
+        x0: &[f64],
+        f_held: &[f64],
+        f_hat: &dyn Fn(&[f64], &mut [f64]),
+        y_ref: &[f64],
+        u_prev: &[f64],
+        plan: Vec<Vec<f64>>,
+        sol: QpSolution,
+        max_resolves: u32,
+        tol: f64,
+    ) -> PerStage {
+        let n = self.spec.n;
+        let nx = self.spec.a.nrows();
+        let (mut plan, mut sol) = (plan, sol);
+        let (mut seconds, mut iterations) = (sol.seconds, sol.iterations);
+        let mut fs: Vec<Vec<f64>> = vec![f_held.to_vec(); n];
+        let mut resolves = 0;
+        for _ in 0..max_resolves {
+            let xs = self.rollout(x0, &fs, &plan);
+            let mut next = vec![vec![0.0; nx]; n];
+            for i in 0..n {
+                f_hat(&[&xs[i][..], &plan[i][..]].concat(), &mut next[i]);
+            }
+            if next.iter().flatten().any(|v| !v.is_finite()) {
+                break;
+            }
+            let moved = fs.iter().flatten().zip(next.iter().flatten()).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            if moved < tol {
+                break;
+            }
+            let (p2, s2) = self.solve_stages(x0, &next, y_ref, u_prev);
+            seconds += s2.seconds;
+            iterations += s2.iterations;
+            resolves += 1;
+            if !crate::qp::status_usable(s2.status) || p2.iter().flatten().any(|v| !v.is_finite()) {
+                break;
+            }
+            fs = next;
+            plan = p2;
+            sol = s2;
+        }
+        sol.seconds = seconds;
+        sol.iterations = iterations;
+        PerStage { plan, sol, resolves, f0: fs[0].clone() }
+    }
+
     /// Predicted outputs y(1..N) of a plan (for tests and diagnostics).
     pub fn predict(&self, x0: &[f64], f_hat: &[f64], plan: &[Vec<f64>]) -> Vec<f64> {
         let u = DVector::from_iterator(plan.len() * self.nu(), plan.iter().flat_map(|p| p.iter().copied()));
         let y = &self.cd.phi * DVector::from_row_slice(x0) + &self.cd.gamma * u + &self.cd.psi * DVector::from_row_slice(f_hat);
         y.iter().copied().collect()
     }
+}
+
+/// The outcome of the per-stage (sequential-QP) reading of eq. 52.
+#[derive(Clone, Debug)]
+pub struct PerStage {
+    /// The plan of the last usable solve.
+    pub plan: Vec<Vec<f64>>,
+    /// Its solution, with `seconds` and `iterations` summed over every solve.
+    pub sol: QpSolution,
+    /// Re-solves after the held solve.
+    pub resolves: u32,
+    /// f_hat at stage 0 used by the returned plan.
+    pub f0: Vec<f64>,
 }
 
 /// The safe input after a failed solve: the previous plan shifted by one step (else the last

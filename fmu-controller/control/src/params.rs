@@ -134,6 +134,14 @@ pub const CONTROL_PARAMS: &[Param] = &[
     p("qp.tol", "-", "1", 1e-7, "clarabel gap and feasibility tolerance (abs and rel) per QP", "our choice (inputs need ~1e-6 relative accuracy; clarabel's default 1e-8)"),
     p("input_delay", "-", "1", 0.0, "samples between the controller's output and its application to the plant: 0 Gauss-Seidel master (controller, then plant), 1 Jacobi master (the plant steps on the previous exchange); with 1 the KI samples (eq. 47) use the input actually applied over the last period (the output before the last)", "our choice (co-simulation masters, issue 4)"),
     p("init.balance_link", "-", "1", 1.0, "1: the first previous HROV input is the static balance of the measured link force (FZ = T_link cos(phi) cos(theta)); 0: zero", "our choice (the scenario starts at the heave equilibrium)"),
+    // f_hat support of OCPs 55/58 (eq. 52) and authority diagnostics (issue 11, items 4 and 5)
+    p("lmpc.fhat_per_stage", "-", "1", 0.0, "0: f_hat (eq. 48) evaluated once per horizon at s(k) = (X(k), U(k-1)) and held over the horizon of eq. 52; 1: per stage, f_hat(s(i|k)) at the predicted (X(i|k), U(i|k)), solved by sequential QPs (LMPC only; the MPC's eq. 78 stays held)", "our reading (Conclusion: 'calculated once per prediction horizon'; OCPs 55/58 solved with fmincon, Section 4.2; CONTROLLER.md)"),
+    p("lmpc.sqp_max", "-", "1", 2.0, "per-stage f_hat: at most this many re-solves of OCP 55/58 after the held solve (re-evaluate f_hat along the predicted trajectory, re-solve)", "our choice (measured: CONTROLLER.md)"),
+    p("lmpc.sqp_tol", "-", "1", 1e-6, "per-stage f_hat: stop re-solving when f_hat along the trajectory moved less than this (inf-norm, per period) since the last solve", "our choice"),
+    p("diag.window", "-", "1", 20.0, "authority diagnostics: number of recent control samples over which the fraction of samples at an input bound is taken (20 = 1 s at T_n = 0.05 s)", "our choice"),
+    p("diag.sat_tol", "-", "1", 0.01, "authority diagnostics: an input counts as at a bound when it is within this fraction of its increment bound dU_max (eqs. 54, 57) of the box bound, or its change from the last input is within it of dU_max", "our choice (above the QP's input accuracy, CONTROLLER.md)"),
+    p("diag.warn_fraction", "-", "1", 0.5, "authority diagnostics: an actuator at a bound in at least this fraction of the window is saturated for the warning", "our choice"),
+    p("diag.warn_growth", "-", "m", 0.05, "authority diagnostics: the warning needs the MRT path error e_p1 (Section 4) to have grown by more than this over the window while an actuator is saturated", "our choice (the LMPC's path max on the paper's path is 0.016 m)"),
 ];
 
 /// Rows of Table 6 (nominal MPC) that differ from Table 4.
@@ -232,6 +240,13 @@ pub struct ControlParams {
     pub qp_tol: f64,
     pub input_delay: u32,
     pub init_balance_link: bool,
+    pub fhat_per_stage: bool,
+    pub sqp_max: u32,
+    pub sqp_tol: f64,
+    pub diag_window: usize,
+    pub diag_sat_tol: f64,
+    pub diag_warn_fraction: f64,
+    pub diag_warn_growth: f64,
 }
 
 fn arr<const K: usize>(get: &impl Fn(&str) -> f64, base: &str) -> [f64; K] {
@@ -296,6 +311,13 @@ impl ControlParams {
             qp_tol: g("qp.tol"),
             input_delay: g("input_delay").round().clamp(0.0, 10.0) as u32,
             init_balance_link: g("init.balance_link") != 0.0,
+            fhat_per_stage: g("lmpc.fhat_per_stage") != 0.0,
+            sqp_max: g("lmpc.sqp_max").round().clamp(0.0, 1e6) as u32,
+            sqp_tol: g("lmpc.sqp_tol"),
+            diag_window: g("diag.window").round().clamp(0.0, 1e9) as usize,
+            diag_sat_tol: g("diag.sat_tol"),
+            diag_warn_fraction: g("diag.warn_fraction"),
+            diag_warn_growth: g("diag.warn_growth"),
         }
     }
 
@@ -336,6 +358,12 @@ impl ControlParams {
         if !(self.qp_tol.is_finite() && self.qp_tol > 0.0 && self.qp_tol < 1e-2) { return Err(format!("qp.tol must be in (0, 1e-2), got {}", self.qp_tol)); }
         if self.input_delay > 1 { return Err(format!("input_delay must be 0 or 1, got {}", self.input_delay)); }
         if self.qp_max_iter == 0 { return Err("qp.max_iter must be >= 1".into()); }
+        if self.sqp_max > 20 { return Err(format!("lmpc.sqp_max must be in 0..=20, got {}", self.sqp_max)); }
+        if !(self.sqp_tol.is_finite() && self.sqp_tol >= 0.0) { return Err(format!("lmpc.sqp_tol must be finite and >= 0, got {}", self.sqp_tol)); }
+        if !(1..=100_000).contains(&self.diag_window) { return Err(format!("diag.window must be in 1..=100000, got {}", self.diag_window)); }
+        if !(self.diag_sat_tol.is_finite() && (0.0..1.0).contains(&self.diag_sat_tol)) { return Err(format!("diag.sat_tol must be in [0, 1), got {}", self.diag_sat_tol)); }
+        if !(self.diag_warn_fraction.is_finite() && self.diag_warn_fraction > 0.0 && self.diag_warn_fraction <= 1.0) { return Err(format!("diag.warn_fraction must be in (0, 1], got {}", self.diag_warn_fraction)); }
+        if !(self.diag_warn_growth.is_finite() && self.diag_warn_growth >= 0.0) { return Err(format!("diag.warn_growth must be finite and >= 0, got {}", self.diag_warn_growth)); }
         Ok(())
     }
 }

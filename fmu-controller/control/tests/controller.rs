@@ -160,3 +160,44 @@ fn controller_md_documents_every_parameter() {
         assert!(doc.contains(eq), "{eq} not in CONTROLLER.md");
     }
 }
+
+/// The per-stage reading of eq. 52 (`lmpc.fhat_per_stage = 1`, sequential QPs): with no re-solve
+/// allowed it is the held reading bit for bit; with re-solves it stays bounded (at most
+/// `lmpc.sqp_max` per OCP and sample), deterministic and snapshot-safe, without fallbacks.
+#[test]
+fn per_stage_fhat_is_bounded_deterministic_and_reduces_to_held() {
+    let pp = PlantParams::default();
+    let run = |per_stage: bool, sqp_max: u32, steps: usize| -> (Vec<Output>, Controller, Plant) {
+        let mut p = ControlParams::defaults(Variant::Lmpc);
+        p.fhat_per_stage = per_stage;
+        p.sqp_max = sqp_max;
+        let mut plant = Plant::new(pp.clone(), Case::OcdRan, 3, &Initial::from_params(&pp)).unwrap();
+        let mut c = Controller::new(Variant::Lmpc, p, pp.clone()).unwrap();
+        let mut outs = Vec::new();
+        for k in 0..steps {
+            let out = c.step(k as f64 * 0.05, &meas(&plant)).unwrap();
+            plant.step(out.tau2, out.tau3, 0.05).unwrap();
+            outs.push(out);
+        }
+        (outs, c, plant)
+    };
+    let (held, _, _) = run(false, 2, 100);
+    let (zero, _, _) = run(true, 0, 100);
+    for (a, b) in held.iter().zip(&zero) {
+        assert!(same(a, b), "sqp_max = 0 must be the held reading");
+    }
+    let (ps, mut c, mut plant) = run(true, 2, 100);
+    let resolves: u32 = ps.iter().map(|o| o.resolves[0] + o.resolves[1]).sum();
+    assert!(resolves > 0, "the per-stage reading re-solves");
+    assert!(ps.iter().all(|o| o.resolves[0] <= 2 && o.resolves[1] <= 2 && o.fallbacks == 0));
+    assert!(ps.iter().zip(&held).any(|(a, b)| a.tau2 != b.tau2), "per stage changes the inputs");
+    let mut restored: Controller = postcard::from_bytes(&postcard::to_allocvec(&c).unwrap()).unwrap();
+    let mut cloned = c.clone();
+    for k in 100..140 {
+        let m = meas(&plant);
+        let t = k as f64 * 0.05;
+        let (a, b, d) = (c.step(t, &m).unwrap(), restored.step(t, &m).unwrap(), cloned.step(t, &m).unwrap());
+        assert!(same(&a, &b) && same(&a, &d), "per stage: diverged at step {k}");
+        plant.step(a.tau2, a.tau3, 0.05).unwrap();
+    }
+}

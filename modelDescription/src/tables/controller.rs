@@ -49,6 +49,13 @@ pub const DIAGNOSTICS: &[(&str, &str, &str)] = &[
     ("solve.dmpc3.time", "s", "solve time of OCP 44 (DMPC, HROV) at the last sample"),
     ("solve.lmpc2.time", "s", "solve time of OCP 55 (LMPC, TROV) at the last sample"),
     ("solve.lmpc3.time", "s", "solve time of OCP 58 (LMPC, HROV) at the last sample"),
+    ("authority.tau2.FX", "1", "fraction of the last diag.window samples at which tau2.FX was at an input bound (box or increment, eq. 54; tolerance diag.sat_tol x dU_max)"),
+    ("authority.tau2.FY", "1", "fraction of the last diag.window samples at which tau2.FY was at an input bound (eq. 54)"),
+    ("authority.tau2.TN", "1", "fraction of the last diag.window samples at which tau2.TN was at an input bound (eq. 54)"),
+    ("authority.tau3.FX", "1", "fraction of the last diag.window samples at which tau3.FX was at an input bound (box or increment, eq. 57)"),
+    ("authority.tau3.FY", "1", "fraction of the last diag.window samples at which tau3.FY was at an input bound (eq. 57)"),
+    ("authority.tau3.FZ", "1", "fraction of the last diag.window samples at which tau3.FZ was at an input bound (eq. 57)"),
+    ("authority.tau3.TN", "1", "fraction of the last diag.window samples at which tau3.TN was at an input bound (eq. 57)"),
 ];
 
 /// Integer diagnostic outputs: name, description.

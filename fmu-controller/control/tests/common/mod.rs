@@ -13,6 +13,16 @@ pub struct Metrics {
     pub fallbacks: u64,
     pub steps: usize,
     pub error: Option<String>,
+    /// Controller step wall time (mean, max) in s.
+    pub step_time: (f64, f64),
+    /// Solve time of OCP 55 + OCP 58 per step (mean, max) in s (Output::solve_time).
+    pub lmpc_time: (f64, f64),
+    /// Re-solves of OCP 55 + OCP 58 per step (mean; lmpc.fhat_per_stage = 1).
+    pub resolves: f64,
+    /// Per actuator, the largest saturation fraction seen (Output::saturation).
+    pub saturation_max: [f64; 7],
+    /// The controller's warnings with their sample time.
+    pub warnings: Vec<(f64, String)>,
 }
 
 pub fn run(variant: Variant, case: Case, seed: u64, duration: f64, cp: ControlParams) -> Metrics {
@@ -50,7 +60,12 @@ pub fn run_master(variant: Variant, case: Case, seed: u64, duration: f64, cp: Co
             break;
         }
         let meas = Measured::from_fn(|name| o.get(name).expect("plant output"));
-        let out = match ctl.step(tk, &meas) {
+        let t_step = std::time::Instant::now();
+        let step = ctl.step(tk, &meas);
+        let dt = t_step.elapsed().as_secs_f64();
+        m.step_time.0 += dt;
+        m.step_time.1 = m.step_time.1.max(dt);
+        let out = match step {
             Ok(out) => out,
             Err(e) => {
                 m.error = Some(format!("controller at t = {tk}: {e}"));
@@ -65,6 +80,14 @@ pub fn run_master(variant: Variant, case: Case, seed: u64, duration: f64, cp: Co
                 out.f_hat3[0], out.f_hat3[1], o.f3_1, o.f3_2, o.trov_delta, out.nu2_bar[2]).unwrap();
         }
         m.fallbacks = out.fallbacks;
+        m.resolves += (out.resolves[0] + out.resolves[1]) as f64;
+        let lt = out.solve_time[2] + out.solve_time[3];
+        m.lmpc_time.0 += lt;
+        m.lmpc_time.1 = m.lmpc_time.1.max(lt);
+        for j in 0..7 {
+            m.saturation_max[j] = m.saturation_max[j].max(out.saturation[j]);
+        }
+        m.warnings.extend(out.warnings.iter().map(|w| (tk, w.clone())));
         let (u2, u3) = if jacobi {
             // the plant FMU starts from zero inputs until the first exchange
             let h = held.unwrap_or(([0.0; 3], [0.0; 4]));
@@ -82,5 +105,8 @@ pub fn run_master(variant: Variant, case: Case, seed: u64, duration: f64, cp: Co
     m.path.0 = sp / c;
     m.sink.0 = sz / c;
     m.sync.0 = ss / c;
+    m.step_time.0 /= (c - 1.0).max(1.0);
+    m.resolves /= (c - 1.0).max(1.0);
+    m.lmpc_time.0 /= (c - 1.0).max(1.0);
     m
 }
