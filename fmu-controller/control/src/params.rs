@@ -131,7 +131,7 @@ pub const CONTROL_PARAMS: &[Param] = &[
     p("delta_max", "-", "rad", 0.5, "clamp of delta_bar from eq. 46", "our choice"),
     p("dmpc.share_mrt_plan", "-", "1", 1.0, "1: OCP 44 predicts the MRT with OCP 43's optimal plan, chi1(i+1) = A1 chi1(i) + B1 U1*(i) (the distributed-MPC exchange); 0: with zero increments, chi1(i+1) = A1 chi1(i), as printed", "our reading of eq. 44 (the printed line drops B1 U1*; CONTROLLER.md)"),
     p("qp.max_iter", "-", "1", 100.0, "clarabel iteration limit per QP", "our choice"),
-    p("qp.tol", "-", "1", 1e-7, "clarabel gap and feasibility tolerance (abs and rel) per QP", "our choice (inputs need ~1e-6 relative accuracy; clarabel's default 1e-8)"),
+    p("qp.tol", "-", "1", 1e-9, "clarabel gap and feasibility tolerance (abs and rel) per QP", "our choice (measured, tests/qp_tolerance.rs: inputs of OCPs 55/58 within 0.003 N (3e-5 of the bound) of a 1e-11 solve; 1e-7 left them loose by 0.055 N (6e-4); clarabel's default 1e-8)"),
     p("input_delay", "-", "1", 0.0, "samples between the controller's output and its application to the plant: 0 Gauss-Seidel master (controller, then plant), 1 Jacobi master (the plant steps on the previous exchange); with 1 the KI samples (eq. 47) use the input actually applied over the last period (the output before the last)", "our choice (co-simulation masters, issue 4)"),
     p("init.balance_link", "-", "1", 1.0, "1: the first previous HROV input is the static balance of the measured link force (FZ = T_link cos(phi) cos(theta)); 0: zero", "our choice (the scenario starts at the heave equilibrium)"),
     // f_hat support of OCPs 55/58 (eq. 52) and authority diagnostics (issue 11, items 4 and 5)

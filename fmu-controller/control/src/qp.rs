@@ -29,8 +29,9 @@ pub fn status_code(s: SolverStatus) -> i32 {
 
 /// clarabel's iterative refinement of each KKT solve, off: on these small dense, well-scaled QPs
 /// (<= 28 variables, <= 112 rows) the refinement's residual products cost ~40 % of the solve time
-/// and change the closed-loop figures only in the fourth significant digit (the 1e-7 stopping
-/// tolerance `qp.tol` dominates the solution's error). Measured (bench `step`, LMPC, same session):
+/// and change the closed-loop figures only in the fourth significant digit (the stopping
+/// tolerance `qp.tol` dominates the solution's error; measured at the former 1e-7, the default is
+/// now 1e-9, CONTROLLER.md "QPs and clarabel"). Measured (bench `step`, LMPC, same session):
 /// whole step median 0.85 ms with refinement, 0.52 ms without; the same iteration counts.
 pub const ITERATIVE_REFINEMENT: bool = false;
 
