@@ -279,3 +279,45 @@ def test_a_step_that_skips_samples_warns_once_with_logging_off(fmus, ctrl):
     print(f"\n{ctrl}, h = 0.1 s: {samples} samples; warnings: {[r[3] for r in warnings]}")
     assert len(warnings) == 1 and "skipped" in warnings[0][3]
     assert samples == 20
+
+
+AUTHORITY = ["authority.tau2.FX", "authority.tau2.FY", "authority.tau2.TN",
+             "authority.tau3.FX", "authority.tau3.FY", "authority.tau3.FZ", "authority.tau3.TN"]
+
+
+@pytest.mark.parametrize("ctrl", CONTROLLERS)
+def test_authority_outputs_and_the_saturation_warning(fmus, ctrl):
+    """Issue 11 item 5 through fmpy: both controller FMUs have the authority.* outputs (fractions in
+    [0, 1]); on a path tighter than the paper's (y_r = 5 sin(0.08 t), 25 s, OcdRan) the LMPC's yaw
+    torque TN2 saturates and a warning, logged with logging off, names tau2.TN."""
+    plant, c_fmu = fmus["rdmv_plant"], fmus[ctrl]
+    for n in AUTHORITY:
+        v = c_fmu.vars[n]
+        assert v.causality == "output" and v.type == "Real", n
+    if ctrl != "rdmv_lmpc":
+        return  # the MPC's path loss on the paper's path is item 1's subject, not tested here
+    w = wire(plant, c_fmu)
+    log = Log()
+    p = plant.start(log, {"case": plant.enum_value("Case", "OcdRan"), "seed": 1})
+    c = c_fmu.start(log, {"ref.omega": 0.08})
+    vrs = [c_fmu.vars[n].valueReference for n in AUTHORITY]
+    tn_max = 0.0
+    try:
+        for k in range(500):
+            c.setReal(w.ctrl_in, p.getReal(w.plant_out))
+            c.doStep(k * H, H)
+            p.setReal(w.plant_in, c.getReal(w.ctrl_out))
+            p.doStep(k * H, H)
+            f = c.getReal(vrs)
+            assert all(0.0 <= x <= 1.0 for x in f), f
+            tn_max = max(tn_max, f[2])
+    finally:
+        p.freeInstance()
+        c.freeInstance()
+    sat = [r[3] for r in log.records if r[1] == 1 and "saturated" in r[3]]
+    print(f"\n{ctrl}, y_r = 5 sin(0.08 t), 25 s: TN2 fraction max {tn_max}; {len(sat)} saturation warnings")
+    for m in sat:
+        print("  ", m[:160])
+    assert tn_max >= 0.9
+    assert any("tau2.TN" in m for m in sat), sat
+    assert len(sat) <= 10
