@@ -131,9 +131,17 @@ pub const CONTROL_PARAMS: &[Param] = &[
     p("delta_max", "-", "rad", 0.5, "clamp of delta_bar from eq. 46", "our choice"),
     p("dmpc.share_mrt_plan", "-", "1", 1.0, "1: OCP 44 predicts the MRT with OCP 43's optimal plan, chi1(i+1) = A1 chi1(i) + B1 U1*(i) (the distributed-MPC exchange); 0: with zero increments, chi1(i+1) = A1 chi1(i), as printed", "our reading of eq. 44 (the printed line drops B1 U1*; CONTROLLER.md)"),
     p("qp.max_iter", "-", "1", 100.0, "clarabel iteration limit per QP", "our choice"),
-    p("qp.tol", "-", "1", 1e-7, "clarabel gap and feasibility tolerance (abs and rel) per QP", "our choice (inputs need ~1e-6 relative accuracy; clarabel's default 1e-8)"),
+    p("qp.tol", "-", "1", 1e-9, "clarabel gap and feasibility tolerance (abs and rel) per QP", "our choice (measured, tests/qp_tolerance.rs: inputs of OCPs 55/58 within 0.003 N (3e-5 of the bound) of a 1e-11 solve; 1e-7 left them loose by 0.055 N (6e-4); clarabel's default 1e-8)"),
     p("input_delay", "-", "1", 0.0, "samples between the controller's output and its application to the plant: 0 Gauss-Seidel master (controller, then plant), 1 Jacobi master (the plant steps on the previous exchange); with 1 the KI samples (eq. 47) use the input actually applied over the last period (the output before the last)", "our choice (co-simulation masters, issue 4)"),
     p("init.balance_link", "-", "1", 2.0, "the first previous HROV heave input FZ: 2 the model's static balance of the link at the reference sinkage (T_link of the model's soil closure at dz_r, link vertical); 1 the balance of the measured link force T_link cos(phi) cos(theta); 0 zero", "our choice (the scenario starts at the heave equilibrium); 2 by default: a Jacobi master's first step can come before any exchange (fmpy's simulate_ssp feeds zeros), and with the plastic soil closure a heave thrust ramped up from 0 at 3 N/step lets the MRT sink 0.16 m"),
+    // f_hat support of OCPs 55/58 (eq. 52) and authority diagnostics (issue 11, items 4 and 5)
+    p("lmpc.fhat_per_stage", "-", "1", 0.0, "0: f_hat (eq. 48) evaluated once per horizon at s(k) = (X(k), U(k-1)) and held over the horizon of eq. 52; 1: per stage, f_hat(s(i|k)) at the predicted (X(i|k), U(i|k)), solved by sequential QPs (LMPC only; the MPC's eq. 78 stays held)", "our reading (Conclusion: 'calculated once per prediction horizon'; OCPs 55/58 solved with fmincon, Section 4.2; CONTROLLER.md)"),
+    p("lmpc.sqp_max", "-", "1", 2.0, "per-stage f_hat: at most this many re-solves of OCP 55/58 after the held solve (re-evaluate f_hat along the predicted trajectory, re-solve)", "our choice (measured: CONTROLLER.md)"),
+    p("lmpc.sqp_tol", "-", "1", 1e-6, "per-stage f_hat: stop re-solving when f_hat along the trajectory moved less than this (inf-norm, per period) since the last solve", "our choice"),
+    p("diag.window", "-", "1", 20.0, "authority diagnostics: number of recent control samples over which the fraction of samples at an input bound is taken (20 = 1 s at T_n = 0.05 s)", "our choice"),
+    p("diag.sat_tol", "-", "1", 0.01, "authority diagnostics: an input counts as at a bound when it is within this fraction of its increment bound dU_max (eqs. 54, 57) of the box bound, or its change from the last input is within it of dU_max", "our choice (above the QP's input accuracy, CONTROLLER.md)"),
+    p("diag.warn_fraction", "-", "1", 0.5, "authority diagnostics: an actuator at a bound in at least this fraction of the window is saturated for the warning", "our choice"),
+    p("diag.warn_growth", "-", "m", 0.05, "authority diagnostics: the warning needs the MRT path error e_p1 (Section 4) to have grown by more than this over the window while an actuator is saturated", "our choice (the LMPC's path max on the paper's path is 0.016 m)"),
 ];
 
 /// Rows of Table 6 (nominal MPC) that differ from Table 4.
@@ -232,6 +240,13 @@ pub struct ControlParams {
     pub qp_tol: f64,
     pub input_delay: u32,
     pub init_balance_link: u8,
+    pub fhat_per_stage: bool,
+    pub sqp_max: u32,
+    pub sqp_tol: f64,
+    pub diag_window: usize,
+    pub diag_sat_tol: f64,
+    pub diag_warn_fraction: f64,
+    pub diag_warn_growth: f64,
 }
 
 fn arr<const K: usize>(get: &impl Fn(&str) -> f64, base: &str) -> [f64; K] {
@@ -296,6 +311,13 @@ impl ControlParams {
             qp_tol: g("qp.tol"),
             input_delay: g("input_delay").round().clamp(0.0, 10.0) as u32,
             init_balance_link: g("init.balance_link").round().clamp(0.0, 2.0) as u8,
+            fhat_per_stage: g("lmpc.fhat_per_stage") != 0.0,
+            sqp_max: g("lmpc.sqp_max").round().clamp(0.0, 1e6) as u32,
+            sqp_tol: g("lmpc.sqp_tol"),
+            diag_window: g("diag.window").round().clamp(0.0, 1e9) as usize,
+            diag_sat_tol: g("diag.sat_tol"),
+            diag_warn_fraction: g("diag.warn_fraction"),
+            diag_warn_growth: g("diag.warn_growth"),
         }
     }
 
@@ -336,6 +358,12 @@ impl ControlParams {
         if !(self.qp_tol.is_finite() && self.qp_tol > 0.0 && self.qp_tol < 1e-2) { return Err(format!("qp.tol must be in (0, 1e-2), got {}", self.qp_tol)); }
         if self.input_delay > 1 { return Err(format!("input_delay must be 0 or 1, got {}", self.input_delay)); }
         if self.qp_max_iter == 0 { return Err("qp.max_iter must be >= 1".into()); }
+        if self.sqp_max > 20 { return Err(format!("lmpc.sqp_max must be in 0..=20, got {}", self.sqp_max)); }
+        if !(self.sqp_tol.is_finite() && self.sqp_tol >= 0.0) { return Err(format!("lmpc.sqp_tol must be finite and >= 0, got {}", self.sqp_tol)); }
+        if !(1..=100_000).contains(&self.diag_window) { return Err(format!("diag.window must be in 1..=100000, got {}", self.diag_window)); }
+        if !(self.diag_sat_tol.is_finite() && (0.0..1.0).contains(&self.diag_sat_tol)) { return Err(format!("diag.sat_tol must be in [0, 1), got {}", self.diag_sat_tol)); }
+        if !(self.diag_warn_fraction.is_finite() && self.diag_warn_fraction > 0.0 && self.diag_warn_fraction <= 1.0) { return Err(format!("diag.warn_fraction must be in (0, 1], got {}", self.diag_warn_fraction)); }
+        if !(self.diag_warn_growth.is_finite() && self.diag_warn_growth >= 0.0) { return Err(format!("diag.warn_growth must be finite and >= 0, got {}", self.diag_warn_growth)); }
         Ok(())
     }
 }
