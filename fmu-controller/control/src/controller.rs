@@ -84,6 +84,12 @@ struct State {
     learner2: Learner,
     learner3: Learner,
     fallbacks: u64,
+    /// The last virtual speed laws nu1_bar, nu3_bar (eq. 45), the DMPC's speed state with
+    /// dmpc.speed_state1/3 = 1.
+    #[serde(default)]
+    nu1_bar_last: Option<[f64; 3]>,
+    #[serde(default)]
+    nu3_bar_last: Option<[f64; 3]>,
 }
 
 /// Derived objects (QP solvers, model matrices); rebuilt lazily, never serialized.
@@ -176,6 +182,8 @@ impl Controller {
             learner2: learner(&params, params.n_ki2, params.l_n2, params.e_bar2),
             learner3: learner(&params, params.n_ki3, params.l_n3, params.e_bar3),
             fallbacks: 0,
+            nu1_bar_last: None,
+            nu3_bar_last: None,
         };
         Ok(Self { variant, params, plant: plant_params, reference, state, cache: None })
     }
@@ -207,7 +215,13 @@ impl Controller {
     fn build_cache(&self) -> Cache {
         let p = &self.params;
         let dmpc1 = PlanarDmpc::new(p.n_l, p.t_l, p.q_l1, p.p_l1, p.r_l1, p.dnu1_max, p.qp_max_iter, p.qp_tol);
-        let dmpc3 = PlanarDmpc::new(p.n_l, p.t_l, p.q_l3, p.p_l3, p.r_l3, p.dnu3_max, p.qp_max_iter, p.qp_tol);
+        let (mut q3, mut p3) = (p.q_l3.to_vec(), p.p_l3.to_vec());
+        if p.dmpc_sync_sway {
+            // the sway synchronization speed weighted as the surge one (eq. 42, our reading)
+            q3.push(p.q_l3[3]);
+            p3.push(p.p_l3[3]);
+        }
+        let dmpc3 = PlanarDmpc::with_outputs(p.n_l, p.t_l, q3, p3, p.r_l3, p.dnu3_max, p.qp_max_iter, p.qp_tol);
         let ((a2, b2), (a3, b3)) = self.trov_hrov_ab();
         let lmpc2 = Lmpc::new(LmpcSpec {
             n: p.n_n,
@@ -254,63 +268,6 @@ impl Controller {
         out.ref_psi = r0.psi;
         out.ref_sinkage = r0.sinkage;
 
-        // ---- DMPC, OCP 43 (MRT)
-        let chi1: Chi = [m.mrt_x, m.mrt_y, m.mrt_psi, m.mrt_u, m.mrt_v, m.mrt_r];
-        let psi_off = m.mrt_psi - wrap_angle(m.mrt_psi - r0.psi) - r0.psi; // multiple of 2 pi
-        let refs1: Vec<[f64; 4]> = (1..=p.n_l)
-            .map(|i| {
-                let r = self.reference.at(t + i as f64 * p.t_l);
-                [r.x, r.y, r.psi + psi_off, r.u]
-            })
-            .collect();
-        let (plan1, sol1) = cache.dmpc1.solve(&chi1, &refs1);
-        out.solve_time[0] = sol1.seconds;
-        out.status[0] = sol1.status;
-        out.iterations[0] = sol1.iterations;
-        let plan1 = if status_usable(sol1.status) {
-            plan1
-        } else {
-            warn.push(format!("OCP 43 (DMPC MRT) failed with status {}: shifted previous plan used", sol1.status));
-            self.state.fallbacks += 1;
-            shifted_increments(self.state.plan1.as_deref(), p.n_l, &p.dnu1_max)
-        };
-        let nu1 = [m.mrt_u, m.mrt_v, m.mrt_r];
-        let nu1_bar = virtual_speed(&plan1[0], &nu1);
-
-        // ---- DMPC, OCP 44 (HROV): MRT predicted by chi1(i+1) = A1 chi1(i) (+ B1 U1* if shared)
-        let chi3: Chi = [m.hrov_x, m.hrov_y, m.hrov_psi, m.hrov_u, m.hrov_v, m.hrov_r];
-        let mut c1 = chi1;
-        let psi_off3 = m.hrov_psi - wrap_angle(m.hrov_psi - m.mrt_psi) - m.mrt_psi;
-        let refs3: Vec<[f64; 4]> = (0..p.n_l)
-            .map(|i| {
-                let du = if p.dmpc_share_mrt_plan { plan1[i] } else { [0.0; 3] };
-                c1 = kinematic_step(&c1, &du, chi1[2], p.t_l);
-                let dpsi = c1[2] - (m.hrov_psi - psi_off3);
-                // MRT velocity in the HROV's surge direction (synchronization speed)
-                let u3r = c1[3] * dpsi.cos() - c1[4] * dpsi.sin();
-                [c1[0], c1[1], c1[2] + psi_off3, u3r]
-            })
-            .collect();
-        let (plan3d, sol3) = cache.dmpc3.solve(&chi3, &refs3);
-        out.solve_time[1] = sol3.seconds;
-        out.status[1] = sol3.status;
-        out.iterations[1] = sol3.iterations;
-        let plan3d = if status_usable(sol3.status) {
-            plan3d
-        } else {
-            warn.push(format!("OCP 44 (DMPC HROV) failed with status {}: shifted previous plan used", sol3.status));
-            self.state.fallbacks += 1;
-            shifted_increments(self.state.plan3d.as_deref(), p.n_l, &p.dnu3_max)
-        };
-        let nu3 = [m.hrov_u, m.hrov_v, m.hrov_r];
-        let nu3_bar = virtual_speed(&plan3d[0], &nu3);
-
-        // ---- eq. 46
-        let nu2_bar = trov_virtual_law(&nu1_bar, m.trov_delta, self.plant.l2, p.u1_min, p.delta_max);
-        out.nu1_bar = nu1_bar;
-        out.nu2_bar = nu2_bar;
-        out.nu3_bar = nu3_bar;
-
         // ---- previous inputs (first sample: zero, the HROV's heave balancing the link force)
         let tau2_last = self.state.tau2_last.unwrap_or([0.0; 3]);
         let tau3_last = self.state.tau3_last.unwrap_or_else(|| {
@@ -319,6 +276,7 @@ impl Controller {
         });
         let x2 = m.x2();
         let x3 = m.x3();
+        let delayed = p.input_delay == 1;
 
         // ---- f_hat: KI (eqs. 47-52) or the nominal g (eq. 78)
         let mut f2 = [0.0; 4];
@@ -327,7 +285,6 @@ impl Controller {
             Variant::Lmpc => {
                 // the input applied over the last period: the last output, or with a one-sample
                 // delay the one before it (zero before the first exchange)
-                let delayed = p.input_delay == 1;
                 let applied2 = if delayed { self.state.tau2_last.map(|_| self.state.tau2_last2.unwrap_or([0.0; 3])) } else { self.state.tau2_last };
                 let applied3 = if delayed { self.state.tau3_last.map(|_| self.state.tau3_last2.unwrap_or([0.0; 4])) } else { self.state.tau3_last };
                 if let (Some(x2p), Some(t2p)) = (self.state.x2_prev, applied2) {
@@ -343,6 +300,7 @@ impl Controller {
                     self.state.learner3.record(Sample { s: [&x3p[..], &t3p[..]].concat(), f });
                 }
                 // query at s(k) = (X(k), U(k-1)): U(k) is the decision, the last input stands in
+                // (with a one-sample delay U(k-1) is also the input applied over [k, k+1])
                 self.state.learner2.predict(&[&x2[..], &tau2_last[..]].concat(), &mut f2);
                 self.state.learner3.predict(&[&x3[..], &tau3_last[..]].concat(), &mut f3);
             }
@@ -362,6 +320,106 @@ impl Controller {
         out.f_hat2 = f2;
         out.f_hat3 = f3;
         out.ki_window = [self.state.learner2.len(), self.state.learner3.len()];
+
+        // ---- one-sample delay compensation (input_delay = 1, delay.predict = 1): the output of
+        // this sample is applied over [k+1, k+2]; over [k, k+1] the plant applies the last output
+        // (zero before the first exchange). Predict the state at the instant of application with
+        // the model, eq. 52 (LMPC: A X + B U + f_hat) or eq. 78 (MPC: nominal g), and the planar
+        // kinematics of eq. 36 (measured speeds) for the poses, and plan from there at t + T.
+        let (pred_lmpc, pred_dmpc) = (delayed && p.delay_predict & 1 != 0, delayed && p.delay_predict & 2 != 0);
+        let pose1_m = [m.mrt_x, m.mrt_y, m.mrt_psi];
+        let pose3_m = [m.hrov_x, m.hrov_y, m.hrov_psi];
+        let (x2, x3) = if pred_lmpc {
+            let a2 = self.state.tau2_last.unwrap_or([0.0; 3]);
+            let a3 = self.state.tau3_last.unwrap_or([0.0; 4]);
+            let step = |a: &DMatrix<f64>, b: &DMatrix<f64>, x: &[f64], u: &[f64], f: &[f64]| -> Vec<f64> {
+                let y = a * nalgebra::DVector::from_row_slice(x) + b * nalgebra::DVector::from_row_slice(u);
+                y.iter().zip(f).map(|(v, fi)| v + fi).collect()
+            };
+            let y2 = step(&cache.lmpc2.spec.a, &cache.lmpc2.spec.b, &x2, &a2, &f2);
+            let y3 = step(&cache.lmpc3.spec.a, &cache.lmpc3.spec.b, &x3, &a3, &f3);
+            if y2.iter().chain(y3.iter()).all(|v| v.is_finite()) {
+                (core::array::from_fn(|i| y2[i]), core::array::from_fn(|i| y3[i]))
+            } else {
+                warn.push("delay compensation: predicted state not finite, measured state used".into());
+                (x2, x3)
+            }
+        } else {
+            (x2, x3)
+        };
+        let (t_plan, pose1, pose3) = if pred_dmpc {
+            let c1 = kinematic_step(&[m.mrt_x, m.mrt_y, m.mrt_psi, m.mrt_u, m.mrt_v, m.mrt_r], &[0.0; 3], m.mrt_psi, p.t_l);
+            let c3 = kinematic_step(&[m.hrov_x, m.hrov_y, m.hrov_psi, m.hrov_u, m.hrov_v, m.hrov_r], &[0.0; 3], m.hrov_psi, p.t_l);
+            (t + p.t_l, [c1[0], c1[1], c1[2]], [c3[0], c3[1], c3[2]])
+        } else {
+            (t, pose1_m, pose3_m)
+        };
+
+        // ---- DMPC, OCP 43 (MRT). Speed state of eq. 36 (dmpc.speed_state1): 0 the measured
+        // speed (eq. 45: nu1_bar = U1*(0) + nu1(k)); 1 the DMPC's own last virtual law
+        // (nu1_bar(k) = nu1_bar(k-1) + U1*(0|k)), the pose measured (or predicted)
+        let nu1_meas = [m.mrt_u, m.mrt_v, m.mrt_r];
+        let nu1 = speed_state(p.dmpc_speed_state1, self.state.nu1_bar_last, nu1_meas, &p.dnu1_max, p.n_l);
+        let chi1: Chi = [pose1[0], pose1[1], pose1[2], nu1[0], nu1[1], nu1[2]];
+        let rp = self.reference.at(t_plan);
+        let psi_off = chi1[2] - wrap_angle(chi1[2] - rp.psi) - rp.psi; // multiple of 2 pi
+        let refs1: Vec<[f64; 4]> = (1..=p.n_l)
+            .map(|i| {
+                let r = self.reference.at(t_plan + i as f64 * p.t_l);
+                [r.x, r.y, r.psi + psi_off, r.u]
+            })
+            .collect();
+        let (plan1, sol1) = cache.dmpc1.solve(&chi1, &refs1);
+        out.solve_time[0] = sol1.seconds;
+        out.status[0] = sol1.status;
+        out.iterations[0] = sol1.iterations;
+        let plan1 = if status_usable(sol1.status) {
+            plan1
+        } else {
+            warn.push(format!("OCP 43 (DMPC MRT) failed with status {}: shifted previous plan used", sol1.status));
+            self.state.fallbacks += 1;
+            shifted_increments(self.state.plan1.as_deref(), p.n_l, &p.dnu1_max)
+        };
+        let nu1_bar = virtual_speed(&plan1[0], &nu1);
+
+        // ---- DMPC, OCP 44 (HROV): MRT predicted by chi1(i+1) = A1 chi1(i) (+ B1 U1* if shared);
+        // speed state as OCP 43's (dmpc.speed_state3); with dmpc.sync_sway = 1 the cost 42 also
+        // tracks the MRT's velocity on the HROV's sway axis (weight Q_l3[4]/P_l3[4], as surge)
+        let nu3_meas = [m.hrov_u, m.hrov_v, m.hrov_r];
+        let nu3 = speed_state(p.dmpc_speed_state3, self.state.nu3_bar_last, nu3_meas, &p.dnu3_max, p.n_l);
+        let chi3: Chi = [pose3[0], pose3[1], pose3[2], nu3[0], nu3[1], nu3[2]];
+        let mut c1 = chi1;
+        let psi_off3 = chi3[2] - wrap_angle(chi3[2] - chi1[2]) - chi1[2];
+        let refs3: Vec<[f64; 5]> = (0..p.n_l)
+            .map(|i| {
+                let du = if p.dmpc_share_mrt_plan { plan1[i] } else { [0.0; 3] };
+                c1 = kinematic_step(&c1, &du, chi1[2], p.t_l);
+                let dpsi = c1[2] - (chi3[2] - psi_off3);
+                // MRT velocity on the HROV's surge and sway axes (synchronization speeds)
+                let (s, c) = dpsi.sin_cos();
+                let u3r = c1[3] * c - c1[4] * s;
+                let v3r = c1[3] * s + c1[4] * c;
+                [c1[0], c1[1], c1[2] + psi_off3, u3r, v3r]
+            })
+            .collect();
+        let (plan3d, sol3) = cache.dmpc3.solve(&chi3, &refs3);
+        out.solve_time[1] = sol3.seconds;
+        out.status[1] = sol3.status;
+        out.iterations[1] = sol3.iterations;
+        let plan3d = if status_usable(sol3.status) {
+            plan3d
+        } else {
+            warn.push(format!("OCP 44 (DMPC HROV) failed with status {}: shifted previous plan used", sol3.status));
+            self.state.fallbacks += 1;
+            shifted_increments(self.state.plan3d.as_deref(), p.n_l, &p.dnu3_max)
+        };
+        let nu3_bar = virtual_speed(&plan3d[0], &nu3);
+
+        // ---- eq. 46 (at the measured, or predicted, delta)
+        let nu2_bar = trov_virtual_law(&nu1_bar, x2[3], self.plant.l2, p.u1_min, p.delta_max);
+        out.nu1_bar = nu1_bar;
+        out.nu2_bar = nu2_bar;
+        out.nu3_bar = nu3_bar;
 
         // ---- LMPC, OCP 55 (TROV)
         let (plan2, sol2) = cache.lmpc2.solve(&x2, &f2, &nu2_bar, &tau2_last);
@@ -400,12 +458,14 @@ impl Controller {
         out.tau3.copy_from_slice(&tau3);
         self.state.plan1 = Some(plan1);
         self.state.plan3d = Some(plan3d);
+        self.state.nu1_bar_last = Some(nu1_bar);
+        self.state.nu3_bar_last = Some(nu3_bar);
         self.state.tau2_last2 = self.state.tau2_last;
         self.state.tau3_last2 = self.state.tau3_last;
         self.state.tau2_last = Some(out.tau2);
         self.state.tau3_last = Some(out.tau3);
-        self.state.x2_prev = Some(x2);
-        self.state.x3_prev = Some(x3);
+        self.state.x2_prev = Some(m.x2());
+        self.state.x3_prev = Some(m.x3());
         self.state.k += 1;
         out.fallbacks = self.state.fallbacks;
         out.warnings = warn;
@@ -418,6 +478,21 @@ impl Controller {
     pub fn set_qp_max_iter(&mut self, max_iter: u32) {
         self.params.qp_max_iter = max_iter.max(1);
         self.cache = None;
+    }
+}
+
+/// The DMPC's speed state (eq. 36) under the reading `mode` (dmpc.speed_state1/3): 0 the measured
+/// speed; 1 the last virtual law (the measured speed before the first sample); 2 the last virtual
+/// law held within `n * bound` (what the DMPC can change over one horizon, eq. 35) of the measured
+/// speed (anti-windup when the inner loop cannot follow).
+fn speed_state(mode: u32, last: Option<[f64; 3]>, meas: [f64; 3], bound: &[f64; 3], n: usize) -> [f64; 3] {
+    match (mode, last) {
+        (1, Some(v)) => v,
+        (2, Some(v)) => core::array::from_fn(|j| {
+            let b = bound[j] * n as f64;
+            v[j].clamp(meas[j] - b, meas[j] + b)
+        }),
+        _ => meas,
     }
 }
 

@@ -30,21 +30,23 @@ pub fn kinematic_step(chi: &Chi, du: &[f64; 3], psi_lin: f64, t: f64) -> Chi {
     core::array::from_fn(|i| y[i])
 }
 
-/// The tracked error e = (x, y, psi, u) - reference (eqs. 41, 42).
-pub fn tracked_c() -> DMatrix<f64> {
-    let mut c = DMatrix::zeros(4, 6);
-    for i in 0..4 {
+/// The tracked error e = (x, y, psi, u) - reference (eqs. 41, 42), with `ny` = 5 also the sway
+/// speed v (the HROV's sway synchronization, `dmpc.sync_sway`).
+pub fn tracked_c(ny: usize) -> DMatrix<f64> {
+    let mut c = DMatrix::zeros(ny, 6);
+    for i in 0..ny {
         c[(i, i)] = 1.0;
     }
     c
 }
 
 /// One DMPC OCP (43 or 44): min sum_{i<N} |e(i)|_Q^2 + |U(i)|_R^2 + |e(N)|_P^2, |U(i)| <= U_max (eq. 35).
+/// `q`, `p` have one weight per tracked output: 4 for (x, y, psi, u) as printed, 5 with the sway speed.
 pub struct PlanarDmpc {
     pub n: usize,
     pub t: f64,
-    pub q: [f64; 4],
-    pub p: [f64; 4],
+    pub q: Vec<f64>,
+    pub p: Vec<f64>,
     pub r: [f64; 3],
     pub u_max: [f64; 3],
     qp: DenseQp,
@@ -54,6 +56,13 @@ pub struct PlanarDmpc {
 
 impl PlanarDmpc {
     pub fn new(n: usize, t: f64, q: [f64; 4], p: [f64; 4], r: [f64; 3], u_max: [f64; 3], max_iter: u32, tol: f64) -> Self {
+        Self::with_outputs(n, t, q.to_vec(), p.to_vec(), r, u_max, max_iter, tol)
+    }
+
+    /// As `new` with 4 or 5 tracked outputs (the length of `q` and `p`, equal).
+    #[allow(clippy::too_many_arguments)]
+    pub fn with_outputs(n: usize, t: f64, q: Vec<f64>, p: Vec<f64>, r: [f64; 3], u_max: [f64; 3], max_iter: u32, tol: f64) -> Self {
+        assert!(q.len() == p.len() && (4..=5).contains(&q.len()), "4 or 5 tracked outputs");
         let nv = 3 * n;
         let mut g = DMatrix::zeros(2 * nv, nv);
         g.view_mut((0, 0), (nv, nv)).fill_with_identity();
@@ -72,13 +81,18 @@ impl PlanarDmpc {
         me
     }
 
+    /// Number of tracked outputs.
+    pub fn ny(&self) -> usize {
+        self.q.len()
+    }
+
     fn weights(&self) -> Vec<f64> {
-        (0..self.n).flat_map(|i| if i + 1 == self.n { self.p } else { self.q }).collect()
+        (0..self.n).flat_map(|i| if i + 1 == self.n { self.p.clone() } else { self.q.clone() }).collect()
     }
 
     fn hessian(&self, psi: f64) -> (DMatrix<f64>, crate::condense::Condensed) {
         let (a, b) = kinematic_ab(psi, self.t);
-        let cd = condense(&a, &b, &tracked_c(), self.n);
+        let cd = condense(&a, &b, &tracked_c(self.ny()), self.n);
         let mut h = gtwg(&cd.gamma, &self.weights());
         for i in 0..3 * self.n {
             h[(i, i)] += self.r[i % 3];
@@ -87,11 +101,12 @@ impl PlanarDmpc {
     }
 
     /// The condensed cost 1/2 U'HU + q'U of eq. 41/42 at chi0 (linearized at its psi) for refs.
-    fn cost(&self, chi0: &Chi, refs: &[[f64; 4]]) -> (DMatrix<f64>, DVector<f64>) {
+    fn cost<R: AsRef<[f64]>>(&self, chi0: &Chi, refs: &[R]) -> (DMatrix<f64>, DVector<f64>) {
         let (h, cd) = self.hessian(chi0[2]);
         let w = self.weights();
+        let ny = self.ny();
         let x0 = DVector::from_row_slice(chi0);
-        let r = DVector::from_iterator(4 * self.n, refs.iter().flat_map(|r| r.iter().copied()));
+        let r = DVector::from_iterator(ny * self.n, refs.iter().flat_map(|r| r.as_ref()[..ny].iter().copied()));
         let mut e0 = &cd.phi * x0 - r;
         for (i, v) in e0.iter_mut().enumerate() {
             *v *= w[i];
@@ -101,8 +116,9 @@ impl PlanarDmpc {
     }
 
     /// Solve for the increments U(0..N) from chi(0) = chi0, linearized at chi0's psi, tracking
-    /// refs[i-1] = (x, y, psi, u) at i = 1..N. Returns the plan and the raw solution.
-    pub fn solve(&mut self, chi0: &Chi, refs: &[[f64; 4]]) -> (Vec<[f64; 3]>, QpSolution) {
+    /// refs[i-1] = (x, y, psi, u[, v]) at i = 1..N (at least `ny` entries each). Returns the plan
+    /// and the raw solution.
+    pub fn solve<R: AsRef<[f64]>>(&mut self, chi0: &Chi, refs: &[R]) -> (Vec<[f64; 3]>, QpSolution) {
         assert_eq!(refs.len(), self.n);
         let (h, q) = self.cost(chi0, refs);
         let sol = self.qp.solve(&self.canonical_h, &h, &q, &self.hb);
@@ -111,7 +127,7 @@ impl PlanarDmpc {
     }
 
     /// The QP data of the last call's shape, for tests: (H, q, G, h) at chi0/refs.
-    pub fn qp_data(&self, chi0: &Chi, refs: &[[f64; 4]]) -> (DMatrix<f64>, DVector<f64>, DMatrix<f64>, DVector<f64>) {
+    pub fn qp_data<R: AsRef<[f64]>>(&self, chi0: &Chi, refs: &[R]) -> (DMatrix<f64>, DVector<f64>, DMatrix<f64>, DVector<f64>) {
         let (h, q) = self.cost(chi0, refs);
         let nv = 3 * self.n;
         let mut g = DMatrix::zeros(2 * nv, nv);

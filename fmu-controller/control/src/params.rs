@@ -54,9 +54,9 @@ pub const CONTROL_PARAMS: &[Param] = &[
     p("P_l3[2]", "P_l3", "1/m2", 472.0, "DMPC HROV terminal weight on e_y3 (eq. 42)", "Table 4 (printed as P_l2, NOTES)"),
     p("P_l3[3]", "P_l3", "1/rad2", 7895.0, "DMPC HROV terminal weight on e_psi3 (eq. 42)", "Table 4 (printed as P_l2, NOTES)"),
     p("P_l3[4]", "P_l3", "s2/m2", 9355.0, "DMPC HROV terminal weight on e_u3 (eq. 42)", "Table 4 (printed as P_l2, NOTES)"),
-    p("R_l3[1]", "R_l3", "s2/m2", 125.0, "DMPC HROV weight on du3 (eq. 42)", "our choice: missing in Table 4; R_l1/4 (closed-loop study over seeds 1-5, CONTROLLER.md)"),
-    p("R_l3[2]", "R_l3", "s2/m2", 100.0, "DMPC HROV weight on dv3 (eq. 42)", "our choice: missing in Table 4; R_l1/4 (closed-loop study over seeds 1-5, CONTROLLER.md)"),
-    p("R_l3[3]", "R_l3", "s2/rad2", 25.0, "DMPC HROV weight on dw3 (eq. 42)", "our choice: missing in Table 4; R_l1/4 (closed-loop study over seeds 1-5, CONTROLLER.md)"),
+    p("R_l3[1]", "R_l3", "s2/m2", 500.0, "DMPC HROV weight on du3 (eq. 42)", "our choice: missing in Table 4; = R_l1 (the MRT's; closed-loop study over seeds 1-5 with the default DMPC readings, checked on 6-8, CONTROLLER.md)"),
+    p("R_l3[2]", "R_l3", "s2/m2", 400.0, "DMPC HROV weight on dv3 (eq. 42)", "our choice: missing in Table 4; = R_l1 (the MRT's; closed-loop study over seeds 1-5 with the default DMPC readings, checked on 6-8, CONTROLLER.md)"),
+    p("R_l3[3]", "R_l3", "s2/rad2", 100.0, "DMPC HROV weight on dw3 (eq. 42)", "our choice: missing in Table 4; = R_l1 (the MRT's; closed-loop study over seeds 1-5 with the default DMPC readings, checked on 6-8, CONTROLLER.md)"),
     // DMPC speed-increment bounds (eq. 35)
     p("dnu1_max[1]", "U_1max", "m/s", 0.05, "bound |du1| per step (eq. 35)", NOTE_BOUND),
     p("dnu1_max[2]", "U_1max", "m/s", 0.01, "bound |dv1| per step (eq. 35)", NOTE_BOUND),
@@ -134,6 +134,11 @@ pub const CONTROL_PARAMS: &[Param] = &[
     p("qp.tol", "-", "1", 1e-7, "clarabel gap and feasibility tolerance (abs and rel) per QP", "our choice (inputs need ~1e-6 relative accuracy; clarabel's default 1e-8)"),
     p("input_delay", "-", "1", 0.0, "samples between the controller's output and its application to the plant: 0 Gauss-Seidel master (controller, then plant), 1 Jacobi master (the plant steps on the previous exchange); with 1 the KI samples (eq. 47) use the input actually applied over the last period (the output before the last)", "our choice (co-simulation masters, issue 4)"),
     p("init.balance_link", "-", "1", 1.0, "1: the first previous HROV input is the static balance of the measured link force (FZ = T_link cos(phi) cos(theta)); 0: zero", "our choice (the scenario starts at the heave equilibrium)"),
+    // readings of issue 11 (DMPC speed state, sway synchronization, delay compensation)
+    p("dmpc.speed_state1", "-", "1", 2.0, "speed state of OCP 43's model (eq. 36): 0 the measured speed nu1(k), virtual law nu1_bar = U1*(0) + nu1(k) (eq. 45 read literally); 1 the DMPC's own last virtual law, nu1_bar(k) = nu1_bar(k-1) + U1*(0|k), the pose measured; 2 as 1, the last law held within N_l*dnu1_max of the measured speed (anti-windup when the inner loop cannot follow)", "our reading of eqs. 36/45 (CONTROLLER.md, issue 11)"),
+    p("dmpc.speed_state3", "-", "1", 0.0, "speed state of OCP 44's model (eq. 36), as dmpc.speed_state1 for the HROV: 0 measured nu3(k); 1 the last virtual law nu3_bar(k-1); 2 the last law held within N_l*dnu3_max of nu3(k)", "our reading of eqs. 36/45 (CONTROLLER.md, issue 11)"),
+    p("dmpc.sync_sway", "-", "1", 0.0, "1: cost 42 also tracks the MRT's velocity on the HROV's sway axis, e_v3 = v3 - v3r, weighted as the surge term (Q_l3[4], P_l3[4]); 0: e_eta3 = (e_x3, e_y3, e_psi3, e_u3) as printed", "our reading of eq. 42 (synchronization of the HROV's velocity with the MRT's); off: it raised the sync error (CONTROLLER.md)"),
+    p("delay.predict", "-", "1", 3.0, "with input_delay = 1, what plans from the state predicted at the instant of application t + T (the input applied meanwhile known): 3 both; 1 the LMPCs only (X2, X3 by eq. 52 with f_hat, or eq. 78's nominal g for the MPC; eq. 46 at the predicted delta); 2 the DMPC only (poses by eq. 36 at the measured speeds, references at t + T); 0 neither", "our choice (the standard one-sample-delay treatment in MPC, issue 11)"),
 ];
 
 /// Rows of Table 6 (nominal MPC) that differ from Table 4.
@@ -232,6 +237,10 @@ pub struct ControlParams {
     pub qp_tol: f64,
     pub input_delay: u32,
     pub init_balance_link: bool,
+    pub dmpc_speed_state1: u32,
+    pub dmpc_speed_state3: u32,
+    pub dmpc_sync_sway: bool,
+    pub delay_predict: u32,
 }
 
 fn arr<const K: usize>(get: &impl Fn(&str) -> f64, base: &str) -> [f64; K] {
@@ -296,6 +305,10 @@ impl ControlParams {
             qp_tol: g("qp.tol"),
             input_delay: g("input_delay").round().clamp(0.0, 10.0) as u32,
             init_balance_link: g("init.balance_link") != 0.0,
+            dmpc_speed_state1: g("dmpc.speed_state1").round().clamp(0.0, 10.0) as u32,
+            dmpc_speed_state3: g("dmpc.speed_state3").round().clamp(0.0, 10.0) as u32,
+            dmpc_sync_sway: g("dmpc.sync_sway") != 0.0,
+            delay_predict: g("delay.predict").round().clamp(0.0, 10.0) as u32,
         }
     }
 
@@ -336,6 +349,10 @@ impl ControlParams {
         if !(self.qp_tol.is_finite() && self.qp_tol > 0.0 && self.qp_tol < 1e-2) { return Err(format!("qp.tol must be in (0, 1e-2), got {}", self.qp_tol)); }
         if self.input_delay > 1 { return Err(format!("input_delay must be 0 or 1, got {}", self.input_delay)); }
         if self.qp_max_iter == 0 { return Err("qp.max_iter must be >= 1".into()); }
+        for (n, v) in [("dmpc.speed_state1", self.dmpc_speed_state1), ("dmpc.speed_state3", self.dmpc_speed_state3)] {
+            if v > 2 { return Err(format!("{n} must be 0, 1 or 2, got {v}")); }
+        }
+        if self.delay_predict > 3 { return Err(format!("delay.predict must be 0..=3, got {}", self.delay_predict)); }
         Ok(())
     }
 }
