@@ -77,10 +77,11 @@ def table():
            for c in ("lmpc", "mpc") for s in SEEDS]
     scs += [Scenario(controller="lmpc", case=k, seed=1, duration=DURATION, step=STEP)
             for k in CASES if k != "OcdRan"]
-    scs.append(Scenario(controller="lmpc", case="OcdRan", seed=1, master="jacobi",
-                        duration=DURATION, step=STEP))
-    scs.append(Scenario(controller="mpc", case="OcdRan", seed=1, master="jacobi",
-                        duration=DURATION, step=STEP))
+    # Jacobi (the runner sets the controller's input_delay = 1) on every seed, and the MPC
+    # without disturbance (issue 11)
+    scs += [Scenario(controller=c, case="OcdRan", seed=s, master="jacobi", duration=DURATION, step=STEP)
+            for c in ("lmpc", "mpc") for s in SEEDS]
+    scs.append(Scenario(controller="mpc", case="NoOcdRan", seed=1, duration=DURATION, step=STEP))
     t0 = time.perf_counter()
     rows = run_batch(scs, progress=False)
     wall = time.perf_counter() - t0
@@ -163,6 +164,64 @@ def test_jacobi_master_stays_stable(table, capsys):
         assert all(np.isfinite(j[k]) for k in METRICS), (c, j)
     j = table[("lmpc", "OcdRan", 1, "jacobi")]
     assert j["path_max"] < 1.0 and j["sinkage_max"] < 0.04, j
+
+
+# Issue 11's figures (150 s, OcdRan seeds 1-5 unless named): {test: (controller, master, bounds)};
+# a range (lo, hi) bounds the value from both sides
+ISSUE11 = {
+    "lmpc_gs": ("lmpc", "gauss-seidel", {"path_avg": 0.01, "path_max": 0.02, "sinkage_avg": 0.01,
+                                          "sinkage_max": 0.02, "sync_avg": 0.005}),
+    "mpc_gs": ("mpc", "gauss-seidel", {"path_avg": (0.03, 0.3), "path_max": 0.6, "sinkage_avg": 0.02,
+                                        "sinkage_max": 0.04, "sync_avg": 0.2, "sync_max": 0.5}),
+    "lmpc_jacobi": ("lmpc", "jacobi", {"path_avg": 0.01, "path_max": 0.03, "sinkage_avg": 0.01,
+                                        "sinkage_max": 0.02, "sync_avg": 0.01, "sync_max": 0.03}),
+    "mpc_jacobi": ("mpc", "jacobi", {"path_avg": 0.3}),
+}
+
+
+def _misses(m, bounds):
+    out = []
+    for k, b in bounds.items():
+        lo, hi = b if isinstance(b, tuple) else (-np.inf, b)
+        if not lo <= m[k] <= hi:
+            out.append(f"{k} = {m[k]:.4f} outside [{lo}, {hi}]")
+    return out
+
+
+@pytest.mark.parametrize("which", list(ISSUE11))
+def test_issue11_figures(table, capsys, which):
+    c, master, bounds = ISSUE11[which]
+    lines = [f"issue 11, {c} {master}, OcdRan, 150 s (bounds {bounds})"]
+    failures = []
+    for s in SEEDS:
+        m = table[(c, "OcdRan", s, master)]
+        lines.append(f"  seed {s}: {fmt(m)}")
+        failures += [f"seed {s} {x}" for x in _misses(m, bounds)]
+        if c == "mpc":  # MPC/LMPC path average >= 3x in every case
+            l_ = table[("lmpc", "OcdRan", s, master)]
+            if not m["path_avg"] >= MPC_RATIO * l_["path_avg"]:
+                failures.append(f"seed {s} path ratio {m['path_avg'] / l_['path_avg']:.2f} < {MPC_RATIO}")
+    if which == "mpc_gs":
+        m = gs(table, "mpc", "NoOcdRan", 1)
+        lines.append(f"  NoOcdRan: {fmt(m)}")
+        failures += [f"NoOcdRan {x}" for x in _misses(m, {"path_avg": 0.1, "path_max": 0.3})]
+    show(capsys, "\n".join(lines))
+    assert not failures, "; ".join(failures)
+
+
+@pytest.mark.xfail(strict=True, reason="issue 11 target not reached: LMPC Gauss-Seidel sync max "
+                   "0.0087-0.0147 m over seeds 1-5 (seed 3: 0.0147) against 0.012 m; the HROV's "
+                   "rate-limited sway mode (CONTROLLER.md, issue 11 evidence)")
+def test_issue11_lmpc_gauss_seidel_sync_max(table):
+    worst = max(gs(table, "lmpc", "OcdRan", s)["sync_max"] for s in SEEDS)
+    assert worst <= 0.012, worst
+
+
+@pytest.mark.xfail(strict=True, reason="issue 11 target not reached: MPC Jacobi path max up to "
+                   "1.69 m (seed 2; the others 0.15 m) against 0.8 m (CONTROLLER.md, issue 11 evidence)")
+def test_issue11_mpc_jacobi_path_max(table):
+    worst = max(table[("mpc", "OcdRan", s, "jacobi")]["path_max"] for s in SEEDS)
+    assert worst <= 0.8, worst
 
 
 def test_same_run_twice_is_identical_and_equals_the_batch(table):

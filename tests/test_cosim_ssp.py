@@ -55,10 +55,57 @@ def test_ssp_wiring_equals_the_python_masters(ssp):
         assert a.name == b.name and a.parent.name != b.parent.name
 
 
+def bound_parameters(path):
+    """The SSD's component ParameterBindings as the ParameterSet fmpy's simulate_ssp takes:
+    fmpy reads a component's bindings but does not apply them, so a user passes them."""
+    from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
+    ssd = read_ssd(str(path))
+    ps = ParameterSet(name="bindings")
+    for comp in ssd.system.elements:
+        for b in comp.parameterBindings:
+            for s in b.parameterValues:
+                for p in s.parameters:
+                    ps.parameters.append(Parameter(name=f"{comp.name}.{p.name}", type=p.type, value=p.value))
+    return ps
+
+
+def fmpy_metrics(r, step=0.05):
+    """Section 4 metrics of a simulate_ssp result: fmpy records the outputs after each step
+    on the row of the step's start time, so the row of `t` holds y(t + step)."""
+    return metrics.metrics(r["time"] + step, r["plant.mrt.x"], r["plant.mrt.y"], r["plant.mrt.sinkage"],
+                           r["plant.hrov.x"], r["plant.hrov.y"])
+
+
+@pytest.mark.xfail(strict=True, reason="issue 11 target not reached under fmpy simulate_ssp: LMPC path "
+                   "0.0109/0.0568, sinkage max 0.0318, sync 0.0088/0.0455 m: fmpy starts every connector "
+                   "at 0, so the controller's first sample sees an all-zero measurement (FZ 0, speed 0) and "
+                   "the start transient sets the maxima; the runner's Jacobi master meets the targets")
+def test_fmpy_lmpc_meets_issue11_jacobi_targets():
+    from fmpy.ssp.simulation import simulate_ssp
+    path = next((p for p in SSPS if p.name == "rdmv_lmpc_system.ssp"), None)
+    if path is None:
+        pytest.skip("no rdmv_lmpc_system.ssp")
+    m = fmpy_metrics(simulate_ssp(str(path), stop_time=150.0, step_size=0.05, parameter_set=bound_parameters(path)))
+    assert m["path_avg"] <= 0.01 and m["path_max"] <= 0.03, m
+    assert m["sinkage_avg"] <= 0.01 and m["sinkage_max"] <= 0.02, m
+    assert m["sync_avg"] <= 0.01 and m["sync_max"] <= 0.03, m
+
+
+def test_ssp_binds_the_jacobi_delay_on_the_controller(ssp):
+    path, _ = ssp
+    ps = bound_parameters(path)
+    got = {p.name: float(p.value) for p in ps.parameters}
+    if "single_rov" in path.name:  # that controller has no input_delay (CONTROLLER.md, single ROV)
+        assert got == {}
+    else:
+        assert got == {"controller.input_delay": 1.0}
+
+
 def test_fmpy_simulate_ssp_runs_the_paper_scenario(ssp, capsys):
     from fmpy.ssp.simulation import simulate_ssp
     path, unz = ssp
-    r = simulate_ssp(str(path), stop_time=150.0, step_size=0.05)
+    # the SSD's bindings applied (input_delay = 1: fmpy's master is a Jacobi master)
+    r = simulate_ssp(str(path), stop_time=150.0, step_size=0.05, parameter_set=bound_parameters(path))
     t = r["time"]
     m = metrics.metrics(t, r["plant.mrt.x"], r["plant.mrt.y"], r["plant.mrt.sinkage"],
                         r["plant.hrov.x"], r["plant.hrov.y"])
@@ -68,5 +115,11 @@ def test_fmpy_simulate_ssp_runs_the_paper_scenario(ssp, capsys):
     assert abs(len(t) - 3000) <= 1  # fmpy accumulates time += step
     for name in r.dtype.names:
         assert np.all(np.isfinite(r[name])), name
+    if "lmpc" in path.name and "single_rov" not in path.name:
+        # issue 11, the bounds reached (the targets: test_fmpy_lmpc_meets_issue11_jacobi_targets)
+        ms = fmpy_metrics(r)
+        assert ms["path_avg"] <= 0.012 and ms["path_max"] <= 0.06, ms
+        assert ms["sinkage_avg"] <= 0.01 and ms["sinkage_max"] <= 0.035, ms
+        assert ms["sync_avg"] <= 0.01 and ms["sync_max"] <= 0.05, ms
     if "lmpc" in path.name:  # the paper's controller stays on the path under fmpy's Jacobi master
         assert m["path_max"] < 1.0 and m["sinkage_max"] < 0.04, m

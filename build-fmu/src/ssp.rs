@@ -10,6 +10,13 @@
 //! tool records the controller's diagnostics too); unconnected inputs are left
 //! out, so they keep their start values. SSP 1.0 has no step size: it goes in
 //! the DefaultExperiment's annotation `org.rdmv-fmu.master` (stepSize, in s).
+//!
+//! Jacobi setting: the masters that run SSP systems (fmpy's `simulate_ssp`, OSP
+//! libcosim, ecos) are Jacobi masters, so the plant applies each controller output
+//! one communication step late. A controller that declares the parameter
+//! `input_delay` gets it bound to 1 in the SSD (`ssd:ParameterBindings` with an
+//! inline `ssv:ParameterSet`, SSP 1.0 section 5.3.3): the controller then predicts the
+//! state at the instant of application (CONTROLLER.md, "Jacobi master").
 use model_description::{BaseType, Causality, ModelDescription, Type, Variable};
 use std::io::{self, Write};
 use std::path::Path;
@@ -19,6 +26,9 @@ use zip::{CompressionMethod, DateTime, ZipWriter};
 /// Element names of the two components in the SSD.
 pub const PLANT: &str = "plant";
 pub const CONTROLLER: &str = "controller";
+
+/// The controller parameter bound in the SSD and its value for a Jacobi master.
+pub const JACOBI_BINDING: (&str, &str) = ("input_delay", "1");
 
 /// One connection `start` -> `end` of a variable that has the same name on both sides.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -133,7 +143,7 @@ pub fn system_structure(
     let conns = connections(plant.1, controller.1)?;
     let mut x = String::with_capacity(16 * 1024);
     x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    x.push_str("<ssd:SystemStructureDescription xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\"");
+    x.push_str("<ssd:SystemStructureDescription xmlns:ssc=\"http://ssp-standard.org/SSP1/SystemStructureCommon\" xmlns:ssd=\"http://ssp-standard.org/SSP1/SystemStructureDescription\" xmlns:ssv=\"http://ssp-standard.org/SSP1/SystemStructureParameterValues\"");
     attr(&mut x, "version", "1.0");
     attr(&mut x, "name", system_name);
     attr(&mut x, "generationTool", "rdmv-fmu build-fmu");
@@ -166,7 +176,7 @@ pub fn system_structure(
     x.push_str(">\n    <ssd:Annotations>\n      <ssc:Annotation type=\"org.rdmv-fmu.master\">\n");
     x.push_str("        <rdmv:Master xmlns:rdmv=\"urn:rdmv-fmu:ssp\"");
     attr(&mut x, "stepSize", &step_size.to_string());
-    attr(&mut x, "algorithm", "any fixed-step master; Gauss-Seidel (controller, then plant) or Jacobi");
+    attr(&mut x, "algorithm", "Jacobi (fmpy simulate_ssp, libcosim, ecos): the controller's input_delay is bound to 1; a Gauss-Seidel master (controller, then plant) sets input_delay = 0");
     x.push_str("/>\n      </ssc:Annotation>\n    </ssd:Annotations>\n  </ssd:DefaultExperiment>\n");
     x.push_str("</ssd:SystemStructureDescription>\n");
     Ok(x)
@@ -200,7 +210,21 @@ fn component(x: &mut String, element: &str, file: &str, md: &ModelDescription, c
         }
         x.push_str("</ssd:Connector>\n");
     }
-    x.push_str("        </ssd:Connectors>\n      </ssd:Component>\n");
+    x.push_str("        </ssd:Connectors>\n");
+    let (name, value) = JACOBI_BINDING;
+    let bound = element == CONTROLLER
+        && md.variables.iter().any(|v| v.name == name && v.causality == Causality::Parameter && v.base_type() == BaseType::Real);
+    if bound {
+        x.push_str("        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>\n");
+        x.push_str("              <ssv:ParameterSet version=\"1.0\" name=\"jacobi\">\n                <ssv:Parameters>\n");
+        x.push_str("                  <ssv:Parameter");
+        attr(x, "name", name);
+        x.push_str("><ssv:Real");
+        attr(x, "value", value);
+        x.push_str("/></ssv:Parameter>\n");
+        x.push_str("                </ssv:Parameters>\n              </ssv:ParameterSet>\n            </ssd:ParameterValues>\n          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>\n");
+    }
+    x.push_str("      </ssd:Component>\n");
 }
 
 fn same_type(a: &Variable, b: &Variable) -> io::Result<()> {
@@ -283,6 +307,22 @@ mod tests {
         assert!(x.contains("stepSize=\"0.05\""));
         // DefaultExperiment comes after System (the SSD schema's sequence)
         assert!(x.find("</ssd:System>").unwrap() < x.find("<ssd:DefaultExperiment").unwrap());
+    }
+
+    #[test]
+    fn a_controller_with_input_delay_gets_it_bound_to_1() {
+        let x = system_structure("rdmv", ("p.fmu", &plant()), ("c.fmu", &controller()), 0.05).unwrap();
+        assert!(!x.contains("ParameterBindings"), "the toy controller has no input_delay");
+        let mut b = Builder::new("Ctrl", "toy_ctrl", "toy controller");
+        b.default_experiment(0.0, None, 0.05);
+        b.input_real("mrt.x", 0.0, "m", "measured");
+        b.output_real("tau.FX", "N", "thrust");
+        b.parameter_real("input_delay", 0.0, "1", "samples of input delay", Variability::Fixed);
+        let x = system_structure("rdmv", ("p.fmu", &plant()), ("c.fmu", &b.build()), 0.05).unwrap();
+        assert_eq!(x.matches("<ssd:ParameterBinding>").count(), 1);
+        assert!(x.contains("<ssv:Parameter name=\"input_delay\"><ssv:Real value=\"1\"/></ssv:Parameter>"));
+        let (comp, bind) = (x.find("<ssd:Component name=\"controller\"").unwrap(), x.find("<ssd:ParameterBindings>").unwrap());
+        assert!(comp < bind && bind < x.find("</ssd:Elements>").unwrap());
     }
 
     #[test]

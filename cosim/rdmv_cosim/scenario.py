@@ -19,6 +19,9 @@ CASES = ("NoOcdRan", "Ocd", "OcdRan", "OcdRanGs")
 PAPER_DURATION = 150.0
 PAPER_STEP = 0.05
 
+#: the controller parameter that tells it of a Jacobi master's one-sample input delay
+DELAY_PARAM = "input_delay"
+
 #: candidate FMU parameter names of the path of eq. 77 (the first one an FMU
 #: declares is set, in every FMU that declares one)
 PATH_PARAMS = {
@@ -142,6 +145,11 @@ def resolve(sc: Scenario, coupling: Coupling) -> tuple[dict, dict, dict]:
     settings.setdefault("speed", _m.SPEED)
     name = _first_declared(ctrl, SINKAGE_REF_PARAMS)
     settings["sinkage_ref"] = _m.SINKAGE_REF
+    # a Jacobi master applies each controller output one step late: a controller that
+    # declares `input_delay` is told so (CONTROLLER.md, "Jacobi master"); the user may override
+    if (sc.master == "jacobi" and DELAY_PARAM in ctrl.variables
+            and ctrl.variables[DELAY_PARAM].causality == "parameter"):
+        cp[DELAY_PARAM] = 1.0
     # user overrides last: they win over the scenario's own settings
     pp.update(sc.plant_params)
     cp.update(sc.ctrl_params)
