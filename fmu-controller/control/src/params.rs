@@ -164,6 +164,7 @@ pub const MPC_OVERRIDES: &[Param] = &[
     p("R_n3[2]", "R_n3", "1", 100.0, "HROV MPC weight on dFY3 (eq. 56)", "our choice: missing in Table 6; = R_n2 sway"),
     p("R_n3[3]", "R_n3", "1", 100.0, "HROV MPC weight on dFZ (eq. 56)", "our choice: missing in Table 6; like sway"),
     p("R_n3[4]", "R_n3", "1", 452.0, "HROV MPC weight on dTN3 (eq. 56)", "our choice: missing in Table 6; = R_n2 yaw"),
+    p("delay.predict", "-", "1", 2.0, "with input_delay = 1, the DMPC only plans from the predicted state (see the LMPC row)", "our choice: the nominal model's one-step prediction is biased (10 % mismatch, current); with 3 the MPC left the path on 4 of seeds 1-8 under Jacobi (CONTROLLER.md)"),
 ];
 
 /// The full table of one variant: CONTROL_PARAMS with the variant's overrides applied.
