@@ -76,11 +76,10 @@ def fmpy_metrics(r, step=0.05):
                            r["plant.hrov.x"], r["plant.hrov.y"])
 
 
-@pytest.mark.xfail(strict=True, reason="issue 11 target not reached under fmpy simulate_ssp: LMPC path "
-                   "0.0109/0.0568, sinkage max 0.0318, sync 0.0088/0.0455 m: fmpy starts every connector "
-                   "at 0, so the controller's first sample sees an all-zero measurement (FZ 0, speed 0) and "
-                   "the start transient sets the maxima; the runner's Jacobi master meets the targets")
 def test_fmpy_lmpc_meets_issue11_jacobi_targets():
+    """fmpy starts every connector at 0: the controller skips that all-zero first measurement
+    (input_delay = 1, CONTROLLER.md "Jacobi master"); before, the start transient gave path
+    0.0109/0.0568, sinkage max 0.0318 m."""
     from fmpy.ssp.simulation import simulate_ssp
     path = next((p for p in SSPS if p.name == "rdmv_lmpc_system.ssp"), None)
     if path is None:
@@ -116,10 +115,10 @@ def test_fmpy_simulate_ssp_runs_the_paper_scenario(ssp, capsys):
     for name in r.dtype.names:
         assert np.all(np.isfinite(r[name])), name
     if "lmpc" in path.name and "single_rov" not in path.name:
-        # issue 11, the bounds reached (the targets: test_fmpy_lmpc_meets_issue11_jacobi_targets)
+        # issue 11's Jacobi targets (also test_fmpy_lmpc_meets_issue11_jacobi_targets)
         ms = fmpy_metrics(r)
-        assert ms["path_avg"] <= 0.012 and ms["path_max"] <= 0.06, ms
-        assert ms["sinkage_avg"] <= 0.01 and ms["sinkage_max"] <= 0.035, ms
-        assert ms["sync_avg"] <= 0.01 and ms["sync_max"] <= 0.05, ms
+        assert ms["path_avg"] <= 0.01 and ms["path_max"] <= 0.03, ms
+        assert ms["sinkage_avg"] <= 0.01 and ms["sinkage_max"] <= 0.02, ms
+        assert ms["sync_avg"] <= 0.01 and ms["sync_max"] <= 0.03, ms
     if "lmpc" in path.name:  # the paper's controller stays on the path under fmpy's Jacobi master
         assert m["path_max"] < 1.0 and m["sinkage_max"] < 0.04, m

@@ -253,6 +253,16 @@ impl Controller {
             return Err(ControlError::NonFinite(format!("time {t} is not finite")));
         }
         m.check_finite().map_err(ControlError::NonFinite)?;
+        // A Jacobi master whose connectors start at 0 (fmpy's simulate_ssp) gives the first sample
+        // an all-zero measurement, no state of the RDMV (HROV height and link tension 0): with
+        // input_delay = 1 that sample is skipped (zero inputs, the state untouched, which is what
+        // the plant applies before the first exchange anyway) and the next one is the first.
+        if self.params.input_delay == 1 && self.state.k == 0 && self.state.tau2_last.is_none() && m.to_array().iter().all(|v| *v == 0.0) {
+            return Ok(Output {
+                warnings: vec!["first measurement all zero (a Jacobi master's unset connectors): sample skipped, zero inputs".into()],
+                ..Output::default()
+            });
+        }
         if self.cache.is_none() {
             self.cache = Some(Box::new(self.build_cache()));
         }

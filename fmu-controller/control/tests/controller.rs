@@ -160,3 +160,19 @@ fn controller_md_documents_every_parameter() {
         assert!(doc.contains(eq), "{eq} not in CONTROLLER.md");
     }
 }
+
+#[test]
+fn jacobi_all_zero_first_measurement_is_skipped() {
+    let mut p = ControlParams::defaults(Variant::Lmpc);
+    p.input_delay = 1;
+    let mut c = Controller::new(Variant::Lmpc, p.clone(), rdmv_plant::PlantParams::default()).unwrap();
+    let zero = Measured::from_fn(|_| 0.0);
+    let o = c.step(0.0, &zero).unwrap();
+    assert_eq!((o.tau2, o.tau3), ([0.0; 3], [0.0; 4]));
+    assert_eq!(o.warnings.len(), 1, "{:?}", o.warnings);
+    // with input_delay = 0 (Gauss-Seidel: the first measurement is the plant's) nothing is skipped
+    p.input_delay = 0;
+    let mut g = Controller::new(Variant::Lmpc, p, rdmv_plant::PlantParams::default()).unwrap();
+    let og = g.step(0.0, &zero).unwrap();
+    assert!(og.warnings.iter().all(|w| !w.contains("skipped")), "{:?}", og.warnings);
+}
