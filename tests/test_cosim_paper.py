@@ -15,7 +15,10 @@ Quantified readings of the paper's words (Fig. 7, Section 4.4):
 - Jacobi "stays stable" (the LMPC paper scenario): every figure finite, path
   max < 1 m (half the MRT's length), sinkage max < 0.04 m (the MRT neither
   surfaces nor doubles its sinkage). The MPC's Jacobi run is printed beside its
-  Gauss-Seidel run (which drifts by metres already) and only has to stay finite.
+  Gauss-Seidel run and only has to stay finite there.
+- Issue 11 (`test_issue11_*`): the targets of the issue's table on seeds 1-5, under
+  Gauss-Seidel and Jacobi (the runner sets input_delay = 1); the two targets not reached
+  are strict xfails with the figures reached (CONTROLLER.md, "Issue 11 evidence").
 """
 import os
 import subprocess

@@ -1,8 +1,9 @@
 """The coupled system as SSP 1.0 (build-fmu/src/ssp.rs): fmpy reads and runs
 every `*.ssp` that build-fmu wrote beside the FMUs; its wiring is the Python
-master's; its run is finite (and, for the LMPC system, stays on the path:
-path max < 1 m, sinkage max < 0.04 m; the nominal MPC drifts by metres under
-our own master too). Skipped when no .ssp has been built."""
+master's; the controller's input_delay is bound to 1 (Jacobi masters run SSPs);
+its run is finite, and the LMPC system meets issue 11's Jacobi targets (path <=
+0.01/0.03 m, sinkage <= 0.01/0.02 m, sync <= 0.01/0.03 m). Skipped when no .ssp
+has been built."""
 import sys
 import zipfile
 from pathlib import Path
