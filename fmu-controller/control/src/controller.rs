@@ -255,11 +255,21 @@ impl Controller {
         m.check_finite().map_err(ControlError::NonFinite)?;
         // A Jacobi master whose connectors start at 0 (fmpy's simulate_ssp) gives the first sample
         // an all-zero measurement, no state of the RDMV (HROV height and link tension 0): with
-        // input_delay = 1 that sample is skipped (zero inputs, the state untouched, which is what
-        // the plant applies before the first exchange anyway) and the next one is the first.
+        // input_delay = 1 that sample is skipped: it outputs the initial trim (tau2 = 0, FZ of
+        // init.balance_link) and records it as the input applied over the next period; nothing is
+        // planned or learned from it, and the next sample plans as the first.
         if self.params.input_delay == 1 && self.state.k == 0 && self.state.tau2_last.is_none() && m.to_array().iter().all(|v| *v == 0.0) {
+            let p = &self.params;
+            let fz = match p.init_balance_link {
+                2 => rdmv_plant::soil::tension_from_sinkage(&self.plant, p.ref_sinkage, 0.0, 0.0),
+                _ => 0.0, // 1: the measured link force, zero here
+            };
+            let tau3 = [0.0, 0.0, if fz.is_finite() { fz.clamp(p.tau3_min[2], p.tau3_max[2]) } else { 0.0 }, 0.0];
+            self.state.tau2_last = Some([0.0; 3]);
+            self.state.tau3_last = Some(tau3);
             return Ok(Output {
-                warnings: vec!["first measurement all zero (a Jacobi master's unset connectors): sample skipped, zero inputs".into()],
+                tau3,
+                warnings: vec!["first measurement all zero (a Jacobi master's unset connectors): sample skipped, the initial trim output".into()],
                 ..Output::default()
             });
         }
@@ -281,7 +291,12 @@ impl Controller {
         // ---- previous inputs (first sample: zero, the HROV's heave balancing the link force)
         let tau2_last = self.state.tau2_last.unwrap_or([0.0; 3]);
         let tau3_last = self.state.tau3_last.unwrap_or_else(|| {
-            let fz = if p.init_balance_link { m.link_tension * m.link_phi.cos() * m.link_theta.cos() } else { 0.0 };
+            let fz = match p.init_balance_link {
+                1 => m.link_tension * m.link_phi.cos() * m.link_theta.cos(),
+                // the model's balance at the reference sinkage, link vertical (eq. 2, MODEL.md 3.3)
+                2 => rdmv_plant::soil::tension_from_sinkage(&self.plant, p.ref_sinkage, 0.0, 0.0),
+                _ => 0.0,
+            };
             [0.0, 0.0, fz.clamp(p.tau3_min[2], p.tau3_max[2]), 0.0]
         });
         let x2 = m.x2();

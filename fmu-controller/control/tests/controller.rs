@@ -168,7 +168,9 @@ fn jacobi_all_zero_first_measurement_is_skipped() {
     let mut c = Controller::new(Variant::Lmpc, p.clone(), rdmv_plant::PlantParams::default()).unwrap();
     let zero = Measured::from_fn(|_| 0.0);
     let o = c.step(0.0, &zero).unwrap();
-    assert_eq!((o.tau2, o.tau3), ([0.0; 3], [0.0; 4]));
+    assert_eq!(o.tau2, [0.0; 3]);
+    // the initial trim: FZ of the model's link balance at the reference sinkage (init.balance_link = 2)
+    assert!(o.tau3[2] > 50.0 && o.tau3[2] <= 85.0 && o.tau3[0] == 0.0, "{:?}", o.tau3);
     assert_eq!(o.warnings.len(), 1, "{:?}", o.warnings);
     // with input_delay = 0 (Gauss-Seidel: the first measurement is the plant's) nothing is skipped
     p.input_delay = 0;

@@ -121,7 +121,7 @@ pub fn aux(p: &PlantParams, x: &[f64; NX]) -> Aux {
     let (phi, theta) = (x[ix::PHI], x[ix::THETA]);
     // eq. 2: the sinkage from geometry; pressure-sinkage law -> support -> tension
     let sinkage = kinematics::sinkage(phi, theta, x[ix::Z], p.l1, p.h);
-    let support = soil::support_from_sinkage(p, sinkage);
+    let support = soil::support(p, sinkage);
     let t_link = (p.w_mrt - support) / (phi.cos() * theta.cos());
     let (u1, v1) = kinematics::mrt_speeds(x[ix::U2], x[ix::V2], x[ix::DELTA]);
     let w1 = kinematics::mrt_yaw_rate(u1, x[ix::DELTA], p.l2);
@@ -272,6 +272,13 @@ impl Plant {
             return Err(PlantError(format!(
                 "two-force member angle (phi = {phi:.4}, theta = {theta:.4} rad) beyond max_link_angle = {lim} at t = {:.4}",
                 self.t
+            )));
+        }
+        let sinkage = self.aux().sinkage;
+        if sinkage > self.params.h {
+            return Err(PlantError(format!(
+                "MRT sinkage {sinkage:.4} m beyond its height h = {} m at t = {:.4}: the MRT is buried (outside the model)",
+                self.params.h, self.t
             )));
         }
         if !self.state_is_finite() {
@@ -457,4 +464,16 @@ impl Plant {
             current3_5: tp * he3[4],
         }
     }
+}
+
+/// The default plant (default parameters, case NoOcdRan) at its default initial state (eq. 77 at
+/// t = 0): its outputs and the inputs that hold it (`Plant::equilibrium_inputs`, signed zeros
+/// made +0). The FMUs' input start values: the plant's inputs start at this trim, so it runs on
+/// its own holding its initial state, and the controllers' inputs (the plant's outputs) start
+/// at these outputs, so a Jacobi master's first step sees the plant as it is.
+pub fn default_trim() -> (Outputs, [f64; 3], [f64; 4]) {
+    let p = PlantParams::default();
+    let plant = Plant::new(p.clone(), Case::NoOcdRan, 0, &Initial::from_params(&p)).expect("the default plant is valid");
+    let (tau2, tau3) = plant.equilibrium_inputs();
+    (plant.outputs(), tau2.map(|v| v + 0.0), tau3.map(|v| v + 0.0))
 }
