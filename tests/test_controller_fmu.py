@@ -129,7 +129,9 @@ def run_loop(fmus: dict[str, Fmu], ctrl_name: str, master: str, case: str = "NoO
     p = ctrl_s = None
     try:
         p = plant.start(log, {"case": plant.enum_value("Case", case), "seed": 1})
-        c = ctrl_s = ctrl.start(log, {})
+        # a Jacobi master tells the controller of its one-sample delay (input_delay = 1, README
+        # "Co-simulation"; issue 11: the default DMPC reading relies on the compensation)
+        c = ctrl_s = ctrl.start(log, {"input_delay": 1.0} if master == "jacobi" else {})
         idx = {n: i for i, n in enumerate(w.measured)}
         n = int(round(duration / h))
         ep, ez, e3, tc = [], [], [], []
