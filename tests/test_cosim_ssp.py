@@ -1,8 +1,9 @@
 """The coupled system as SSP 1.0 (build-fmu/src/ssp.rs): fmpy reads and runs
 every `*.ssp` that build-fmu wrote beside the FMUs; its wiring is the Python
-master's; its run is finite (and, for the LMPC system, stays on the path:
-path max < 1 m, sinkage max < 0.04 m; the nominal MPC drifts by metres under
-our own master too). Skipped when no .ssp has been built."""
+master's; the controller's input_delay is bound to 1 (Jacobi masters run SSPs);
+its run is finite, and the LMPC system meets issue 11's Jacobi targets (path <=
+0.01/0.03 m, sinkage <= 0.01/0.02 m, sync <= 0.01/0.03 m). Skipped when no .ssp
+has been built."""
 import sys
 import zipfile
 from pathlib import Path
@@ -55,10 +56,56 @@ def test_ssp_wiring_equals_the_python_masters(ssp):
         assert a.name == b.name and a.parent.name != b.parent.name
 
 
+def bound_parameters(path):
+    """The SSD's component ParameterBindings as the ParameterSet fmpy's simulate_ssp takes:
+    fmpy reads a component's bindings but does not apply them, so a user passes them."""
+    from fmpy.ssp.ssd import Parameter, ParameterSet, read_ssd
+    ssd = read_ssd(str(path))
+    ps = ParameterSet(name="bindings")
+    for comp in ssd.system.elements:
+        for b in comp.parameterBindings:
+            for s in b.parameterValues:
+                for p in s.parameters:
+                    ps.parameters.append(Parameter(name=f"{comp.name}.{p.name}", type=p.type, value=p.value))
+    return ps
+
+
+def fmpy_metrics(r, step=0.05):
+    """Section 4 metrics of a simulate_ssp result: fmpy records the outputs after each step
+    on the row of the step's start time, so the row of `t` holds y(t + step)."""
+    return metrics.metrics(r["time"] + step, r["plant.mrt.x"], r["plant.mrt.y"], r["plant.mrt.sinkage"],
+                           r["plant.hrov.x"], r["plant.hrov.y"])
+
+
+def test_fmpy_lmpc_meets_issue11_jacobi_targets():
+    """fmpy starts every connector at 0: the controller skips that all-zero first measurement
+    (input_delay = 1, CONTROLLER.md "Jacobi master"); before, the start transient gave path
+    0.0109/0.0568, sinkage max 0.0318 m."""
+    from fmpy.ssp.simulation import simulate_ssp
+    path = next((p for p in SSPS if p.name == "rdmv_lmpc_system.ssp"), None)
+    if path is None:
+        pytest.skip("no rdmv_lmpc_system.ssp")
+    m = fmpy_metrics(simulate_ssp(str(path), stop_time=150.0, step_size=0.05, parameter_set=bound_parameters(path)))
+    assert m["path_avg"] <= 0.01 and m["path_max"] <= 0.03, m
+    assert m["sinkage_avg"] <= 0.01 and m["sinkage_max"] <= 0.02, m
+    assert m["sync_avg"] <= 0.01 and m["sync_max"] <= 0.03, m
+
+
+def test_ssp_binds_the_jacobi_delay_on_the_controller(ssp):
+    path, _ = ssp
+    ps = bound_parameters(path)
+    got = {p.name: float(p.value) for p in ps.parameters}
+    if "single_rov" in path.name:  # that controller has no input_delay (CONTROLLER.md, single ROV)
+        assert got == {}
+    else:
+        assert got == {"controller.input_delay": 1.0}
+
+
 def test_fmpy_simulate_ssp_runs_the_paper_scenario(ssp, capsys):
     from fmpy.ssp.simulation import simulate_ssp
     path, unz = ssp
-    r = simulate_ssp(str(path), stop_time=150.0, step_size=0.05)
+    # the SSD's bindings applied (input_delay = 1: fmpy's master is a Jacobi master)
+    r = simulate_ssp(str(path), stop_time=150.0, step_size=0.05, parameter_set=bound_parameters(path))
     t = r["time"]
     m = metrics.metrics(t, r["plant.mrt.x"], r["plant.mrt.y"], r["plant.mrt.sinkage"],
                         r["plant.hrov.x"], r["plant.hrov.y"])
@@ -68,5 +115,11 @@ def test_fmpy_simulate_ssp_runs_the_paper_scenario(ssp, capsys):
     assert abs(len(t) - 3000) <= 1  # fmpy accumulates time += step
     for name in r.dtype.names:
         assert np.all(np.isfinite(r[name])), name
+    if "lmpc" in path.name and "single_rov" not in path.name:
+        # issue 11's Jacobi targets (also test_fmpy_lmpc_meets_issue11_jacobi_targets)
+        ms = fmpy_metrics(r)
+        assert ms["path_avg"] <= 0.01 and ms["path_max"] <= 0.03, ms
+        assert ms["sinkage_avg"] <= 0.01 and ms["sinkage_max"] <= 0.02, ms
+        assert ms["sync_avg"] <= 0.01 and ms["sync_max"] <= 0.03, ms
     if "lmpc" in path.name:  # the paper's controller stays on the path under fmpy's Jacobi master
         assert m["path_max"] < 1.0 and m["sinkage_max"] < 0.04, m
