@@ -232,21 +232,7 @@ impl Controller {
         }
         let dmpc3 = PlanarDmpc::with_outputs(p.n_l, p.t_l, q3, p3, p.r_l3, p.dnu3_max, p.qp_max_iter, p.qp_tol);
         let ((a2, b2), (a3, b3)) = self.trov_hrov_ab();
-        let lmpc2 = Lmpc::new(LmpcSpec {
-            n: p.n_n,
-            a: a2,
-            b: b2,
-            c: select(&[0, 1, 3], 4),
-            q: p.q_n2.to_vec(),
-            p: p.p_n2.to_vec(),
-            r: p.r_n2.to_vec(),
-            r_speed_units: p.r_speed_units,
-            u_min: p.tau2_min.to_vec(),
-            u_max: p.tau2_max.to_vec(),
-            du_max: p.dtau2_max.to_vec(),
-            max_iter: p.qp_max_iter,
-            tol: p.qp_tol,
-        });
+        let lmpc2 = Lmpc::new(LmpcSpec::trov(p, a2, b2, select(&[0, 1, 3], 4)));
         let lmpc3 = Lmpc::new(LmpcSpec::hrov(&p, a3, b3, select(&[0, 1, 2, 4], 5)));
         Cache { dmpc1, dmpc3, lmpc2, lmpc3 }
     }

@@ -31,6 +31,26 @@ pub struct LmpcSpec {
 }
 
 impl LmpcSpec {
+    /// OCP 55's specification for the TROV (cost 53, constraint 54) from the parameters, on the
+    /// model (a, b) with the output selection c of (u2, v2, delta) (eq. 53).
+    pub fn trov(p: &crate::params::ControlParams, a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>) -> Self {
+        LmpcSpec {
+            n: p.n_n,
+            a,
+            b,
+            c,
+            q: p.q_n2.to_vec(),
+            p: p.p_n2.to_vec(),
+            r: p.r_n2.to_vec(),
+            r_speed_units: p.r_speed_units,
+            u_min: p.tau2_min.to_vec(),
+            u_max: p.tau2_max.to_vec(),
+            du_max: p.dtau2_max.to_vec(),
+            max_iter: p.qp_max_iter,
+            tol: p.qp_tol,
+        }
+    }
+
     /// OCP 58's specification for the HROV (cost 56, constraint 57) from the parameters, on the
     /// model (a, b) with the output selection c of (u3, v3, w3, z) (eq. 56).
     pub fn hrov(p: &crate::params::ControlParams, a: DMatrix<f64>, b: DMatrix<f64>, c: DMatrix<f64>) -> Self {

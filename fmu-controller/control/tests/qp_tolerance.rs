@@ -81,21 +81,7 @@ fn fmt(v: &[f64]) -> String {
 fn qp_tolerance_gives_the_documented_input_accuracy() {
     let (q2, q3, p, ctl) = recorded_qps(30.0);
     let ((a2, b2), (a3, b3)) = ctl.trov_hrov_ab();
-    let s2 = LmpcSpec {
-        n: p.n_n,
-        a: a2,
-        b: b2,
-        c: select(&[0, 1, 3], 4),
-        q: p.q_n2.to_vec(),
-        p: p.p_n2.to_vec(),
-        r: p.r_n2.to_vec(),
-        r_speed_units: p.r_speed_units,
-        u_min: p.tau2_min.to_vec(),
-        u_max: p.tau2_max.to_vec(),
-        du_max: p.dtau2_max.to_vec(),
-        max_iter: p.qp_max_iter,
-        tol: p.qp_tol,
-    };
+    let s2 = LmpcSpec::trov(&p, a2, b2, select(&[0, 1, 3], 4));
     let s3 = LmpcSpec::hrov(&p, a3, b3, select(&[0, 1, 2, 4], 5));
     for tol in [1e-7, 1e-9, p.qp_tol] {
         for (name, spec, qps) in [("OCP 55", &s2, &q2), ("OCP 58", &s3, &q3)] {
