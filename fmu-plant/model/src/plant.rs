@@ -274,7 +274,8 @@ impl Plant {
                 self.t
             )));
         }
-        let sinkage = self.aux().sinkage;
+        // eq. 2's geometry alone (the forces of `aux` are not needed for it)
+        let sinkage = kinematics::sinkage(phi, theta, self.x[ix::Z], self.params.l1, self.params.h);
         if sinkage > self.params.h {
             return Err(PlantError(format!(
                 "MRT sinkage {sinkage:.4} m beyond its height h = {} m at t = {:.4}: the MRT is buried (outside the model)",
