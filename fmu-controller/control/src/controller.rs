@@ -243,6 +243,19 @@ impl Controller {
     }
 
     /// One control sample at time t with the measurement m.
+    /// The HROV input before the first sample (`init.balance_link`): FZ balancing the link,
+    /// 1 its measured force T_link cos(phi) cos(theta), 2 the model's at the reference sinkage
+    /// with the link vertical (eq. 2, MODEL.md 3.3), 0 zero; clamped to FZ's box, 0 if not finite.
+    fn first_tau3(&self, m: &Measured) -> [f64; 4] {
+        let p = &self.params;
+        let fz = match p.init_balance_link {
+            1 => m.link_tension * m.link_phi.cos() * m.link_theta.cos(),
+            2 => rdmv_plant::soil::tension_from_sinkage(&self.plant, p.ref_sinkage, 0.0, 0.0),
+            _ => 0.0,
+        };
+        [0.0, 0.0, if fz.is_finite() { fz.clamp(p.tau3_min[2], p.tau3_max[2]) } else { 0.0 }, 0.0]
+    }
+
     pub fn step(&mut self, t: f64, m: &Measured) -> Result<Output, ControlError> {
         if !t.is_finite() {
             return Err(ControlError::NonFinite(format!("time {t} is not finite")));
@@ -254,12 +267,7 @@ impl Controller {
         // init.balance_link) and records it as the input applied over the next period; nothing is
         // planned or learned from it, and the next sample plans as the first.
         if self.params.input_delay == 1 && self.state.k == 0 && self.state.tau2_last.is_none() && m.to_array().iter().all(|v| *v == 0.0) {
-            let p = &self.params;
-            let fz = match p.init_balance_link {
-                2 => rdmv_plant::soil::tension_from_sinkage(&self.plant, p.ref_sinkage, 0.0, 0.0),
-                _ => 0.0, // 1: the measured link force, zero here
-            };
-            let tau3 = [0.0, 0.0, if fz.is_finite() { fz.clamp(p.tau3_min[2], p.tau3_max[2]) } else { 0.0 }, 0.0];
+            let tau3 = self.first_tau3(m); // init.balance_link 1: the measured link force, zero here
             self.state.tau2_last = Some([0.0; 3]);
             self.state.tau3_last = Some(tau3);
             return Ok(Output {
@@ -285,15 +293,7 @@ impl Controller {
 
         // ---- previous inputs (first sample: zero, the HROV's heave balancing the link force)
         let tau2_last = self.state.tau2_last.unwrap_or([0.0; 3]);
-        let tau3_last = self.state.tau3_last.unwrap_or_else(|| {
-            let fz = match p.init_balance_link {
-                1 => m.link_tension * m.link_phi.cos() * m.link_theta.cos(),
-                // the model's balance at the reference sinkage, link vertical (eq. 2, MODEL.md 3.3)
-                2 => rdmv_plant::soil::tension_from_sinkage(&self.plant, p.ref_sinkage, 0.0, 0.0),
-                _ => 0.0,
-            };
-            [0.0, 0.0, fz.clamp(p.tau3_min[2], p.tau3_max[2]), 0.0]
-        });
+        let tau3_last = self.state.tau3_last.unwrap_or_else(|| self.first_tau3(m));
         let x2 = m.x2();
         let x3 = m.x3();
         let delayed = p.input_delay == 1;
