@@ -1,6 +1,6 @@
 """The scenario layer, the command line (run, paper, batch), CSV, plots and the
-dask batch, on toy FMUs that carry the real coupling names (rdmv_cosim.mockfmu
-.build_fake_rdmv): the pipeline, not the paper's figures (test_cosim_paper.py)."""
+dask batch, on toy FMUs that carry the real coupling names (tests/mockfmu.py,
+build_fake_rdmv): the pipeline, not the paper's figures (test_cosim_paper.py)."""
 import os
 import subprocess
 import sys
@@ -15,8 +15,10 @@ try:
 except ImportError:
     sys.path.insert(0, str(ROOT / "cosim"))
 
-from rdmv_cosim import CosimError, Result, Scenario, mockfmu, run_scenario  # noqa: E402
+from rdmv_cosim import CosimError, Result, Scenario, run_scenario  # noqa: E402
 from rdmv_cosim.batch import grid, read_table, run_batch  # noqa: E402
+
+import mockfmu  # noqa: E402  (tests/mockfmu.py, test-only)
 
 pytestmark = pytest.mark.skipif(mockfmu.compiler() is None, reason="no C compiler for the toy FMUs")
 

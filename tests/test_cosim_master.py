@@ -1,4 +1,4 @@
-"""The co-simulation master's mechanics on tiny C mock FMUs (rdmv_cosim.mockfmu):
+"""The co-simulation master's mechanics on tiny C mock FMUs (tests/mockfmu.py):
 name-based wiring, Gauss-Seidel vs Jacobi ordering, typed parameters,
 recording, freeing on success and on failure, clear errors."""
 import sys
@@ -14,7 +14,8 @@ except ImportError:  # run from the repository without installing
     sys.path.insert(0, str(ROOT / "cosim"))
 
 from rdmv_cosim import CosimError, Coupling, Description, connections  # noqa: E402
-from rdmv_cosim import mockfmu  # noqa: E402
+
+import mockfmu  # noqa: E402  (tests/mockfmu.py, test-only)
 
 pytestmark = pytest.mark.skipif(mockfmu.compiler() is None, reason="no C compiler for the mock FMUs")
 
