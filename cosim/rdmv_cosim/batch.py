@@ -19,7 +19,7 @@ from dataclasses import asdict, replace
 from pathlib import Path
 
 from .metrics import METRICS
-from .scenario import Scenario, find_fmu
+from .scenario import Scenario, find_fmu, run_scenario
 
 GRID_KEYS = ("controller", "case", "seed", "amplitude", "omega", "speed")
 _CACHE: dict[str, str] = {}
@@ -48,8 +48,6 @@ def _materialize(name: str, blob: bytes) -> str:
 
 def run_one(sc: Scenario, plant_blob: bytes, ctrl_blob: bytes) -> dict:
     """One task: run a scenario, return its row (scenario + metrics, or error)."""
-    from .scenario import run_scenario
-
     row = {k: getattr(sc, k) for k in GRID_KEYS}
     row.update(master=sc.master, duration=sc.duration, step=sc.step)
     try:

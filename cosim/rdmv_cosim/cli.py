@@ -1,4 +1,4 @@
-"""Command line: `python -m rdmv_cosim {run,paper,batch} ...` (see --help)."""
+"""Command line: `python -m rdmv_cosim {run,paper,batch,fig45,theorem2,table5,table2} ...` (see --help)."""
 from __future__ import annotations
 
 import argparse
@@ -7,32 +7,17 @@ import sys
 from dataclasses import replace
 from pathlib import Path
 
+from . import learning
 from . import paper as _paper
+from .batch import grid, run_batch, write_table
 from .fmu import CosimError
-from .master import MASTERS
 from .metrics import METRICS
+from .options import add_scenario_options, scenario_from_args
 from .scenario import CASES, CONTROLLERS, PAPER_DURATION, PAPER_STEP, Scenario, run_scenario
 
 _LABELS = {"path_avg": "MRT path avg", "path_max": "MRT path max",
            "sinkage_avg": "sinkage avg", "sinkage_max": "sinkage max",
            "sync_avg": "HROV sync avg", "sync_max": "HROV sync max"}
-
-
-def parse_assignments(items) -> tuple[dict, dict]:
-    """`plant.NAME=VALUE` / `ctrl.NAME=VALUE` -> (plant params, controller params)."""
-    pp, cp = {}, {}
-    for it in items or []:
-        if "=" not in it:
-            raise CosimError(f"parameter {it!r}: expected plant.NAME=VALUE or ctrl.NAME=VALUE")
-        key, value = it.split("=", 1)
-        who, _, name = key.partition(".")
-        if who == "plant" and name:
-            pp[name] = value
-        elif who in ("ctrl", "controller") and name:
-            cp[name] = value
-        else:
-            raise CosimError(f"parameter {it!r}: the name must start with plant. or ctrl.")
-    return pp, cp
 
 
 def _floats(s):
@@ -73,19 +58,10 @@ def comparison_table(ours: dict[str, dict]) -> str:
     return "\n".join(lines)
 
 
-def _base(args) -> Scenario:
-    pp, cp = parse_assignments(getattr(args, "params", []) + (getattr(args, "set", None) or []))
-    return Scenario(controller=getattr(args, "controller", "lmpc"), case=getattr(args, "case", "OcdRan"),
-                    seed=getattr(args, "seed", 1), duration=args.duration, step=args.step,
-                    master=args.master, amplitude=getattr(args, "amplitude", None),
-                    omega=getattr(args, "omega", None), speed=getattr(args, "speed", None),
-                    plant_params=pp, ctrl_params=cp)
-
-
 def cmd_run(args) -> int:
-    from . import plots
+    from . import plots  # matplotlib on demand: --help and the other commands start without it
 
-    sc = _base(args)
+    sc = scenario_from_args(args)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     r = run_scenario(sc, fmu_dir=args.fmu_dir, progress=not args.quiet)
@@ -127,11 +103,11 @@ def paper_runs(seed: int = 1, duration: float = PAPER_DURATION, step: float = PA
 
 
 def cmd_paper(args) -> int:
-    from . import plots
+    from . import plots  # matplotlib on demand (see cmd_run)
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    base = _base(args)
+    base = scenario_from_args(args)
     runs = paper_runs(seed=args.seed, duration=args.duration, step=args.step, master=args.master,
                       fmu_dir=args.fmu_dir, scheduler=args.scheduler, workers=args.workers,
                       progress=not args.quiet, base=base)
@@ -151,9 +127,7 @@ def cmd_paper(args) -> int:
 
 
 def cmd_batch(args) -> int:
-    from .batch import grid, run_batch, write_table
-
-    base = _base(args)
+    base = scenario_from_args(args)
     scs = grid(base, args.controllers.split(","), args.cases.split(","), _ints(args.seeds),
                _floats(args.amplitudes), _floats(args.omegas), _floats(args.speeds))
     for s in scs:
@@ -176,35 +150,20 @@ def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="python -m rdmv_cosim", description=__doc__)
     sub = p.add_subparsers(dest="cmd", required=True)
 
-    def common(s, single=True):
-        s.add_argument("--duration", type=float, default=PAPER_DURATION, help="s (default 150)")
-        s.add_argument("--step", type=float, default=PAPER_STEP, help="communication step, s (0.05)")
-        s.add_argument("--master", choices=MASTERS, default="gauss-seidel")
-        s.add_argument("--fmu-dir", default=None, help="folder of rdmv_*.fmu (default: target/fmu)")
-        s.add_argument("--quiet", action="store_true", help="no progress bar")
-        s.add_argument("--set", action="append", metavar="plant.NAME=VALUE",
-                       help="an FMU parameter (also as a positional argument)")
-        s.add_argument("params", nargs="*", metavar="plant.NAME=VALUE|ctrl.NAME=VALUE")
-        if single:
-            s.add_argument("--amplitude", type=float, help="path amplitude A (m), default 5")
-            s.add_argument("--omega", type=float, help="path angular frequency (rad/s), default 0.05")
-            s.add_argument("--speed", type=float, help="reference speed (m/s), default 1")
-            s.add_argument("--seed", type=int, default=1)
-
     s = sub.add_parser("run", help="one scenario: CSV, metrics, plots")
     s.add_argument("--controller", choices=CONTROLLERS, default="lmpc")
     s.add_argument("--case", choices=CASES, default="OcdRan")
     s.add_argument("--out", default="cosim-results")
     s.add_argument("--no-plots", action="store_true")
     s.add_argument("--json", action="store_true", help="also print the metrics as JSON")
-    common(s)
+    add_scenario_options(s)
     s.set_defaults(fn=cmd_run)
 
     s = sub.add_parser("paper", help="the paper scenario, Tables 7-8 side by side, Figs. 6-7")
     s.add_argument("--out", default="paper-results")
     s.add_argument("--scheduler", default="processes")
     s.add_argument("--workers", type=int, default=None)
-    common(s)
+    add_scenario_options(s)
     s.set_defaults(fn=cmd_paper)
 
     s = sub.add_parser("batch", help="a grid of runs in parallel with dask; one metrics CSV")
@@ -218,11 +177,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="processes|threads|synchronous or tcp://host:port of a dask scheduler")
     s.add_argument("--workers", type=int, default=None)
     s.add_argument("--out", default="batch-metrics.csv")
-    common(s, single=False)
+    add_scenario_options(s, single=False)
     s.set_defaults(fn=cmd_batch)
 
-    from .learning import add_parsers as _learning_parsers  # fig45, theorem2, table5 (issue 7)
-    _learning_parsers(sub, common)
+    learning.add_parsers(sub)  # fig45, theorem2, table5, table2 (issue 7)
     return p
 
 

@@ -33,9 +33,16 @@ rdmv_control::kinky_inference::lacki_lipschitz, same formula).
 """
 from __future__ import annotations
 
+from time import perf_counter
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
+
+from .master import Coupling
+from .options import add_scenario_options, scenario_from_args
+from .result import Result
+from .scenario import CASES, case_value, find_fmu, run_scenario
 
 #: (n_x, state variable names, input variable names) of the TROV (2) and HROV (3) (eq. 27)
 SYSTEMS = {
@@ -253,19 +260,14 @@ def fig_learned(lr: Learned, path, title: str | None = None) -> str:
 
 def _run(args, ctrl_params: dict | None = None):
     """One LMPC run of the scenario of the command line (or a recorded CSV); (Result, wall s)."""
-    import time as _time
-    from .cli import _base
-    from .result import Result
-    from .scenario import run_scenario
-
     if getattr(args, "from_csv", None):
         return Result.from_csv(args.from_csv), float("nan")
-    sc = _base(args)
+    sc = scenario_from_args(args)
     sc.controller = "lmpc"
     sc.ctrl_params = {**sc.ctrl_params, **(ctrl_params or {})}
-    t0 = _time.perf_counter()
+    t0 = perf_counter()
     r = run_scenario(sc, fmu_dir=args.fmu_dir, progress=not args.quiet)
-    return r, _time.perf_counter() - t0
+    return r, perf_counter() - t0
 
 
 def _ctrl_param(r, name: str, default: float) -> float:
@@ -278,8 +280,6 @@ def _fmt(v) -> str:
 
 
 def cmd_fig45(args) -> int:
-    from pathlib import Path
-
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     r, _ = _run(args)
@@ -361,7 +361,6 @@ def samples_csv(r, system: int, path) -> str:
 
 
 def _repo_root():
-    from pathlib import Path
     return Path(__file__).resolve().parents[2]
 
 
@@ -370,8 +369,6 @@ def ki_cost(r, out_dir, repeats: int = 20) -> dict | None:
     the controller crate's example `table5` (`cargo run --release`); None without cargo."""
     import shutil
     import subprocess
-    from pathlib import Path
-
     if shutil.which("cargo") is None:
         return None
     res = {}
@@ -392,8 +389,6 @@ def ki_cost(r, out_dir, repeats: int = 20) -> dict | None:
 
 
 def cmd_table5(args) -> int:
-    from pathlib import Path
-
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     runs, res = [], []
@@ -429,9 +424,6 @@ def run_single_rov(variant: str = "lmpc", case: str = "OcdRan", seed: int = 1, d
                    z_amp: float = 0.5, *, step: float = 0.05, master: str = "gauss-seidel",
                    fmu_dir=None, progress: bool = False):
     """One Table 2 run: rdmv_single_rov + rdmv_single_rov_lmpc coupled by names (master.py)."""
-    from .master import Coupling
-    from .scenario import case_value, find_fmu
-
     c = Coupling(str(find_fmu("rdmv_single_rov", fmu_dir)), str(find_fmu("rdmv_single_rov_lmpc", fmu_dir)))
     pp = {"case": case_value(c.plant, case), "seed": int(seed)}
     cp = {"variant": SINGLE_ROV_VARIANTS[variant], "ref.z_amp": float(z_amp)}
@@ -453,8 +445,6 @@ def table2_stats(r) -> dict:
 
 def cmd_table2(args) -> int:
     """Table 2 (Section 4.1): the single-ROV FMU pair co-simulated per variant and seed."""
-    from pathlib import Path
-
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     seeds = [int(x) for x in str(args.seeds).split(",") if x.strip()]
@@ -510,14 +500,13 @@ def fig_table2(trace, path) -> str:
     return str(path)
 
 
-def add_parsers(sub, common) -> None:
-    """The learning subcommands of the runner (cli.build_parser calls this)."""
-    from .scenario import CASES
+def add_parsers(sub) -> None:
+    """The learning subcommands of the runner on `sub` (cli.build_parser's subparsers)."""
 
     def base(s, name, fn, help_):
         s.add_argument("--case", choices=CASES, default="OcdRan")
         s.add_argument("--out", default="learning-results")
-        common(s)
+        add_scenario_options(s)
         s.set_defaults(fn=fn)
 
     s = sub.add_parser("fig45", help="Figs. 4-5: learned f_hat vs true and measured f, MSE, max error")
