@@ -8,6 +8,9 @@ learner (`ki.method` 0 and 1) and are skipped only when the FMUs are absent.
 Where a claim of the paper does not hold on our runs the test is an xfail(strict) with the
 figures in its reason: it fails (XPASS) the day the claim starts to hold.
 """
+import os
+import shutil
+import subprocess
 import sys
 from pathlib import Path
 
@@ -191,18 +194,57 @@ def test_table5_mse_direction(runs):
     assert a["mse"] < 0.97 * b["mse"]
 
 
+def test_ki_cost_tool_missing_is_a_clear_error(tmp_path, monkeypatch):
+    """The package builds no Rust: a ki-cost program that is not there is an error that says how
+    to build it, and `table5` reports it before it spends two runs (no FMU is opened here)."""
+    monkeypatch.setenv(L.KI_COST_ENV, str(tmp_path / "nowhere" / "ki-cost"))
+    with pytest.raises(CosimError, match="RDMV_KI_COST.*not an executable file.*rdmv build"):
+        L.ki_cost_tool()
+    monkeypatch.delenv(L.KI_COST_ENV)
+    monkeypatch.setenv("CARGO_TARGET_DIR", str(tmp_path / "target"))
+    monkeypatch.chdir(tmp_path)
+    try:
+        found = L.ki_cost_tool()          # the repository's target/release, if built
+        assert found == ROOT / "target" / "release" / "ki-cost"
+    except CosimError as e:
+        assert "ki-cost is not built" in str(e) and str(tmp_path / "target" / "release" / "ki-cost") in str(e)
+        assert "--no-ki-cost" in str(e)
+    env = {**os.environ, L.KI_COST_ENV: str(tmp_path / "nowhere"),
+           "PYTHONPATH": str(ROOT / "cosim") + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    p = subprocess.run([sys.executable, "-m", "rdmv_cosim", "table5", "--fmu-dir", str(tmp_path / "no-fmus"),
+                        "--out", str(tmp_path / "out")], env=env, capture_output=True, text=True)
+    assert p.returncode == 2 and "RDMV_KI_COST" in p.stderr and "rdmv build" in p.stderr, p.stderr
+    assert "not found" not in p.stderr    # the FMUs were never looked for
+
+
+@pytest.fixture(scope="module")
+def ki_cost_tool():
+    """The prebuilt ki-cost (`./rdmv build` makes it; the package never builds it). Like the FMUs
+    in conftest.py, the tests build it on demand with cargo when it is absent and $RDMV_KI_COST is
+    not set; without cargo they skip."""
+    try:
+        return L.ki_cost_tool()
+    except CosimError as e:
+        if os.environ.get(L.KI_COST_ENV):
+            raise
+        if shutil.which("cargo") is None:
+            pytest.skip(f"{e} (and no cargo to build it)")
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "rdmv-control", "--bin", "ki-cost"],
+                   cwd=ROOT, check=True)
+    return L.ki_cost_tool()
+
+
 @fmus
-@pytest.mark.skipif(__import__("shutil").which("cargo") is None, reason="cargo absent")
-def test_table5_ki_cost_grows_with_the_samples(runs, tmp_path):
+def test_table5_ki_cost_grows_with_the_samples(runs, tmp_path, ki_cost_tool):
     """Section 4.3: the KI prediction's cost grows with the number of samples. Timed by the
-    example rdmv-control/table5 on this run's sample streams. The whole-run times (QP solves,
-    wall) are printed only: they differ by the machine's load, not by the learner (the four QPs
-    dominate; alternating runs gave 5.35/4.99 s for method 1 and 5.93/4.77 s for method 0)."""
+    Rust program ki-cost (rdmv-control/src/bin/ki-cost.rs) on this run's sample streams. The
+    whole-run times (QP solves, wall) are printed only: they differ by the machine's load, not by
+    the learner (the four QPs dominate; alternating runs gave 5.35/4.99 s for method 1 and
+    5.93/4.77 s for method 0)."""
     a = L.npl_summary(*runs[0])
     b = L.npl_summary(*runs[1])
     print(f"solve time {a['solve_time']:.2f} vs {b['solve_time']:.2f} s, wall {a['wall']:.2f} vs {b['wall']:.2f} s")
-    cost = L.ki_cost(runs[0][0], tmp_path, repeats=10)
-    assert cost is not None
+    cost = L.ki_cost(runs[0][0], tmp_path, repeats=10, tool=ki_cost_tool)
     for sysn in (2, 3):
         w, d = cost[(sysn, "window")], cost[(sysn, "distance")]
         print(f"system {sysn}: window {w}, distance {d}")
@@ -243,14 +285,13 @@ def test_table2_through_the_fmus(seed):
 
 
 @single_rov_fmus
-@pytest.mark.skipif(__import__("shutil").which("cargo") is None, reason="cargo absent")
+@pytest.mark.skipif(shutil.which("cargo") is None, reason="cargo absent")
 @pytest.mark.parametrize("z_amp", [0.5, 0.0])
 def test_table2_fmu_loop_equals_the_rust_run(tmp_path, z_amp):
     """The FMU pair through the master is rdmv_control::single_rov::run: the trace of the example
     table2 (its first seed's LMPC run, printed with 17 digits) equals the co-simulated one bit for
     bit in z, z_r, psi, psi_r and the four inputs (the master's accumulated time differs from the
     example's k T in the last bits only: the controller clocks on its grid k T_n)."""
-    import subprocess
     duration = 30.0
     trace = tmp_path / "rust.csv"
     p = subprocess.run(["cargo", "run", "--release", "-q", "-p", "rdmv-control", "--example", "table2", "--",

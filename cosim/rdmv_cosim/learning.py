@@ -33,16 +33,19 @@ rdmv_control::kinky_inference::lacki_lipschitz, same formula).
 """
 from __future__ import annotations
 
-from time import perf_counter
+import os
+import subprocess
 from dataclasses import dataclass
 from pathlib import Path
+from time import perf_counter
 
 import numpy as np
 
+from .fmu import CosimError
 from .master import Coupling
 from .options import add_scenario_options, scenario_from_args
 from .result import Result
-from .scenario import CASES, case_value, find_fmu, run_scenario
+from .scenario import CASES, case_value, find_fmu, run_scenario, target_dirs
 
 #: (n_x, state variable names, input variable names) of the TROV (2) and HROV (3) (eq. 27)
 SYSTEMS = {
@@ -351,7 +354,7 @@ def table5_text(ours: tuple[dict, dict]) -> str:
 
 
 def samples_csv(r, system: int, path) -> str:
-    """The sample stream of a run for the offline tools (`lacki`, example `table5`): rows
+    """The sample stream of a run for the offline tools (`lacki`, `ki-cost`): rows
     s(j) = (X(j), U(j)), f~ of the transition j (the measured value, see `learned`)."""
     lr = learned(r, system)
     x, u = state_input(r, system)
@@ -360,28 +363,49 @@ def samples_csv(r, system: int, path) -> str:
     return str(path)
 
 
-def _repo_root():
-    return Path(__file__).resolve().parents[2]
+#: the environment variable that names the `ki-cost` program (else ki_cost_tool looks in target/)
+KI_COST_ENV = "RDMV_KI_COST"
+KI_COST_BUILD = "./rdmv build (or: cargo build --release -p rdmv-control --bin ki-cost)"
 
 
-def ki_cost(r, out_dir, repeats: int = 20) -> dict | None:
+def ki_cost_tool() -> Path:
+    """The program `ki-cost` (crate rdmv-control, src/bin/ki-cost.rs) that times the KI learners
+    for Table 5. This package builds no Rust: it runs the program prebuilt by `./rdmv build`
+    (`setup`, `run`, `test` build it too) into <target>/release/ki-cost. Looked for as
+    $RDMV_KI_COST if set (and only there), else in the release folder of each of
+    scenario.target_dirs() ($CARGO_TARGET_DIR, the repository's target, ./target).
+    CosimError saying where it looked and how to build it if it is absent."""
+    if os.environ.get(KI_COST_ENV):
+        p = Path(os.environ[KI_COST_ENV])
+        if p.is_file() and os.access(p, os.X_OK):
+            return p
+        raise CosimError(f"${KI_COST_ENV} = {p} is not an executable file: point it at the ki-cost "
+                         f"program, or unset it and build it with {KI_COST_BUILD}")
+    tried = [d / "release" / "ki-cost" for d in target_dirs()]
+    for p in tried:
+        if p.is_file() and os.access(p, os.X_OK):
+            return p
+    raise CosimError(f"the KI timing program ki-cost is not built (looked for {', '.join(map(str, tried))}): "
+                     f"build it with {KI_COST_BUILD}, set ${KI_COST_ENV} to its path, or skip the timing "
+                     "with --no-ki-cost")
+
+
+def ki_cost(r, out_dir, repeats: int = 20, tool=None) -> dict:
     """Time per record + predict of the two learners on this run's sample streams, measured by
-    the controller crate's example `table5` (`cargo run --release`); None without cargo."""
-    import shutil
-    import subprocess
-    if shutil.which("cargo") is None:
-        return None
+    the Rust program `ki-cost` (ki_cost_tool() unless `tool` is given): {(system, "window" |
+    "distance"): {"per_call_s", "final_samples", "mean_samples", "mse_next"}}. CosimError if the
+    program is absent or fails."""
+    tool = Path(tool) if tool is not None else ki_cost_tool()
     res = {}
     for sysn, l_n in ((2, 0.5578), (3, 0.7957)):
         ns = len(SYSTEMS[sysn][0]) + len(SYSTEMS[sysn][1])
         csv = samples_csv(r, sysn, Path(out_dir) / f"samples{sysn}.csv")
-        cmd = ["cargo", "run", "--release", "-q", "-p", "rdmv-control", "--example", "table5", "--",
-               csv, str(ns), str(int(_ctrl_param(r, f"N_ki{sysn}", 5))), str(_ctrl_param(r, "ki.dist_eps", 0.05)),
-               str(int(_ctrl_param(r, "ki.dist_cap", 13))), str(l_n), str(repeats)]
-        p = subprocess.run(cmd, cwd=_repo_root(), capture_output=True, text=True)
+        cmd = [str(tool), csv, str(ns), str(int(_ctrl_param(r, f"N_ki{sysn}", 5))),
+               str(_ctrl_param(r, "ki.dist_eps", 0.05)), str(int(_ctrl_param(r, "ki.dist_cap", 13))),
+               str(l_n), str(repeats)]
+        p = subprocess.run(cmd, capture_output=True, text=True)
         if p.returncode != 0:
-            print(f"(example table5 failed: {p.stderr.strip()[-300:]})")
-            return None
+            raise CosimError(f"{tool} failed ({p.returncode}): {p.stderr.strip()[-300:]}")
         for line in p.stdout.splitlines():
             w = line.split()
             res[(sysn, w[0])] = {w[i]: float(w[i + 1]) for i in range(1, len(w) - 1, 2)}
@@ -389,6 +413,8 @@ def ki_cost(r, out_dir, repeats: int = 20) -> dict | None:
 
 
 def cmd_table5(args) -> int:
+    # the timing program is looked for before the two runs: if it is missing, say so at once
+    tool = None if args.no_ki_cost else ki_cost_tool()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     runs, res = [], []
@@ -403,11 +429,11 @@ def cmd_table5(args) -> int:
     print(table5_text(tuple(res)))
     print("(solve times are the four QPs only: the KI prediction is outside them; the wall time is "
           "the whole co-simulation on a shared machine)")
-    cost = None if args.no_cargo else ki_cost(runs[0], out)
-    if cost:
+    if tool is not None:
+        cost = ki_cost(runs[0], out, tool=tool)
         for sysn in (2, 3):
             w, d = cost[(sysn, "window")], cost[(sysn, "distance")]
-            print(f"KI record + predict per call, {'TROV' if sysn == 2 else 'HROV'} stream of this run (example table5): "
+            print(f"KI record + predict per call, {'TROV' if sysn == 2 else 'HROV'} stream of this run (ki-cost): "
                   f"window {w['per_call_s'] * 1e6:.3f} us ({w['mean_samples']:.2f} samples avg) vs distance "
                   f"{d['per_call_s'] * 1e6:.3f} us ({d['mean_samples']:.2f} samples avg) -> "
                   f"{'as paper (proposed faster)' if w['per_call_s'] < d['per_call_s'] else 'NOT as paper'}")
@@ -518,7 +544,9 @@ def add_parsers(sub) -> None:
     s.add_argument("--lacki-stride", type=int, default=1, help="use every n-th row for L*")
     base(s, "theorem2", cmd_theorem2, "")
     s = sub.add_parser("table5", help="Table 5: enhanced vs comparative NPL on the same run")
-    s.add_argument("--no-cargo", action="store_true", help="skip the KI timing by the Rust example")
+    s.add_argument("--no-ki-cost", "--no-cargo", dest="no_ki_cost", action="store_true",
+                   help="skip the KI timing by the prebuilt Rust program ki-cost (see `./rdmv build`; "
+                   "--no-cargo: the former name)")
     base(s, "table5", cmd_table5, "")
     s = sub.add_parser("table2", help="Table 2: single ROV depth/yaw control (FMUs rdmv_single_rov + rdmv_single_rov_lmpc)")
     s.add_argument("--seeds", default="1,2,3,4,5")

@@ -34,17 +34,24 @@ CASE_PARAM = "case"
 SEED_PARAM = "seed"
 
 
+def target_dirs() -> list[Path]:
+    """The cargo target folders where `./rdmv build` puts what it builds, in order:
+    $CARGO_TARGET_DIR, the repository's target (this package sits in <repo>/cosim), ./target."""
+    dirs = []
+    if os.environ.get("CARGO_TARGET_DIR"):
+        dirs.append(Path(os.environ["CARGO_TARGET_DIR"]))
+    dirs.append(Path(__file__).resolve().parents[2] / "target")
+    dirs.append(Path.cwd() / "target")
+    return dirs
+
+
 def fmu_dirs() -> list[Path]:
     """Where the FMUs are looked for, in order: $RDMV_FMU_DIR, $CARGO_TARGET_DIR/fmu,
-    the repository's target/fmu (this package sits in <repo>/cosim), ./target/fmu."""
+    the repository's target/fmu, ./target/fmu (`fmu` in each of target_dirs)."""
     dirs = []
     if os.environ.get("RDMV_FMU_DIR"):
         dirs.append(Path(os.environ["RDMV_FMU_DIR"]))
-    if os.environ.get("CARGO_TARGET_DIR"):
-        dirs.append(Path(os.environ["CARGO_TARGET_DIR"]) / "fmu")
-    dirs.append(Path(__file__).resolve().parents[2] / "target" / "fmu")
-    dirs.append(Path.cwd() / "target" / "fmu")
-    return dirs
+    return dirs + [d / "fmu" for d in target_dirs()]
 
 
 def find_fmu(name: str, fmu_dir=None) -> Path:

@@ -3,10 +3,14 @@
 //! stream: the enhanced NPL (sliding window of N samples, eq. 51) against the comparative NPL
 //! (distance-based data selection of [18], our reading), both with the KI predictor (eqs. 48-50).
 //!
-//! Usage: `table5 <samples.csv> <ns> [N] [eps] [cap] [L] [repeats]`: rows `s_1..s_ns, f_1..f_nf`
+//! Usage: `ki-cost <samples.csv> <ns> [N] [eps] [cap] [L] [repeats]`: rows `s_1..s_ns, f_1..f_nf`
 //! in time order (a header allowed). Each row is recorded, then f_hat is predicted at the next
 //! row's s. Prints the mean time per record + predict, the data-set sizes and the MSE of f_hat
 //! against the next row's f (defaults N 5, eps 0.05, cap 13, L 0.5578, repeats 20).
+//!
+//! `python -m rdmv_cosim table5` runs this program on its runs' sample streams; it is built
+//! ahead (`./rdmv build`, or `cargo build --release -p rdmv-control --bin ki-cost`) into
+//! `target/release/ki-cost`, the Python package builds no Rust (`rdmv_cosim.learning.ki_cost_tool`).
 
 use rdmv_control::kinky_inference::{parse_samples_csv, DistanceNpl, KiWindow, Learner, Npl, Sample};
 use std::time::Instant;
@@ -38,14 +42,14 @@ fn run(mut l: Learner, rows: &[Sample], repeats: usize) -> (f64, usize, f64, f64
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     if a.len() < 3 {
-        eprintln!("usage: table5 <samples.csv> <ns> [N] [eps] [cap] [L] [repeats]");
+        eprintln!("usage: ki-cost <samples.csv> <ns> [N] [eps] [cap] [L] [repeats]");
         std::process::exit(2);
     }
     let num = |i: usize, d: f64| a.get(i).and_then(|s| s.parse::<f64>().ok()).unwrap_or(d);
     let text = match std::fs::read_to_string(&a[1]) {
         Ok(t) => t,
         Err(e) => {
-            eprintln!("table5: {}: {e}", a[1]);
+            eprintln!("ki-cost: {}: {e}", a[1]);
             std::process::exit(1);
         }
     };
@@ -53,11 +57,11 @@ fn main() {
     let rows = match parse_samples_csv(&text, ns) {
         Ok(r) if r.len() >= 2 => r,
         Ok(_) => {
-            eprintln!("table5: need at least two rows");
+            eprintln!("ki-cost: need at least two rows");
             std::process::exit(1);
         }
         Err(e) => {
-            eprintln!("table5: {e}");
+            eprintln!("ki-cost: {e}");
             std::process::exit(1);
         }
     };
