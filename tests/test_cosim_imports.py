@@ -1,7 +1,8 @@
 """The shape of the package rdmv_cosim (issue 12): its modules import each other without a
 cycle (counting the imports inside functions too, so a cycle cannot hide in a deferred import),
-no module takes another's private (`_name`) names, every module imports on its own in a fresh
-interpreter, and the command line's --help works for every subcommand. No FMU needed."""
+no module takes another's private (`_name`) names, none runs cargo, every module imports on its
+own in a fresh interpreter, and the command line's --help works for every subcommand. No FMU
+needed."""
 import ast
 import os
 import subprocess
@@ -80,6 +81,15 @@ def test_no_private_names_across_modules():
              for m in MODULES for dep, names, line in _internal_imports(m)
              for n in names if n.startswith("_") and not n.startswith("__")]
     assert not taken, "\n".join(taken)
+
+
+def test_the_package_runs_no_cargo():
+    """Nothing in the package builds Rust at run time: no module has "cargo" as a string of its
+    own (an argv[0]); the Rust programs it runs come prebuilt (learning.ki_cost_tool)."""
+    runs = [f"{m}.py:{n.lineno}" for m in MODULES
+            for n in ast.walk(ast.parse((PKG / f"{m}.py").read_text()))
+            if isinstance(n, ast.Constant) and isinstance(n.value, str) and n.value.strip() == "cargo"]
+    assert not runs, runs
 
 
 @pytest.mark.parametrize("module", MODULES)
