@@ -92,10 +92,8 @@ def test_the_package_runs_no_cargo():
     assert not runs, runs
 
 
-@pytest.mark.parametrize("module", MODULES)
+@pytest.mark.parametrize("module", [m for m in MODULES if m != "__main__"])  # __main__: test_*help
 def test_module_imports_on_its_own(module):
-    if module == "__main__":
-        pytest.skip("runs the command line")
     p = subprocess.run([sys.executable, "-c", f"import importlib; importlib.import_module('rdmv_cosim.{module}')"],
                        env=_env(), capture_output=True, text=True)
     assert p.returncode == 0, p.stderr[-2000:]
