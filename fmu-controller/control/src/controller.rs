@@ -379,7 +379,7 @@ impl Controller {
         // speed (eq. 45: nu1_bar = U1*(0) + nu1(k)); 1 the DMPC's own last virtual law
         // (nu1_bar(k) = nu1_bar(k-1) + U1*(0|k)), the pose measured (or predicted)
         let nu1_meas = [m.mrt_u, m.mrt_v, m.mrt_r];
-        let nu1 = speed_state(p.dmpc_speed_state1, self.state.nu1_bar_last, nu1_meas, &p.dnu1_max, p.n_l);
+        let nu1 = speed_state(p.dmpc_speed_state1, self.state.nu1_bar_last, nu1_meas, &p.dnu1_max, p.dmpc_speed_band);
         let chi1: Chi = [pose1[0], pose1[1], pose1[2], nu1[0], nu1[1], nu1[2]];
         let rp = self.reference.at(t_plan);
         let psi_off = chi1[2] - wrap_angle(chi1[2] - rp.psi) - rp.psi; // multiple of 2 pi
@@ -406,7 +406,7 @@ impl Controller {
         // speed state as OCP 43's (dmpc.speed_state3); with dmpc.sync_sway = 1 the cost 42 also
         // tracks the MRT's velocity on the HROV's sway axis (weight Q_l3[4]/P_l3[4], as surge)
         let nu3_meas = [m.hrov_u, m.hrov_v, m.hrov_r];
-        let nu3 = speed_state(p.dmpc_speed_state3, self.state.nu3_bar_last, nu3_meas, &p.dnu3_max, p.n_l);
+        let nu3 = speed_state(p.dmpc_speed_state3, self.state.nu3_bar_last, nu3_meas, &p.dnu3_max, p.dmpc_speed_band);
         let chi3: Chi = [pose3[0], pose3[1], pose3[2], nu3[0], nu3[1], nu3[2]];
         let mut c1 = chi1;
         let psi_off3 = chi3[2] - wrap_angle(chi3[2] - chi1[2]) - chi1[2];
@@ -537,13 +537,13 @@ impl Controller {
 
 /// The DMPC's speed state (eq. 36) under the reading `mode` (dmpc.speed_state1/3): 0 the measured
 /// speed; 1 the last virtual law (the measured speed before the first sample); 2 the last virtual
-/// law held within `n * bound` (what the DMPC can change over one horizon, eq. 35) of the measured
-/// speed (anti-windup when the inner loop cannot follow).
-fn speed_state(mode: u32, last: Option<[f64; 3]>, meas: [f64; 3], bound: &[f64; 3], n: usize) -> [f64; 3] {
+/// law held within `band * bound` (dmpc.speed_band DMPC increments, eq. 35) of the measured speed
+/// (anti-windup when the inner loop cannot follow).
+fn speed_state(mode: u32, last: Option<[f64; 3]>, meas: [f64; 3], bound: &[f64; 3], band: f64) -> [f64; 3] {
     match (mode, last) {
         (1, Some(v)) => v,
         (2, Some(v)) => core::array::from_fn(|j| {
-            let b = bound[j] * n as f64;
+            let b = bound[j] * band;
             v[j].clamp(meas[j] - b, meas[j] + b)
         }),
         _ => meas,

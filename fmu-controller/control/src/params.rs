@@ -143,8 +143,9 @@ pub const CONTROL_PARAMS: &[Param] = &[
     p("diag.warn_fraction", "-", "1", 0.5, "authority diagnostics: an actuator at a bound in at least this fraction of the window is saturated for the warning", "our choice"),
     p("diag.warn_growth", "-", "m", 0.05, "authority diagnostics: the warning needs the MRT path error e_p1 (Section 4) to have grown by more than this over the window while an actuator is saturated", "our choice (the LMPC's path max on the paper's path is 0.016 m)"),
     // readings of issue 11 (DMPC speed state, sway synchronization, delay compensation)
-    p("dmpc.speed_state1", "-", "1", 2.0, "speed state of OCP 43's model (eq. 36): 0 the measured speed nu1(k), virtual law nu1_bar = U1*(0) + nu1(k) (eq. 45 read literally); 1 the DMPC's own last virtual law, nu1_bar(k) = nu1_bar(k-1) + U1*(0|k), the pose measured; 2 as 1, the last law held within N_l*dnu1_max of the measured speed (anti-windup when the inner loop cannot follow)", "our reading of eqs. 36/45 (CONTROLLER.md, issue 11)"),
-    p("dmpc.speed_state3", "-", "1", 0.0, "speed state of OCP 44's model (eq. 36), as dmpc.speed_state1 for the HROV: 0 measured nu3(k); 1 the last virtual law nu3_bar(k-1); 2 the last law held within N_l*dnu3_max of nu3(k)", "our reading of eqs. 36/45 (CONTROLLER.md, issue 11)"),
+    p("dmpc.speed_state1", "-", "1", 2.0, "speed state of OCP 43's model (eq. 36): 0 the measured speed nu1(k), virtual law nu1_bar = U1*(0) + nu1(k) (eq. 45 read literally); 1 the DMPC's own last virtual law, nu1_bar(k) = nu1_bar(k-1) + U1*(0|k), the pose measured; 2 as 1, the last law held within dmpc.speed_band*dnu1_max of the measured speed (anti-windup when the inner loop cannot follow)", "our reading of eqs. 36/45 (CONTROLLER.md, issue 11)"),
+    p("dmpc.speed_band", "-", "1", 6.0, "dmpc.speed_state 2: the band, in DMPC increments (dnu1_max, dnu3_max per step, eq. 35), within which the last virtual law is held of the measured speed; 6 = N_l at Table 4's horizon, the change the DMPC may plan over one horizon", "our choice (CONTROLLER.md, issue 11: no band holds every seed, master and plant option; 6 lets the MPC's law run ahead of its biased inner loop)"),
+    p("dmpc.speed_state3", "-", "1", 0.0, "speed state of OCP 44's model (eq. 36), as dmpc.speed_state1 for the HROV: 0 measured nu3(k); 1 the last virtual law nu3_bar(k-1); 2 the last law held within dmpc.speed_band*dnu3_max of nu3(k)", "our reading of eqs. 36/45 (CONTROLLER.md, issue 11)"),
     p("dmpc.sync_sway", "-", "1", 0.0, "1: cost 42 also tracks the MRT's velocity on the HROV's sway axis, e_v3 = v3 - v3r, weighted as the surge term (Q_l3[4], P_l3[4]); 0: e_eta3 = (e_x3, e_y3, e_psi3, e_u3) as printed", "our reading of eq. 42 (synchronization of the HROV's velocity with the MRT's); off: it raised the sync error (CONTROLLER.md)"),
     p("delay.predict", "-", "1", 3.0, "with input_delay = 1, what plans from the state predicted at the instant of application t + T (the input applied meanwhile known): 3 both; 1 the LMPCs only (X2, X3 by eq. 52 with f_hat, or eq. 78's nominal g for the MPC; eq. 46 at the predicted delta); 2 the DMPC only (poses by eq. 36 at the measured speeds, references at t + T); 0 neither", "our choice (the standard one-sample-delay treatment in MPC, issue 11)"),
 ];
@@ -257,6 +258,7 @@ pub struct ControlParams {
     pub dmpc_speed_state3: u32,
     pub dmpc_sync_sway: bool,
     pub delay_predict: u32,
+    pub dmpc_speed_band: f64,
 }
 
 fn arr<const K: usize>(get: &impl Fn(&str) -> f64, base: &str) -> [f64; K] {
@@ -332,6 +334,7 @@ impl ControlParams {
             dmpc_speed_state3: g("dmpc.speed_state3").round().clamp(0.0, 10.0) as u32,
             dmpc_sync_sway: g("dmpc.sync_sway") != 0.0,
             delay_predict: g("delay.predict").round().clamp(0.0, 10.0) as u32,
+            dmpc_speed_band: g("dmpc.speed_band"),
         }
     }
 
@@ -381,6 +384,7 @@ impl ControlParams {
         for (n, v) in [("dmpc.speed_state1", self.dmpc_speed_state1), ("dmpc.speed_state3", self.dmpc_speed_state3)] {
             if v > 2 { return Err(format!("{n} must be 0, 1 or 2, got {v}")); }
         }
+        if !(self.dmpc_speed_band.is_finite() && self.dmpc_speed_band >= 0.0) { return Err(format!("dmpc.speed_band must be finite and >= 0, got {}", self.dmpc_speed_band)); }
         if self.delay_predict > 3 { return Err(format!("delay.predict must be 0..=3, got {}", self.delay_predict)); }
         Ok(())
     }

@@ -51,6 +51,11 @@ fn invalid_parameters_are_refused() {
     let mut p = ControlParams::defaults(Variant::Lmpc);
     p.q_n2[1] = f64::NAN;
     assert!(Controller::new(Variant::Lmpc, p, PlantParams::default()).is_err());
+    for band in [-1.0, f64::NAN, f64::INFINITY] {
+        let mut p = ControlParams::defaults(Variant::Lmpc);
+        p.dmpc_speed_band = band;
+        assert!(Controller::new(Variant::Lmpc, p, PlantParams::default()).unwrap_err().contains("dmpc.speed_band"));
+    }
 }
 
 #[test]

@@ -85,10 +85,10 @@ pub fn run_plant(
         if let Some(f) = trace.as_mut() {
             let (c, s) = (o.mrt_psi.cos(), o.mrt_psi.sin());
             let (dx, dy) = (o.hrov_x - o.mrt_x, o.hrov_y - o.mrt_y);
-            writeln!(f, "{tk},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", dx * c + dy * s, -dx * s + dy * c, o.mrt_sinkage,
+            writeln!(f, "{tk},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", dx * c + dy * s, -dx * s + dy * c, o.mrt_sinkage,
                 o.hrov_u, o.hrov_v, out.nu3_bar[0], out.nu3_bar[1], o.mrt_u, o.mrt_v, out.tau3[0], out.tau3[1], out.tau3[2],
                 out.f_hat3[0], out.f_hat3[1], o.f3_1, o.f3_2, o.trov_delta, out.nu2_bar[2], o.trov_r, out.tau2[2], out.f_hat2[2],
-                out.f_hat2[3], ep1).unwrap();
+                out.f_hat2[3], ep1, o.trov_u, o.trov_v, out.tau2[0], out.tau2[1], out.nu2_bar[0], out.nu2_bar[1]).unwrap();
         }
         m.fallbacks = out.fallbacks;
         m.resolves += (out.resolves[0] + out.resolves[1]) as f64;
