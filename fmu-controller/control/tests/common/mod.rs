@@ -23,6 +23,20 @@ pub struct Metrics {
     pub saturation_max: [f64; 7],
     /// The controller's warnings with their sample time.
     pub warnings: Vec<(f64, String)>,
+    /// FNV-1a over the bits of every plant output and every controller input (tau2, tau3) at
+    /// every sample: equal digests, bit-identical trajectories.
+    pub digest: u64,
+}
+
+/// FNV-1a 64 over the bit patterns of `values`, continuing from `h`.
+pub fn fnv1a(mut h: u64, values: &[f64]) -> u64 {
+    for v in values {
+        for b in v.to_bits().to_le_bytes() {
+            h ^= b as u64;
+            h = h.wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    h
 }
 
 pub fn run(variant: Variant, case: Case, seed: u64, duration: f64, cp: ControlParams) -> Metrics {
@@ -47,7 +61,7 @@ pub fn run_plant(
     let fz_trim = plant.equilibrium_inputs().1[2];
     let mut ctl = Controller::new(variant, cp, pp).expect("controller");
     let n = (duration / t).round() as usize;
-    let mut m = Metrics::default();
+    let mut m = Metrics { digest: 0xcbf2_9ce4_8422_2325, ..Metrics::default() };
     let (mut sp, mut sz, mut ss) = (0.0, 0.0, 0.0);
     let mut held: Option<([f64; 3], [f64; 4])> = None;
     let mut trace = std::env::var("RDMV_TRACE").ok().map(|p| std::fs::File::create(p).expect("trace file"));
@@ -55,6 +69,7 @@ pub fn run_plant(
     for k in 0..=n {
         let tk = k as f64 * t;
         let o = plant.outputs();
+        m.digest = fnv1a(m.digest, &o.values());
         let r = ctl.reference().at(tk);
         let ep1 = ((o.mrt_x - r.x).powi(2) + (o.mrt_y - r.y).powi(2)).sqrt();
         let ez = (o.mrt_sinkage - r.sinkage).abs();
@@ -90,6 +105,8 @@ pub fn run_plant(
                 out.f_hat3[0], out.f_hat3[1], o.f3_1, o.f3_2, o.trov_delta, out.nu2_bar[2], o.trov_r, out.tau2[2], out.f_hat2[2],
                 out.f_hat2[3], ep1, o.trov_u, o.trov_v, out.tau2[0], out.tau2[1], out.nu2_bar[0], out.nu2_bar[1]).unwrap();
         }
+        m.digest = fnv1a(m.digest, &out.tau2);
+        m.digest = fnv1a(m.digest, &out.tau3);
         m.fallbacks = out.fallbacks;
         m.resolves += (out.resolves[0] + out.resolves[1]) as f64;
         let lt = out.solve_time[2] + out.solve_time[3];
