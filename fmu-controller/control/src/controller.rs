@@ -6,7 +6,7 @@ use crate::kinky_inference::{measured_f, DistanceNpl, KiWindow, Learner, Npl, Sa
 use crate::lmpc::{fallback_input, Lmpc, LmpcSpec};
 use crate::measured::Measured;
 use crate::params::{ControlParams, Variant};
-use crate::qp::status_usable;
+use crate::qp::{status_usable, QpSolution};
 use crate::reference::{wrap_angle, Reference};
 use nalgebra::DMatrix;
 use rdmv_plant::params::PlantParams;
@@ -390,16 +390,8 @@ impl Controller {
             })
             .collect();
         let (plan1, sol1) = cache.dmpc1.solve(&chi1, &refs1);
-        out.solve_time[0] = sol1.seconds;
-        out.status[0] = sol1.status;
-        out.iterations[0] = sol1.iterations;
-        let plan1 = if status_usable(sol1.status) {
-            plan1
-        } else {
-            warn.push(format!("OCP 43 (DMPC MRT) failed with status {}: shifted previous plan used", sol1.status));
-            self.state.fallbacks += 1;
-            shifted_increments(self.state.plan1.as_deref(), p.n_l, &p.dnu1_max)
-        };
+        let plan1 = accept(Ocp::Dmpc1, plan1, &sol1, true, &mut out, &mut warn, &mut self.state.fallbacks)
+            .unwrap_or_else(|| shifted_increments(self.state.plan1.as_deref(), p.n_l, &p.dnu1_max));
         let nu1_bar = virtual_speed(&plan1[0], &nu1);
 
         // ---- DMPC, OCP 44 (HROV): MRT predicted by chi1(i+1) = A1 chi1(i) (+ B1 U1* if shared);
@@ -423,16 +415,8 @@ impl Controller {
             })
             .collect();
         let (plan3d, sol3) = cache.dmpc3.solve(&chi3, &refs3);
-        out.solve_time[1] = sol3.seconds;
-        out.status[1] = sol3.status;
-        out.iterations[1] = sol3.iterations;
-        let plan3d = if status_usable(sol3.status) {
-            plan3d
-        } else {
-            warn.push(format!("OCP 44 (DMPC HROV) failed with status {}: shifted previous plan used", sol3.status));
-            self.state.fallbacks += 1;
-            shifted_increments(self.state.plan3d.as_deref(), p.n_l, &p.dnu3_max)
-        };
+        let plan3d = accept(Ocp::Dmpc3, plan3d, &sol3, true, &mut out, &mut warn, &mut self.state.fallbacks)
+            .unwrap_or_else(|| shifted_increments(self.state.plan3d.as_deref(), p.n_l, &p.dnu3_max));
         let nu3_bar = virtual_speed(&plan3d[0], &nu3);
 
         // ---- eq. 46 (at the measured, or predicted, delta)
@@ -452,19 +436,9 @@ impl Controller {
         } else {
             (plan2, sol2)
         };
-        out.solve_time[2] = sol2.seconds;
-        out.status[2] = sol2.status;
-        out.iterations[2] = sol2.iterations;
-        let tau2: Vec<f64> = if status_usable(sol2.status) && plan2[0].iter().all(|v| v.is_finite()) {
-            self.state.plan2 = Some(plan2);
-            clamp_input(&self.state.plan2.as_ref().unwrap()[0], &tau2_last, &p.tau2_min, &p.tau2_max, &p.dtau2_max)
-        } else {
-            warn.push(format!("OCP 55 (TROV) failed with status {}: fallback input", sol2.status));
-            self.state.fallbacks += 1;
-            let u = fallback_input(self.state.plan2.as_deref(), &tau2_last, &p.tau2_min, &p.tau2_max, &p.dtau2_max);
-            self.state.plan2 = self.state.plan2.take().map(|pl| shift_plan(pl));
-            u
-        };
+        let finite = plan2[0].iter().all(|v| v.is_finite());
+        let plan2 = accept(Ocp::Lmpc2, plan2, &sol2, finite, &mut out, &mut warn, &mut self.state.fallbacks);
+        let tau2 = lmpc_input(&mut self.state.plan2, plan2, &tau2_last, &p.tau2_min, &p.tau2_max, &p.dtau2_max);
         // ---- LMPC, OCP 58 (HROV)
         let zr = self.z_ref();
         let y3 = [nu3_bar[0], nu3_bar[1], nu3_bar[2], zr];
@@ -478,19 +452,9 @@ impl Controller {
         } else {
             (plan3, sol3l)
         };
-        out.solve_time[3] = sol3l.seconds;
-        out.status[3] = sol3l.status;
-        out.iterations[3] = sol3l.iterations;
-        let tau3: Vec<f64> = if status_usable(sol3l.status) && plan3[0].iter().all(|v| v.is_finite()) {
-            self.state.plan3 = Some(plan3);
-            clamp_input(&self.state.plan3.as_ref().unwrap()[0], &tau3_last, &p.tau3_min, &p.tau3_max, &p.dtau3_max)
-        } else {
-            warn.push(format!("OCP 58 (HROV) failed with status {}: fallback input", sol3l.status));
-            self.state.fallbacks += 1;
-            let u = fallback_input(self.state.plan3.as_deref(), &tau3_last, &p.tau3_min, &p.tau3_max, &p.dtau3_max);
-            self.state.plan3 = self.state.plan3.take().map(|pl| shift_plan(pl));
-            u
-        };
+        let finite = plan3[0].iter().all(|v| v.is_finite());
+        let plan3 = accept(Ocp::Lmpc3, plan3, &sol3l, finite, &mut out, &mut warn, &mut self.state.fallbacks);
+        let tau3 = lmpc_input(&mut self.state.plan3, plan3, &tau3_last, &p.tau3_min, &p.tau3_max, &p.dtau3_max);
 
         out.tau2.copy_from_slice(&tau2);
         out.tau3.copy_from_slice(&tau3);
@@ -532,6 +496,61 @@ impl Controller {
     pub fn set_qp_max_iter(&mut self, max_iter: u32) {
         self.params.qp_max_iter = max_iter.max(1);
         self.cache = None;
+    }
+}
+
+/// The four OCPs of one sample, in the order of `Output::status` (43, 44, 55, 58).
+#[derive(Clone, Copy)]
+enum Ocp {
+    Dmpc1,
+    Dmpc3,
+    Lmpc2,
+    Lmpc3,
+}
+
+impl Ocp {
+    /// Index in `Output::{solve_time, status, iterations}`, name and fallback for the log.
+    fn describe(self) -> (usize, &'static str, &'static str) {
+        match self {
+            Ocp::Dmpc1 => (0, "OCP 43 (DMPC MRT)", "shifted previous plan used"),
+            Ocp::Dmpc3 => (1, "OCP 44 (DMPC HROV)", "shifted previous plan used"),
+            Ocp::Lmpc2 => (2, "OCP 55 (TROV)", "fallback input"),
+            Ocp::Lmpc3 => (3, "OCP 58 (HROV)", "fallback input"),
+        }
+    }
+}
+
+/// Solve or fall back: record one OCP's solve (time, status, iterations) in `out`, and give its
+/// plan if the solve is usable (status Solved/AlmostSolved and `finite`); else `None`, with the
+/// failure warned and counted (the caller applies the OCP's fallback).
+fn accept<P>(ocp: Ocp, plan: P, sol: &QpSolution, finite: bool, out: &mut Output, warn: &mut Vec<String>, fallbacks: &mut u64) -> Option<P> {
+    let (j, name, fallback) = ocp.describe();
+    out.solve_time[j] = sol.seconds;
+    out.status[j] = sol.status;
+    out.iterations[j] = sol.iterations;
+    if status_usable(sol.status) && finite {
+        Some(plan)
+    } else {
+        warn.push(format!("{name} failed with status {}: {fallback}", sol.status));
+        *fallbacks += 1;
+        None
+    }
+}
+
+/// The LMPC's input (eqs. 55/58): the accepted plan's first input clamped to the bounds, the plan
+/// kept; or, with no plan, the fallback input from the previous plan, which is shifted by one.
+fn lmpc_input(kept: &mut Option<Vec<Vec<f64>>>, plan: Option<Vec<Vec<f64>>>, last: &[f64], lo: &[f64], hi: &[f64], du: &[f64]) -> Vec<f64> {
+    match plan {
+        Some(plan) => {
+            let u = clamp_input(&plan[0], last, lo, hi, du);
+            *kept = Some(plan);
+            u
+        }
+        None => {
+            let u = fallback_input(kept.as_deref(), last, lo, hi, du);
+            *kept = kept.take().map(shift_plan);
+            u
+        }
     }
 }
 
