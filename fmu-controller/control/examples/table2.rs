@@ -5,7 +5,11 @@
 //! (defaults 150 s, seeds 1,2,3,4,5, case 2 = OcdRan, depth reference amplitude 0.5 m; 0 = hold depth). The trace of the first seed's LMPC run:
 //! t, z, z_r, psi, psi_r, FX, FY, FZ, TN.
 
-use rdmv_control::single_rov::{run, Model, SingleRovRef};
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use common::single_rov::run;
+use rdmv_control::single_rov::{Model, SingleRovRef};
 use rdmv_plant::disturbance::Case;
 
 fn main() {

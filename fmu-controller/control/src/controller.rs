@@ -9,7 +9,7 @@ use crate::params::{ControlParams, Variant};
 use crate::qp::{status_usable, QpSolution};
 use crate::reference::{wrap_angle, Reference};
 use nalgebra::DMatrix;
-use rdmv_plant::params::PlantParams;
+use rdmv_model::params::PlantParams;
 use serde::{Deserialize, Serialize};
 
 /// One control sample's result.
@@ -216,8 +216,8 @@ impl Controller {
 
     /// The TROV's and HROV's model matrices (eqs. 28, 29) used by the LMPC.
     pub fn trov_hrov_ab(&self) -> ((DMatrix<f64>, DMatrix<f64>), (DMatrix<f64>, DMatrix<f64>)) {
-        let (a2, b2) = rdmv_plant::nominal::trov_ab(&self.plant, self.params.t_n);
-        let (a3, b3) = rdmv_plant::nominal::hrov_ab(&self.plant, self.params.t_n);
+        let (a2, b2) = rdmv_model::nominal::trov_ab(&self.plant, self.params.t_n);
+        let (a3, b3) = rdmv_model::nominal::hrov_ab(&self.plant, self.params.t_n);
         ((to_dm(&a2), to_dm(&b2)), (to_dm(&a3), to_dm(&b3)))
     }
 
@@ -250,7 +250,7 @@ impl Controller {
         let p = &self.params;
         let fz = match p.init_balance_link {
             1 => m.link_tension * m.link_phi.cos() * m.link_theta.cos(),
-            2 => rdmv_plant::soil::tension_from_sinkage(&self.plant, p.ref_sinkage, 0.0, 0.0),
+            2 => rdmv_model::soil::tension_from_sinkage(&self.plant, p.ref_sinkage, 0.0, 0.0),
             _ => 0.0,
         };
         [0.0, 0.0, if fz.is_finite() { fz.clamp(p.tau3_min[2], p.tau3_max[2]) } else { 0.0 }, 0.0]
@@ -325,9 +325,8 @@ impl Controller {
                 self.state.learner3.predict(&[&x3[..], &tau3_last[..]].concat(), &mut f3);
             }
             Variant::Mpc => {
-                let nm = m.to_nominal();
-                let g2 = rdmv_plant::nominal::trov_f_nominal(&self.plant, &nm, p.t_n);
-                let g3 = rdmv_plant::nominal::hrov_f_nominal(&self.plant, &nm, p.t_n);
+                let g2 = rdmv_model::nominal::trov_f_nominal(&self.plant, m, p.t_n);
+                let g3 = rdmv_model::nominal::hrov_f_nominal(&self.plant, m, p.t_n);
                 f2.copy_from_slice(g2.as_slice());
                 f3.copy_from_slice(g3.as_slice());
             }

@@ -16,12 +16,13 @@ pub mod controller;
 pub mod dmpc;
 pub mod kinky_inference;
 pub mod lmpc;
-pub mod measured;
 pub mod params;
 pub mod qp;
 pub mod reference;
 pub mod single_rov;
 
 pub use controller::{ControlError, Controller, Output};
-pub use measured::{Measured, MEASURED_NAMES};
+/// The coupling signals the controllers measure (written once, in rdmv-model).
+pub use rdmv_model::coupling as measured;
+pub use rdmv_model::{Measured, MEASURED_NAMES};
 pub use params::{param_table, ControlParams, Variant, CONTROL_PARAMS, MPC_OVERRIDES};

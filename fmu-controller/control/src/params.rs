@@ -1,7 +1,7 @@
 //! The controller's parameters: ONE documented table (Table 4 for the LMPC, Table 6 where the
 //! nominal MPC differs), names in the FMI structured grammar, and the typed struct read from it.
 
-pub use rdmv_plant::params::Param;
+pub use rdmv_model::params::Param;
 use serde::{Deserialize, Serialize};
 
 /// Which controller: the paper's LMPC (learned f, Table 4) or the nominal MPC baseline (eq. 78, Table 6).

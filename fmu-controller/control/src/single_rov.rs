@@ -5,7 +5,8 @@
 //! tracking (u, v, r, z) -> (0, 0, r_bar, z_r) with the KI-learned f_hat (eqs. 47-52).
 //!
 //! The plant (the HROV of eqs. 23, 29, 33 with T_link = 0, current and noise) is
-//! `rdmv_plant::single_rov`; this module holds the controller and the cross-check loop [`run`].
+//! `rdmv_plant::single_rov`; this module holds the controller (the closed loop that checks it
+//! against Table 2 is in the tests and the `table2` example, which run the plant).
 //!
 //! Our choices (the paper gives neither the ROV of [38] nor its references; CONTROLLER.md):
 //! - references: z_r = z_amp sin(z_omega t) (default 0.5 m, 0.05 rad/s) and
@@ -19,11 +20,9 @@ use crate::params::{ControlParams, Variant};
 use crate::qp::status_usable;
 use nalgebra::{DMatrix, DVector};
 use serde::{Deserialize, Serialize};
-use rdmv_plant::disturbance::Case;
-use rdmv_plant::hrov;
-use rdmv_plant::params::PlantParams;
-
-pub use rdmv_plant::single_rov::{SingleRovPlant, PSI, R, U, V, W, Z};
+use rdmv_model::coupling::single_rov::{PSI, R, U, V, W, Z};
+use rdmv_model::hrov;
+use rdmv_model::params::PlantParams;
 
 /// The learned term: KI (LMPC), the nominal g (MPC of eq. 78) or nothing.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -120,7 +119,7 @@ impl Cache {
         // cost 56's e_z. z_r is held over the horizon at z_r(t + T) (OCP 58's constant z_r): its
         // f entry is 0. Extrapolating it like psi_r (f entry T z_r') made the heave loop oscillate
         // (depth avg 0.13 m, seed 1): not kept.
-        let (a3, b3) = rdmv_plant::nominal::hrov_ab(plant, c.t_n);
+        let (a3, b3) = rdmv_model::nominal::hrov_ab(plant, c.t_n);
         let mut a6 = DMatrix::identity(6, 6);
         let mut b6 = DMatrix::zeros(6, 4);
         for i in 0..5 {
@@ -187,7 +186,7 @@ impl SingleRovController {
                 f
             }
             Model::Nominal => {
-                let g = SingleRovPlant::hydro(&self.p, x);
+                let g = rdmv_model::nominal::single_rov_g(&self.p, x);
                 let m = hrov::mass(&self.p);
                 vec![self.t_n * g[0] / m[0], self.t_n * g[1] / m[1], self.t_n * g[2] / m[2], self.t_n * g[3] / m[3], 0.0]
             }
@@ -212,40 +211,4 @@ impl SingleRovController {
         self.tau_last = [tau[0], tau[1], tau[2], tau[3]];
         self.tau_last
     }
-}
-
-/// Table 2's figures of one run: (avg, max) |z - z_r| in m and |psi - psi_r| in degrees.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Table2 {
-    pub depth_avg: f64,
-    pub depth_max: f64,
-    pub yaw_avg_deg: f64,
-    pub yaw_max_deg: f64,
-    pub fallbacks: u64,
-}
-
-/// Run the single-ROV scenario for `duration` s (starting on the references at rest).
-pub fn run(model: Model, case: Case, seed: u64, duration: f64, reference: SingleRovRef, mut trace: Option<&mut Vec<[f64; 9]>>) -> Table2 {
-    let p = PlantParams::default();
-    let x0 = [0.0, 0.0, 0.0, 0.0, reference.z(0.0), reference.psi(0.0)];
-    let mut plant = SingleRovPlant::new(p.clone(), case, seed, x0);
-    let mut ctrl = SingleRovController::new(model, p.clone(), reference);
-    let n = (duration / p.t_period).round() as usize;
-    let (mut sz, mut sy, mut mz, mut my) = (0.0, 0.0, 0.0f64, 0.0f64);
-    for k in 0..n {
-        let t = k as f64 * p.t_period;
-        let x = plant.x;
-        let ez = (x[Z] - reference.z(t)).abs();
-        let ey = (x[PSI] - reference.psi(t)).abs().to_degrees();
-        sz += ez;
-        sy += ey;
-        mz = mz.max(ez);
-        my = my.max(ey);
-        let tau = ctrl.step(t, &x);
-        if let Some(tr) = trace.as_deref_mut() {
-            tr.push([t, x[Z], reference.z(t), x[PSI], reference.psi(t), tau[0], tau[1], tau[2], tau[3]]);
-        }
-        plant.step(&tau);
-    }
-    Table2 { depth_avg: sz / n as f64, depth_max: mz, yaw_avg_deg: sy / n as f64, yaw_max_deg: my, fallbacks: ctrl.fallbacks }
 }

@@ -2,7 +2,10 @@
 //! Paper: depth avg < 0.01 m, max 0.01 m; yaw avg 0.05 deg (its max "0.01" < avg is a typo);
 //! the ROV of [38]: 0.04/0.05 m, 0.07/0.08 deg. Release: 150 s, seeds 1-3; debug: 40 s, seed 1.
 
-use rdmv_control::single_rov::{run, Model, SingleRovRef};
+mod common;
+
+use common::single_rov::run;
+use rdmv_control::single_rov::{Model, SingleRovRef};
 use rdmv_plant::disturbance::Case;
 
 #[test]

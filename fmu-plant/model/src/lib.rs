@@ -1,16 +1,13 @@
 //! RDMV plant physics (Section 2 of the paper): TROV + MRT + HROV, with the disturbances of
 //! Section 4. Plain Rust, no FFI. See `fmu-plant/MODEL.md` for every equation and reading.
 
+// the parameters, equations, nominal model and coupling signals are shared with the controllers:
+// written once in rdmv-model, re-exported here under the paths the plant has always had
+pub use rdmv_model::{coupling, hrov, kinematics, nominal, outputs, params, soil, trov};
+
 pub mod disturbance;
-pub mod hrov;
-pub mod kinematics;
-pub mod nominal;
-pub mod outputs;
-pub mod params;
 pub mod plant;
 pub mod single_rov;
-pub mod soil;
-pub mod trov;
 
 pub use disturbance::Case;
 pub use outputs::{OutputVar, Outputs, OUTPUTS};

@@ -4,7 +4,7 @@
 //! that over one full period it adds exactly w(k), whatever the substeps or the caller's step.
 
 use crate::disturbance::{self, Case, NoiseSource};
-use crate::nominal::Measured;
+use crate::coupling::Measured;
 use crate::outputs::Outputs;
 use crate::params::{Integrator, PlantParams};
 use crate::{hrov, kinematics, soil, trov};
@@ -376,15 +376,10 @@ impl Plant {
         aux(&self.params, &self.x)
     }
 
-    /// What the controller measures, in the nominal model's terms.
+    /// What the controllers measure (the coupling signals) at the current state.
     pub fn measured(&self) -> Measured {
-        let x = &self.x;
-        let a = self.aux();
-        Measured {
-            u2: x[ix::U2], v2: x[ix::V2], w2: x[ix::W2], delta: x[ix::DELTA], psi1: x[ix::PSI1], u1: a.u1,
-            u3: x[ix::U3], v3: x[ix::V3], w3: x[ix::W3], w: x[ix::W], z: x[ix::Z], psi3: x[ix::PSI3],
-            phi: x[ix::PHI], theta: x[ix::THETA], t_link: a.t_link, sinkage: a.sinkage,
-        }
+        let o = self.outputs();
+        Measured::from_fn(|n| o.get(n).expect("every coupling signal is a plant output"))
     }
 
     /// True f2 (eq. 30) and f3 (eq. 32) at the current state and time: the increment over one

@@ -15,23 +15,8 @@ use crate::hrov;
 use crate::params::PlantParams;
 use serde::{Deserialize, Serialize};
 
-/// Indices of the single ROV's state.
-pub const U: usize = 0;
-pub const V: usize = 1;
-pub const R: usize = 2;
-pub const W: usize = 3;
-pub const Z: usize = 4;
-pub const PSI: usize = 5;
-
-/// The single ROV's state names (the FMU's outputs), units and descriptions, in state order.
-pub const STATE_VARS: [(&str, &str, &str); 6] = [
-    ("rov.u", "m/s", "surge speed u (eq. 29, HROV without the link)"),
-    ("rov.v", "m/s", "sway speed v (eq. 29)"),
-    ("rov.r", "rad/s", "yaw rate r (eq. 29)"),
-    ("rov.w", "m/s", "heave speed w, upward (eq. 29)"),
-    ("rov.z", "m", "depth coordinate z, upward (eq. 29: z' = w)"),
-    ("rov.psi", "rad", "heading psi (psi' = r)"),
-];
+/// The single ROV's state indices and names: the coupling with its controller (rdmv-model).
+pub use crate::coupling::single_rov::{PSI, R, STATE_VARS, U, V, W, Z};
 
 /// The single ROV's plant (the HROV without the link).
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -54,7 +39,7 @@ impl SingleRovPlant {
 
     /// Nonlinear hydrodynamics g (eq. 33 with T_link = 0) on (u, v, r, w).
     pub fn hydro(p: &PlantParams, x: &[f64]) -> [f64; 4] {
-        hrov::forces(p, x[U], x[V], x[R], x[W], 0.0, 0.0, 0.0, x[PSI]).hydro
+        crate::nominal::single_rov_g(p, x)
     }
 
     /// The current accelerations on (u, v, r, w) (our choice, module doc).

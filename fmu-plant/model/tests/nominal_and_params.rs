@@ -1,7 +1,8 @@
 //! The nominal model against the plant, eq. 27's structure, parameter validation, feasibility.
 mod common;
 use common::*;
-use rdmv_plant::nominal::{self, Measured};
+use rdmv_plant::coupling::Measured;
+use rdmv_plant::nominal;
 use rdmv_plant::{soil, Case, Initial, Integrator, Plant, PlantParams, PLANT_PARAMS};
 
 fn moving_plant(p: &PlantParams) -> Plant {
@@ -21,8 +22,8 @@ fn nominal_functions_match_the_plants_own_g() {
     let g3 = a.hrov.g(1.0);
     let n2 = nominal::trov_g(&p, &m);
     let n3 = nominal::hrov_g(&p, &m);
-    println!("state: phi {:.4} theta {:.4} delta {:.5} T {:.3}; g2 {:?}; g3 {:?}", m.phi, m.theta, m.delta, m.t_link, g2, g3);
-    assert!(m.phi.abs() > 1e-3 && m.delta.abs() > 1e-4, "test at a non-trivial state");
+    println!("state: phi {:.4} theta {:.4} delta {:.5} T {:.3}; g2 {:?}; g3 {:?}", m.link_phi, m.link_theta, m.trov_delta, m.link_tension, g2, g3);
+    assert!(m.link_phi.abs() > 1e-3 && m.trov_delta.abs() > 1e-4, "test at a non-trivial state");
     for i in 0..3 {
         assert!((n2[i] - g2[i]).abs() <= 1e-9 * (1.0 + g2[i].abs()), "g2[{i}] {} vs {}", n2[i], g2[i]);
     }

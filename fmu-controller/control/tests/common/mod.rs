@@ -1,6 +1,8 @@
 //! Closed loop plant + controller (shared by the closed-loop test and example).
 #![allow(dead_code)]
 
+pub mod single_rov;
+
 use rdmv_control::{ControlParams, Controller, Measured, Variant};
 use rdmv_plant::{Case, Initial, Plant, PlantParams};
 

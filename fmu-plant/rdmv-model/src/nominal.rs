@@ -1,30 +1,11 @@
 //! The nominal model the controllers use: A, B of eqs. 28-29 read as explicit Euler at period t,
-//! and the nominal g2, g3 of eqs. 31, 33 (no mismatch, no current, no noise; eq. 78).
+//! and the nominal g2, g3 of eqs. 31, 33 (no mismatch, no current, no noise; eq. 78), at a
+//! measurement (the coupling signals, [`Measured`]).
 
+use crate::coupling::Measured;
 use crate::params::PlantParams;
 use crate::{hrov, soil, trov};
 use nalgebra::{SMatrix, SVector};
-
-/// Everything the controller measures (= the plant's FMU outputs it needs).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Measured {
-    pub u2: f64,
-    pub v2: f64,
-    pub w2: f64,
-    pub delta: f64,
-    pub psi1: f64,
-    pub u1: f64,
-    pub u3: f64,
-    pub v3: f64,
-    pub w3: f64,
-    pub w: f64,
-    pub z: f64,
-    pub psi3: f64,
-    pub phi: f64,
-    pub theta: f64,
-    pub t_link: f64,
-    pub sinkage: f64,
-}
 
 /// Eq. 28 (explicit Euler reading): A2 = I + t M2^-1 D2_lin with delta(k+1) = delta(k) + t w2,
 /// B2 = t M2^-1 [I3; 0]. State (u2, v2, w2, delta), input (FX2, FY2, TN2).
@@ -63,12 +44,12 @@ pub fn hrov_ab(p: &PlantParams, t: f64) -> (SMatrix<f64, 5, 5>, SMatrix<f64, 5, 
 
 /// Nominal TROV forces from a measurement.
 pub fn trov_forces(p: &PlantParams, m: &Measured) -> trov::TrovForces {
-    trov::forces(p, m.u2, m.v2, m.w2, m.delta, m.sinkage, m.t_link, m.phi, m.theta, m.psi1)
+    trov::forces(p, m.trov_u, m.trov_v, m.trov_r, m.trov_delta, m.mrt_sinkage, m.link_tension, m.link_phi, m.link_theta, m.mrt_psi)
 }
 
 /// Nominal HROV forces from a measurement.
 pub fn hrov_forces(p: &PlantParams, m: &Measured) -> hrov::HrovForces {
-    hrov::forces(p, m.u3, m.v3, m.w3, m.w, m.t_link, m.phi, m.theta, m.psi3)
+    hrov::forces(p, m.hrov_u, m.hrov_v, m.hrov_r, m.hrov_w, m.link_tension, m.link_phi, m.link_theta, m.hrov_psi)
 }
 
 /// Eq. 31: nominal g2 (forces, N and N m) on (u2, v2, w2, delta); the delta row is 0.
@@ -99,5 +80,12 @@ pub fn hrov_f_nominal(p: &PlantParams, m: &Measured, t: f64) -> SVector<f64, 5> 
 
 /// Support force of the soil on the MRT at a measured state (N): W - T cos(phi) cos(theta).
 pub fn support_force(p: &PlantParams, m: &Measured) -> f64 {
-    soil::support_from_tension(p, m.t_link, m.phi, m.theta)
+    soil::support_from_tension(p, m.link_tension, m.link_phi, m.link_theta)
+}
+
+/// Eq. 33 with T_link = 0: the single ROV's hydrodynamics g on (u, v, r, w) at its state
+/// (Section 4.1; state order of [`crate::coupling::single_rov`]).
+pub fn single_rov_g(p: &PlantParams, x: &[f64]) -> [f64; 4] {
+    use crate::coupling::single_rov::{PSI, R, U, V, W};
+    hrov::forces(p, x[U], x[V], x[R], x[W], 0.0, 0.0, 0.0, x[PSI]).hydro
 }

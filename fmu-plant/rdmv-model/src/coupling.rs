@@ -1,4 +1,7 @@
-//! What the controller measures: the plant's FMU outputs (the coupling contract, PLANT-API).
+//! The coupling between the plant FMU and the controller FMUs, written once: what the
+//! controllers measure (22 of the plant's outputs, [`Measured`]) and what they command (the
+//! plant's 7 inputs, [`CONTROL_INPUTS`]). Both sides' variable tables and the runner read the
+//! names from here.
 
 use serde::{Deserialize, Serialize};
 
@@ -79,26 +82,50 @@ impl Measured {
     pub fn x3(&self) -> [f64; 5] {
         [self.hrov_u, self.hrov_v, self.hrov_r, self.hrov_w, self.hrov_z]
     }
+}
 
-    /// The plant crate's measurement struct for the nominal g (eq. 78).
-    pub fn to_nominal(&self) -> rdmv_plant::nominal::Measured {
-        rdmv_plant::nominal::Measured {
-            u2: self.trov_u,
-            v2: self.trov_v,
-            w2: self.trov_r,
-            delta: self.trov_delta,
-            psi1: self.mrt_psi,
-            u1: self.mrt_u,
-            u3: self.hrov_u,
-            v3: self.hrov_v,
-            w3: self.hrov_r,
-            w: self.hrov_w,
-            z: self.hrov_z,
-            psi3: self.hrov_psi,
-            phi: self.link_phi,
-            theta: self.link_theta,
-            t_link: self.link_tension,
-            sinkage: self.mrt_sinkage,
+/// The plant's inputs, the controllers' outputs: FMI name, SI unit, description (U2 then U3 of
+/// eq. 27), in the order of (tau2, tau3).
+pub const CONTROL_INPUTS: [(&str, &str, &str); 7] = [
+    ("tau2.FX", "N", "TROV surge thrust F_X2 (U2, eq. 27)"),
+    ("tau2.FY", "N", "TROV sway thrust F_Y2 (U2, eq. 27)"),
+    ("tau2.TN", "N.m", "TROV yaw moment T_N2 (U2, eq. 27)"),
+    ("tau3.FX", "N", "HROV surge thrust F_X3 (U3, eq. 27)"),
+    ("tau3.FY", "N", "HROV sway thrust F_Y3 (U3, eq. 27)"),
+    ("tau3.FZ", "N", "HROV heave thrust F_Z, upward (U3, eq. 27)"),
+    ("tau3.TN", "N.m", "HROV yaw moment T_N3 (U3, eq. 27)"),
+];
+
+/// The single ROV of Section 4.1 (Table 2): its state, which its plant FMU outputs and its
+/// controller FMU measures.
+pub mod single_rov {
+    /// Indices of the single ROV's state.
+    pub const U: usize = 0;
+    pub const V: usize = 1;
+    pub const R: usize = 2;
+    pub const W: usize = 3;
+    pub const Z: usize = 4;
+    pub const PSI: usize = 5;
+
+    /// The single ROV's state names (the FMU's outputs), units and descriptions, in state order.
+    pub const STATE_VARS: [(&str, &str, &str); 6] = [
+        ("rov.u", "m/s", "surge speed u (eq. 29, HROV without the link)"),
+        ("rov.v", "m/s", "sway speed v (eq. 29)"),
+        ("rov.r", "rad/s", "yaw rate r (eq. 29)"),
+        ("rov.w", "m/s", "heave speed w, upward (eq. 29)"),
+        ("rov.z", "m", "depth coordinate z, upward (eq. 29: z' = w)"),
+        ("rov.psi", "rad", "heading psi (psi' = r)"),
+    ];
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_measured_signal_is_a_plant_output() {
+        for n in MEASURED_NAMES {
+            assert!(crate::OUTPUTS.iter().any(|o| o.name == n), "{n} is not a plant output");
         }
     }
 }
