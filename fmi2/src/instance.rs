@@ -12,9 +12,9 @@ use std::any::Any;
 use std::ffi::CString;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-/// First word of every live instance ("rdmvINST"): a cheap guard against a
+/// First word of every live instance ("fmi2INST"): a cheap guard against a
 /// pointer that is not one of our instances (e.g. an fmi2FMUstate).
-pub(crate) const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"rdmvINST");
+pub(crate) const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"fmi2INST");
 
 /// What an `fmi2Component` points to.
 #[repr(C)]

@@ -1,9 +1,10 @@
 //! FMU state: get/set/free a heap snapshot of an instance (values, model,
 //! times, state), and its serialization.
 //!
-//! Serialized form (little endian): magic `rdmvFMUS` (8 bytes), format version
-//! (u32), FNV-1a hash of the FMU's GUID (u64), payload length (u64), FNV-1a
-//! checksum of the payload (u64), then the payload: the snapshot in postcard.
+//! Serialized form (little endian): magic `fmi2STAT` (8 bytes, the layer's own,
+//! the same for every FMU), format version (u32), FNV-1a hash of the FMU's GUID
+//! (u64, which tells one FMU's states from another's), payload length (u64),
+//! FNV-1a checksum of the payload (u64), then the payload: the snapshot in postcard.
 //! A buffer that is truncated, corrupt, of another version or of another FMU
 //! is refused with a log line. f64 values round-trip bit for bit, so a
 //! restored state continues bit-identically.
@@ -19,12 +20,12 @@ use crate::model::{Model, Values};
 use crate::state::{self, State};
 use serde::{Deserialize, Serialize};
 
-const MAGIC: [u8; 8] = *b"rdmvFMUS";
+const MAGIC: [u8; 8] = *b"fmi2STAT";
 /// Bump when the snapshot layout changes.
 pub const FORMAT_VERSION: u32 = 1;
 const HEADER_LEN: usize = 8 + 4 + 8 + 8 + 8;
-/// First word of a live in-memory snapshot ("rdmvSNAP").
-const BOX_MAGIC: u64 = u64::from_le_bytes(*b"rdmvSNAP");
+/// First word of a live in-memory snapshot ("fmi2SNAP").
+const BOX_MAGIC: u64 = u64::from_le_bytes(*b"fmi2SNAP");
 
 #[derive(Clone, Serialize, Deserialize)]
 pub(crate) struct Snapshot<M> {
