@@ -2,18 +2,9 @@
 use std::path::Path;
 use std::process::Command;
 
-/// The FMI 2.0 co-simulation API (common + CS functions): all must be exported.
-pub const FMI2_CS_FUNCTIONS: &[&str] = &[
-    "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate",
-    "fmi2FreeInstance", "fmi2SetupExperiment", "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode", "fmi2Terminate", "fmi2Reset", "fmi2GetReal", "fmi2GetInteger",
-    "fmi2GetBoolean", "fmi2GetString", "fmi2SetReal", "fmi2SetInteger", "fmi2SetBoolean",
-    "fmi2SetString", "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative", "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep", "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus", "fmi2GetStringStatus",
-];
+// the FMI 2.0 co-simulation API (common + CS functions) that every FMU must export: the
+// layer's list, kept next to the macro that defines them
+use fmi2::EXPORTED_FUNCTIONS;
 
 /// Symbols the linker itself may define in a shared object.
 const LINKER_SYMBOLS: &[&str] = &["_init", "_fini", "_edata", "_end", "__bss_start", "_DYNAMIC", "_GLOBAL_OFFSET_TABLE_"];
@@ -45,11 +36,11 @@ fn check_nm_output(so: &Path, text: &str) -> Result<(), String> {
         })
         .map(|n| n.split('@').next().unwrap_or(n))
         .collect();
-    let missing: Vec<&str> = FMI2_CS_FUNCTIONS.iter().copied().filter(|f| !exported.contains(f)).collect();
+    let missing: Vec<&str> = EXPORTED_FUNCTIONS.iter().copied().filter(|f| !exported.contains(f)).collect();
     let extra: Vec<&str> = exported
         .iter()
         .copied()
-        .filter(|s| !FMI2_CS_FUNCTIONS.contains(s) && !LINKER_SYMBOLS.contains(s))
+        .filter(|s| !EXPORTED_FUNCTIONS.contains(s) && !LINKER_SYMBOLS.contains(s))
         .collect();
     if missing.is_empty() && extra.is_empty() {
         Ok(())
@@ -68,7 +59,7 @@ mod tests {
 
     #[test]
     fn accepts_exactly_the_fmi2_functions() {
-        let mut all: Vec<&str> = FMI2_CS_FUNCTIONS.to_vec();
+        let mut all: Vec<&str> = EXPORTED_FUNCTIONS.to_vec();
         all.extend(["_init", "_fini"]);
         let text = nm(&all) + "RDMV_1.0 A 0\n";
         assert_eq!(check_nm_output(Path::new("x.so"), &text), Ok(()));
@@ -76,10 +67,10 @@ mod tests {
 
     #[test]
     fn refuses_missing_and_extra_symbols() {
-        let some = &FMI2_CS_FUNCTIONS[1..];
+        let some = &EXPORTED_FUNCTIONS[1..];
         let e = check_nm_output(Path::new("x.so"), &nm(some)).unwrap_err();
         assert!(e.contains("fmi2GetTypesPlatform"), "{e}");
-        let mut extra = FMI2_CS_FUNCTIONS.to_vec();
+        let mut extra = EXPORTED_FUNCTIONS.to_vec();
         extra.push("rust_helper");
         let e = check_nm_output(Path::new("x.so"), &nm(&extra)).unwrap_err();
         assert!(e.contains("rust_helper"), "{e}");
