@@ -1,5 +1,6 @@
 //! `rdmv_plant.fmu`: the plant crate behind the shared FMI layer. Thin glue: it
-//! maps value references (from the description table) to `rdmv_plant::Plant`.
+//! maps value references (from the description table) to `rdmv_plant::Plant`. The FMU's
+//! shared library is the one-line crate `cdylib/` (`fmu-plant-cdylib`).
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
 use model_description::{tables::plant as table, ModelDescription};
 use rdmv_plant::{Case, Initial, Integrator, Plant, PlantParams, OUTPUTS, PLANT_PARAMS};
@@ -119,5 +120,3 @@ impl Model for PlantFmu {
         }
     }
 }
-
-fmi2::export_fmi2!(PlantFmu);

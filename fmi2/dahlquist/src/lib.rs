@@ -2,6 +2,7 @@
 //! input u held constant over a step and the step solved exactly. Not a paper
 //! model: it exists to exercise the layer (every variable type, tunable and
 //! fixed parameters, a solver log line, a deliberate panic, a discarded step).
+//! The FMU's shared library is the one-line crate `cdylib/` (`dahlquist-cdylib`).
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
 use model_description::tables::dahlquist::{description, vr};
 use model_description::ModelDescription;
@@ -86,8 +87,6 @@ impl Model for Dahlquist {
         StepOutcome::Ok
     }
 }
-
-fmi2::export_fmi2!(Dahlquist);
 
 #[cfg(test)]
 mod tests {

@@ -2,7 +2,7 @@
 //! component cannot be logged to, so it only returns fmi2Error).
 mod common;
 use common::*;
-use dahlquist::*;
+use dahlquist_cdylib::*;
 use fmi2::ffi::*;
 use model_description::tables::dahlquist::vr;
 use std::ffi::CString;

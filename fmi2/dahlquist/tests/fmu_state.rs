@@ -2,7 +2,7 @@
 //! continues bit-identically; bad buffers are refused with a log line.
 mod common;
 use common::*;
-use dahlquist::*;
+use dahlquist_cdylib::*;
 use fmi2::ffi::*;
 use model_description::tables::dahlquist::vr;
 

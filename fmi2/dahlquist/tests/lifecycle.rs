@@ -2,7 +2,7 @@
 //! many instances in many threads.
 mod common;
 use common::*;
-use dahlquist::*;
+use dahlquist_cdylib::*;
 use fmi2::ffi::*;
 use model_description::tables::dahlquist::vr;
 use std::ffi::{CStr, CString};

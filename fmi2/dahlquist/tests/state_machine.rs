@@ -8,7 +8,7 @@
 //! fatal errors): StepInProgress, StepCanceled, Fatal.
 mod common;
 use common::*;
-use dahlquist::*;
+use dahlquist_cdylib::*;
 use fmi2::ffi::*;
 use model_description::tables::dahlquist::vr;
 use std::ffi::CString;

@@ -3,7 +3,8 @@
 //! `t0 + k*T_n`; a `fmi2DoStep(t, h)` whose communication point reaches the next sample instant
 //! computes the input from the inputs set at `t` and holds it; on the grid the controller's
 //! clock is the exact instant `t0 + k*T_n`. Off-grid points take the sample late (warned once);
-//! a step longer than `T_n` skips the instants it cannot see (warned once).
+//! a step longer than `T_n` skips the instants it cannot see (warned once). The FMU's shared
+//! library is the one-line crate `cdylib/` (`rdmv-single-rov-lmpc-cdylib`).
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
 use model_description::{tables::single_rov as table, ModelDescription};
 use rdmv_control::single_rov::{Model as Learned, SingleRovController, SingleRovRef};
@@ -156,5 +157,3 @@ impl Model for SingleRovLmpcFmu {
         outcome
     }
 }
-
-fmi2::export_fmi2!(SingleRovLmpcFmu);

@@ -15,7 +15,7 @@ fmu_controller::controller_spec!(LmpcSpec, rdmv_control::Variant::Lmpc, model_de
 fmu_controller::controller_spec!(MpcSpec, rdmv_control::Variant::Mpc, model_description::tables::controller::mpc);
 pub type Lmpc = fmu_controller::ControllerFmu<LmpcSpec>;
 pub type Mpc = fmu_controller::ControllerFmu<MpcSpec>;
-pub type PlantFmu = rdmv_plant_fmu::PlantFmu;
+pub type PlantFmu = fmu_plant::PlantFmu;
 pub const OK: fmi2Status = fmi2Status::fmi2OK;
 pub const WARNING: fmi2Status = fmi2Status::fmi2Warning;
 pub const ERROR: fmi2Status = fmi2Status::fmi2Error;

@@ -1,6 +1,7 @@
 //! `rdmv_single_rov.fmu`: `rdmv_plant::single_rov::SingleRovPlant` behind the shared FMI layer.
 //! Thin glue: value references from the table by name; a communication step is a whole number
-//! of disturbance periods T (the plant's period grid, as the controller samples it).
+//! of disturbance periods T (the plant's period grid, as the controller samples it). The FMU's
+//! shared library is the one-line crate `cdylib/` (`rdmv-single-rov-cdylib`).
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
 use model_description::{tables::single_rov as table, ModelDescription};
 use rdmv_plant::single_rov::{SingleRovPlant, STATE_VARS};
@@ -130,5 +131,3 @@ impl Model for SingleRovFmu {
         StepOutcome::Ok
     }
 }
-
-fmi2::export_fmi2!(SingleRovFmu);

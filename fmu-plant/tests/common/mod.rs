@@ -4,7 +4,7 @@
 use fmi2::ffi::{fmi2Status, fmi2StatusKind};
 use fmi2::testing::Driver;
 use rdmv_plant::{Case, Initial, Integrator, Plant, PlantParams, OUTPUTS};
-use rdmv_plant_fmu::PlantFmu;
+use fmu_plant::PlantFmu;
 
 pub type Fmu = Driver<PlantFmu>;
 pub const OK: fmi2Status = fmi2Status::fmi2OK;

@@ -1,9 +1,9 @@
-//! Test harness: calls the exported `fmi2*` functions of the dahlquist rlib
-//! directly, with the layer's recording logger (`fmi2::testing`, whose module doc
+//! Test harness: calls the exported `fmi2*` functions of dahlquist.fmu's library
+//! (`dahlquist-cdylib`) directly, with the layer's recording logger (`fmi2::testing`, whose module doc
 //! explains the test-only ABI shim for the variadic logger).
 #![allow(dead_code)]
 
-use dahlquist::*;
+use dahlquist_cdylib::*;
 use fmi2::ffi::*;
 use model_description::tables::dahlquist::vr;
 use std::ffi::{c_void, CStr, CString};
