@@ -13,6 +13,12 @@ use crate::{
     Initial, LogCategory, ModelDescription, Type, Unit, Variability, Variable,
 };
 
+/// The default `generationTool`: this crate and its version.
+pub const GENERATION_TOOL: &str = concat!("model-description ", env!("CARGO_PKG_VERSION"));
+
+/// The default GUID namespace name (see [`ModelDescription::guid`]).
+pub const DEFAULT_GUID_NAMESPACE: &str = "urn:model-description:guid";
+
 /// Builds a [`ModelDescription`]; each variable method returns the new
 /// variable's value reference (= its index). Units used by a Real are declared
 /// automatically when [`si_unit`] knows them; others need [`Builder::unit`].
@@ -22,16 +28,19 @@ pub struct Builder {
 
 impl Builder {
     /// A description with the standard log categories, the layer's default
-    /// capabilities, author/version of the project and no variables.
+    /// capabilities, no author or version (set them with [`Builder::author`] and
+    /// [`Builder::version`]), this crate as the generation tool, the default GUID
+    /// namespace ([`DEFAULT_GUID_NAMESPACE`]) and no variables.
     pub fn new(model_name: &'static str, model_identifier: &'static str, description: &'static str) -> Self {
         Builder {
             md: ModelDescription {
                 model_name,
                 model_identifier,
                 description,
-                author: "rdmv-fmu",
-                version: env!("CARGO_PKG_VERSION"),
-                generation_tool: concat!("rdmv-fmu model-description ", env!("CARGO_PKG_VERSION")),
+                author: "",
+                version: "",
+                generation_tool: GENERATION_TOOL,
+                guid_namespace: DEFAULT_GUID_NAMESPACE,
                 units: Vec::new(),
                 enum_types: Vec::new(),
                 log_categories: standard_log_categories(),
@@ -49,6 +58,18 @@ impl Builder {
 
     pub fn version(&mut self, version: &'static str) -> &mut Self {
         self.md.version = version;
+        self
+    }
+
+    /// The `generationTool` attribute (default [`GENERATION_TOOL`]).
+    pub fn generation_tool(&mut self, tool: &'static str) -> &mut Self {
+        self.md.generation_tool = tool;
+        self
+    }
+
+    /// The name whose UUID is the namespace of the GUID (see [`ModelDescription::guid`]).
+    pub fn guid_namespace(&mut self, namespace: &'static str) -> &mut Self {
+        self.md.guid_namespace = namespace;
         self
     }
 

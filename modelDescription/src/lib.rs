@@ -11,7 +11,7 @@ mod names;
 mod units;
 mod validate;
 mod xml;
-pub use builder::Builder;
+pub use builder::{Builder, DEFAULT_GUID_NAMESPACE, GENERATION_TOOL};
 pub use defaults::standard_log_categories;
 pub use names::is_structured_name;
 pub use units::si_unit;

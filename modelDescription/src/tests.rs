@@ -120,6 +120,26 @@ fn guid_is_deterministic_and_content_sensitive() {
 }
 
 #[test]
+fn identity_is_the_producers() {
+    let doc_of = |md: &ModelDescription| {
+        let xml = md.to_xml();
+        let doc = parse(&xml);
+        let root = doc.root_element();
+        ["author", "version", "generationTool"].map(|a| root.attribute(a).map(str::to_string))
+    };
+    let plain = sample();
+    assert_eq!(doc_of(&plain), [None, None, Some(GENERATION_TOOL.to_string())]);
+    let mut b = Builder::new("Sample", "sample", "");
+    b.author("someone").version("2.1").generation_tool("tool 1");
+    assert_eq!(doc_of(&b.build()), [Some("someone".into()), Some("2.1".into()), Some("tool 1".into())]);
+    // the namespace changes the GUID, not the XML without it
+    let mut other = plain.clone();
+    other.guid_namespace = "urn:someone-else";
+    assert_ne!(other.guid(), plain.guid());
+    assert_eq!(other.write_xml(None), plain.write_xml(None));
+}
+
+#[test]
 fn lookups() {
     let md = sample();
     assert_eq!(md.vr("mrt.x"), 6);

@@ -134,6 +134,9 @@ pub struct ModelDescription {
     pub author: &'static str,
     pub version: &'static str,
     pub generation_tool: &'static str,
+    /// The GUID is a v5 UUID of the XML in the namespace that is the v5 UUID (URL namespace)
+    /// of this string: the FMUs of one producer share it. Not written to the XML.
+    pub guid_namespace: &'static str,
     pub units: Vec<Unit>,
     pub enum_types: Vec<EnumType>,
     pub log_categories: Vec<LogCategory>,

@@ -2,18 +2,15 @@
 use crate::{BaseUnit, Causality, Initial, ModelDescription, Type, Variability};
 use std::fmt::Write;
 
-/// Namespace of the project's GUIDs (a v5 UUID of the project's name).
-fn guid_namespace() -> uuid::Uuid {
-    uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_URL, b"urn:rdmv-fmu:modelDescription")
-}
-
 impl ModelDescription {
-    /// The GUID: a v5 UUID over the canonical XML without its guid attribute,
+    /// The GUID: a v5 UUID over the canonical XML without its guid attribute, in the
+    /// namespace that is the v5 UUID (URL namespace) of [`ModelDescription::guid_namespace`],
     /// formatted `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`. Any change of the
     /// description changes it; the same description always gives the same one.
     pub fn guid(&self) -> String {
         let content = self.write_xml(None);
-        uuid::Uuid::new_v5(&guid_namespace(), content.as_bytes()).braced().to_string()
+        let namespace = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_URL, self.guid_namespace.as_bytes());
+        uuid::Uuid::new_v5(&namespace, content.as_bytes()).braced().to_string()
     }
 
     /// The `modelDescription.xml` text: deterministic (no timestamps), escaped.
@@ -21,7 +18,7 @@ impl ModelDescription {
         self.write_xml(Some(&self.guid()))
     }
 
-    fn write_xml(&self, guid: Option<&str>) -> String {
+    pub(crate) fn write_xml(&self, guid: Option<&str>) -> String {
         let mut x = String::with_capacity(4096 + 300 * self.variables.len());
         x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
         x.push_str("<fmiModelDescription");
@@ -31,8 +28,11 @@ impl ModelDescription {
             attr(&mut x, "guid", g);
         }
         attr(&mut x, "description", self.description);
-        attr(&mut x, "author", self.author);
-        attr(&mut x, "version", self.version);
+        for (name, value) in [("author", self.author), ("version", self.version)] {
+            if !value.is_empty() {
+                attr(&mut x, name, value);
+            }
+        }
         attr(&mut x, "generationTool", self.generation_tool);
         attr(&mut x, "variableNamingConvention", "structured");
         x.push_str(">\n");

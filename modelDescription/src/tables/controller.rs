@@ -7,7 +7,7 @@
 //! nominal model's parameters `model.<name>` = `rdmv_plant::PLANT_PARAMS`). Only start values
 //! differ between the two: a master swaps them without rewiring.
 use crate::tables::plant::INPUTS as PLANT_INPUTS;
-use crate::{Builder, ModelDescription};
+use crate::ModelDescription;
 use rdmv_control::{param_table, Variant, MEASURED_NAMES};
 use rdmv_plant::{OUTPUTS as PLANT_OUTPUTS, PLANT_PARAMS};
 
@@ -86,7 +86,7 @@ pub fn build(variant: Variant) -> ModelDescription {
         Variant::Lmpc => ("rdmv_lmpc", "DMPC (OCPs 43, 44) + LMPC (OCPs 55, 58) with Kinky Inference (eqs. 47-52), Table 4"),
         Variant::Mpc => ("rdmv_mpc", "DMPC (OCPs 43, 44) + nominal MPC (OCPs 55, 58 with eq. 78), Table 6"),
     };
-    let mut b = Builder::new(id, id, what);
+    let mut b = super::builder(id, id, what);
     b.log_category("logSolver", "QP solver diagnostics: statuses, fallbacks, timing");
     b.default_experiment(0.0, Some(150.0), 0.05);
     // inputs start at the default plant's initial outputs (a Jacobi master's first step, taken

@@ -3,7 +3,7 @@
 //! Not from the paper: the layer's own test model, with one variable of each
 //! base type and each settable kind, so every getter/setter and permission
 //! rule of the layer is exercised.
-use crate::{Builder, Causality, ModelDescription, Type, Variability};
+use crate::{Causality, ModelDescription, Type, Variability};
 
 /// Value references, in table order (the builder checks `vr == index`).
 pub mod vr {
@@ -20,7 +20,7 @@ pub mod vr {
 
 /// The description of `dahlquist`.
 pub fn description() -> ModelDescription {
-    let mut b = Builder::new("Dahlquist", "dahlquist", "Dahlquist test equation x' = -k*x + u, solved exactly per step");
+    let mut b = super::builder("Dahlquist", "dahlquist", "Dahlquist test equation x' = -k*x + u, solved exactly per step");
     b.log_category("logSolver", "Solver diagnostics (one line per step)");
     b.default_experiment(0.0, Some(10.0), 0.1);
     let vrs = [

@@ -4,6 +4,18 @@ pub mod dahlquist;
 pub mod plant;
 pub mod single_rov;
 
+/// A [`crate::Builder`] with the project's identity: author and version, generation tool and
+/// GUID namespace (the GUIDs of the project's FMUs are those they had before the identity
+/// became settable).
+pub(crate) fn builder(model_name: &'static str, model_identifier: &'static str, description: &'static str) -> crate::Builder {
+    let mut b = crate::Builder::new(model_name, model_identifier, description);
+    b.author("rdmv-fmu")
+        .version(env!("CARGO_PKG_VERSION"))
+        .generation_tool(concat!("rdmv-fmu model-description ", env!("CARGO_PKG_VERSION")))
+        .guid_namespace("urn:rdmv-fmu:modelDescription");
+    b
+}
+
 /// Every FMU's description (the tables' unit tests validate each one).
 pub fn all() -> Vec<crate::ModelDescription> {
     vec![dahlquist::description(), plant::description(), controller::lmpc(), controller::mpc(), single_rov::plant(), single_rov::controller()]

@@ -37,7 +37,7 @@ pub(crate) fn case_enumeration(b: &mut Builder) {
 
 /// The description of `rdmv_plant`.
 pub fn description() -> ModelDescription {
-    let mut b = Builder::new(
+    let mut b = super::builder(
         "rdmv_plant",
         "rdmv_plant",
         "RDMV plant (TROV + MRT + HROV, steel frame, two-force member, soil interaction) of Section 2, \

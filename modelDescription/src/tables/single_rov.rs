@@ -2,7 +2,7 @@
 //! a plant FMU (the HROV without the link, `rdmv_plant::single_rov`) and its controller FMU
 //! (`rdmv_control::single_rov`), coupled by names: the controller's inputs are the plant's
 //! outputs (`rov.*`), its outputs `tau.*` the plant's inputs.
-use crate::{Builder, Causality, ModelDescription, Type, Variability};
+use crate::{Causality, ModelDescription, Type, Variability};
 use rdmv_plant::single_rov::STATE_VARS;
 use rdmv_plant::{Case, PLANT_PARAMS};
 
@@ -33,7 +33,7 @@ pub fn psi0_default() -> f64 {
 
 /// The description of `rdmv_single_rov` (the plant).
 pub fn plant() -> ModelDescription {
-    let mut b = Builder::new(
+    let mut b = super::builder(
         "rdmv_single_rov",
         "rdmv_single_rov",
         "Single ROV of Section 4.1 (Table 2): the HROV of eqs. 23, 29, 33 without the two-force member, \
@@ -59,7 +59,7 @@ pub fn plant() -> ModelDescription {
 
 /// The description of `rdmv_single_rov_lmpc` (the controller).
 pub fn controller() -> ModelDescription {
-    let mut b = Builder::new(
+    let mut b = super::builder(
         "rdmv_single_rov_lmpc",
         "rdmv_single_rov_lmpc",
         "Single-ROV depth and yaw controller of Section 4.1 (Table 2): OCP-43-like yaw planner + \
