@@ -48,8 +48,8 @@ fn run() -> Result<(), String> {
     }
     let fmus: Vec<_> = registry::FMUS
         .iter()
+        .filter(|f| only.is_empty() || only.iter().any(|o| o == f.id))
         .map(|f| ((f.description)(), f))
-        .filter(|(md, _)| only.is_empty() || only.iter().any(|o| o == md.model_identifier))
         .collect();
     if fmus.is_empty() {
         return Err(format!("no FMU matches {only:?}"));

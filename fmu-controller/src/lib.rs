@@ -8,8 +8,12 @@
 //! `t0 + k*T_n` (not the accumulated communication point). Communication points off the grid
 //! take each sample at the first point at or after its instant (late, warned once); a step
 //! longer than `T_n` skips the instants it cannot see (warned once).
+pub mod description;
+
+use description as table;
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
-use model_description::{tables::controller as table, ModelDescription};
+use fmu_plant::description::INPUTS;
+use model_description::ModelDescription;
 use rdmv_control::{ControlParams, Controller, Measured, Output, Variant, CONTROL_PARAMS, MEASURED_NAMES};
 use rdmv_plant::{PlantParams, PLANT_PARAMS};
 use std::marker::PhantomData;
@@ -69,7 +73,7 @@ fn vrs() -> &'static Vrs {
         let vr = |n: &str| md.vr(n) as usize;
         Vrs {
             measured: MEASURED_NAMES.map(vr),
-            tau: model_description::tables::plant::INPUTS.map(|(n, _, _)| vr(n)),
+            tau: INPUTS.map(|(n, _, _)| vr(n)),
             diag: table::DIAGNOSTICS.iter().map(|(n, _, _)| vr(n)).collect(),
             int_diag: table::INT_DIAGNOSTICS.iter().map(|(n, _)| vr(n)).collect(),
         }

@@ -1,8 +1,11 @@
 //! `rdmv_plant.fmu`: the plant crate behind the shared FMI layer. Thin glue: it
 //! maps value references (from the description table) to `rdmv_plant::Plant`. The FMU's
 //! shared library is the one-line crate `cdylib/` (`fmu-plant-cdylib`).
+pub mod description;
+
+use description as table;
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
-use model_description::{tables::plant as table, ModelDescription};
+use model_description::ModelDescription;
 use rdmv_plant::{Case, Initial, Integrator, Plant, PlantParams, OUTPUTS, PLANT_PARAMS};
 use std::sync::OnceLock;
 

@@ -1,8 +1,8 @@
-//! The typed description of each FMU and its `modelDescription.xml` writer.
+//! The typed description of an FMI 2.0 co-simulation FMU and its `modelDescription.xml` writer.
 //!
-//! One table per FMU ([`tables`]) is built with a [`Builder`]; from it come the
-//! value references the glue uses, the XML the FMU carries ([`ModelDescription::to_xml`])
-//! and its GUID ([`ModelDescription::guid`]).
+//! An FMU's table is built with a [`Builder`]; from it come the value references the glue
+//! uses, the XML the FMU carries ([`ModelDescription::to_xml`]) and its GUID
+//! ([`ModelDescription::guid`]).
 mod types;
 pub use types::*;
 mod builder;
@@ -15,7 +15,6 @@ pub use builder::{Builder, DEFAULT_GUID_NAMESPACE, GENERATION_TOOL};
 pub use defaults::standard_log_categories;
 pub use names::is_structured_name;
 pub use units::si_unit;
-pub mod tables;
 
 impl ModelDescription {
     /// The variable called `name`, if any.

@@ -299,14 +299,6 @@ fn effective_initial_follows_the_standard_table() {
 }
 
 #[test]
-fn every_table_is_valid() {
-    for md in tables::all() {
-        assert_eq!(md.validate(), Ok(()), "{}", md.model_identifier);
-        roxmltree::Document::parse(&md.to_xml()).unwrap();
-    }
-}
-
-#[test]
 fn zz_dump_sample() {
     if let Ok(p) = std::env::var("DUMP_SAMPLE_XML") {
         std::fs::write(p, sample().to_xml()).unwrap();

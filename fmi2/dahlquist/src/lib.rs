@@ -3,8 +3,10 @@
 //! model: it exists to exercise the layer (every variable type, tunable and
 //! fixed parameters, a solver log line, a deliberate panic, a discarded step).
 //! The FMU's shared library is the one-line crate `cdylib/` (`dahlquist-cdylib`).
+pub mod description;
+
+use description::{description, vr};
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
-use model_description::tables::dahlquist::{description, vr};
 use model_description::ModelDescription;
 use std::sync::OnceLock;
 

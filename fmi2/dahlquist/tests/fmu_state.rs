@@ -4,7 +4,7 @@ mod common;
 use common::*;
 use dahlquist_cdylib::*;
 use fmi2::ffi::*;
-use model_description::tables::dahlquist::vr;
+use dahlquist::description::vr;
 
 /// Steps from `t` n times by h, returns the bits of x after each step.
 fn run(f: &Fmu, mut t: f64, h: f64, n: usize) -> Vec<u64> {

@@ -10,7 +10,7 @@ mod common;
 use common::*;
 use dahlquist_cdylib::*;
 use fmi2::ffi::*;
-use model_description::tables::dahlquist::vr;
+use dahlquist::description::vr;
 use std::ffi::CString;
 
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -1,3 +1,3 @@
 //! `rdmv_lmpc.fmu`: the paper's cooperative controller, DMPC + LMPC with Kinky Inference
 //! (Section 3), Table 4 defaults.
-fmu_controller::export_controller!(Lmpc, rdmv_control::Variant::Lmpc, model_description::tables::controller::lmpc);
+fmu_controller::export_controller!(Lmpc, rdmv_control::Variant::Lmpc, fmu_controller::description::lmpc);

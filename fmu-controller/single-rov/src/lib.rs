@@ -5,8 +5,12 @@
 //! clock is the exact instant `t0 + k*T_n`. Off-grid points take the sample late (warned once);
 //! a step longer than `T_n` skips the instants it cannot see (warned once). The FMU's shared
 //! library is the one-line crate `cdylib/` (`rdmv-single-rov-lmpc-cdylib`).
+pub mod description;
+
+use description as table;
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
-use model_description::{tables::single_rov as table, ModelDescription};
+use model_description::ModelDescription;
+use rdmv_single_rov::description::INPUTS;
 use rdmv_control::single_rov::{Model as Learned, SingleRovController, SingleRovRef};
 use rdmv_control::{ControlParams, Variant};
 use rdmv_plant::single_rov::STATE_VARS;
@@ -32,7 +36,7 @@ fn vrs() -> &'static Vrs {
         let vr = |n: &str| md.vr(n) as usize;
         Vrs {
             measured: STATE_VARS.map(|(n, _, _)| vr(n)),
-            tau: table::INPUTS.map(|(n, _, _)| vr(n)),
+            tau: INPUTS.map(|(n, _, _)| vr(n)),
             diag: table::DIAGNOSTICS.map(|(n, _, _)| vr(n)),
             int_diag: table::INT_DIAGNOSTICS.map(|(n, _)| vr(n)),
             variant: vr("variant"),
@@ -85,7 +89,7 @@ fn write_reference(r: &SingleRovRef, t: f64, values: &mut Values) {
 impl Model for SingleRovLmpcFmu {
     fn description() -> &'static ModelDescription {
         static MD: OnceLock<ModelDescription> = OnceLock::new();
-        MD.get_or_init(table::controller)
+        MD.get_or_init(table::description)
     }
 
     fn new(_values: &Values) -> Self {

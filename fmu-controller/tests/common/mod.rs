@@ -5,14 +5,14 @@
 use fmi2::ffi::fmi2Status;
 use fmi2::testing::Driver;
 use fmi2::Model;
-use model_description::tables::plant::INPUTS;
+use fmu_plant::description::INPUTS;
 use rdmv_control::{ControlParams, Controller, Measured, Output, Variant, MEASURED_NAMES};
 use rdmv_plant::{Case, Initial, Plant, PlantParams};
 
-// the Spec types without the cdylibs' exported symbols: a test binary links one set of
-// fmi2* symbols only (the plant's), two would clash at link time
-fmu_controller::controller_spec!(LmpcSpec, rdmv_control::Variant::Lmpc, model_description::tables::controller::lmpc);
-fmu_controller::controller_spec!(MpcSpec, rdmv_control::Variant::Mpc, model_description::tables::controller::mpc);
+// the Spec types without the cdylibs' exported symbols (the FMU crates export none: two sets
+// of fmi2* symbols in one binary would clash at link time)
+fmu_controller::controller_spec!(LmpcSpec, rdmv_control::Variant::Lmpc, fmu_controller::description::lmpc);
+fmu_controller::controller_spec!(MpcSpec, rdmv_control::Variant::Mpc, fmu_controller::description::mpc);
 pub type Lmpc = fmu_controller::ControllerFmu<LmpcSpec>;
 pub type Mpc = fmu_controller::ControllerFmu<MpcSpec>;
 pub type PlantFmu = fmu_plant::PlantFmu;

@@ -2,8 +2,11 @@
 //! Thin glue: value references from the table by name; a communication step is a whole number
 //! of disturbance periods T (the plant's period grid, as the controller samples it). The FMU's
 //! shared library is the one-line crate `cdylib/` (`rdmv-single-rov-cdylib`).
+pub mod description;
+
+use description as table;
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
-use model_description::{tables::single_rov as table, ModelDescription};
+use model_description::ModelDescription;
 use rdmv_plant::single_rov::{SingleRovPlant, STATE_VARS};
 use rdmv_plant::{Case, PlantParams, PLANT_PARAMS};
 use std::sync::OnceLock;
@@ -81,7 +84,7 @@ fn write_outputs(plant: &SingleRovPlant, values: &mut Values) {
 impl Model for SingleRovFmu {
     fn description() -> &'static ModelDescription {
         static MD: OnceLock<ModelDescription> = OnceLock::new();
-        MD.get_or_init(table::plant)
+        MD.get_or_init(table::description)
     }
 
     fn new(_values: &Values) -> Self {

@@ -51,8 +51,8 @@ impl Kind {
     pub fn description(self) -> &'static ModelDescription {
         static MD: OnceLock<[ModelDescription; 3]> = OnceLock::new();
         let all = MD.get_or_init(|| {
-            use model_description::tables::{controller, plant};
-            [plant::description(), controller::lmpc(), controller::mpc()]
+            use fmu_controller::description::{lmpc, mpc};
+            [fmu_plant::description::description(), lmpc(), mpc()]
         });
         &all[self as usize]
     }

@@ -5,7 +5,7 @@
 
 use dahlquist_cdylib::*;
 use fmi2::ffi::*;
-use model_description::tables::dahlquist::vr;
+use dahlquist::description::vr;
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
 use std::sync::Mutex;

@@ -1,13 +1,13 @@
-//! `rdmv_lmpc` and `rdmv_mpc`: the cooperative controller of Section 3 (DMPC + LMPC with
-//! Kinky Inference) and the nominal-MPC baseline (eq. 78), with one interface.
+//! The variable tables of `rdmv_lmpc` and `rdmv_mpc`: the cooperative controller of Section 3
+//! (DMPC + LMPC with Kinky Inference) and the nominal-MPC baseline (eq. 78), with one interface.
 //!
 //! Both tables are built by [`build`] from the controller crate's parameter table
 //! (`rdmv_control::param_table`: Table 4 for the LMPC, Table 6 where the MPC differs) and the
 //! plant crate's tables (inputs = the plant's outputs, outputs = the plant's inputs, and the
 //! nominal model's parameters `model.<name>` = `rdmv_plant::PLANT_PARAMS`). Only start values
 //! differ between the two: a master swaps them without rewiring.
-use crate::tables::plant::INPUTS as PLANT_INPUTS;
-use crate::ModelDescription;
+use fmu_plant::description::{builder, parameter_rows, INPUTS as PLANT_INPUTS};
+use model_description::ModelDescription;
 use rdmv_control::{param_table, Variant, MEASURED_NAMES};
 use rdmv_plant::{OUTPUTS as PLANT_OUTPUTS, PLANT_PARAMS};
 
@@ -86,7 +86,7 @@ pub fn build(variant: Variant) -> ModelDescription {
         Variant::Lmpc => ("rdmv_lmpc", "DMPC (OCPs 43, 44) + LMPC (OCPs 55, 58) with Kinky Inference (eqs. 47-52), Table 4"),
         Variant::Mpc => ("rdmv_mpc", "DMPC (OCPs 43, 44) + nominal MPC (OCPs 55, 58 with eq. 78), Table 6"),
     };
-    let mut b = super::builder(id, id, what);
+    let mut b = builder(id, id, what);
     b.log_category("logSolver", "QP solver diagnostics: statuses, fallbacks, timing");
     b.default_experiment(0.0, Some(150.0), 0.05);
     // inputs start at the default plant's initial outputs (a Jacobi master's first step, taken
@@ -106,15 +106,15 @@ pub fn build(variant: Variant) -> ModelDescription {
     for (name, desc) in INT_DIAGNOSTICS {
         b.output_integer(name, desc);
     }
-    super::parameter_rows(&mut b, &param_table(variant), "", "");
-    super::parameter_rows(&mut b, PLANT_PARAMS, "model.", "controller's model: ");
+    parameter_rows(&mut b, &param_table(variant), "", "");
+    parameter_rows(&mut b, PLANT_PARAMS, "model.", "controller's model: ");
     b.build()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Type;
+    use model_description::{Causality, Type};
 
     #[test]
     fn the_two_controllers_have_one_interface() {
@@ -136,13 +136,13 @@ mod tests {
 
     #[test]
     fn controller_inputs_are_plant_outputs_and_outputs_plant_inputs() {
-        let plant = crate::tables::plant::description();
+        let plant = fmu_plant::description::description();
         let c = lmpc();
-        for v in c.variables.iter().filter(|v| v.causality == crate::Causality::Input) {
-            assert_eq!(plant.variable(&v.name).unwrap().causality, crate::Causality::Output, "{}", v.name);
+        for v in c.variables.iter().filter(|v| v.causality == Causality::Input) {
+            assert_eq!(plant.variable(&v.name).unwrap().causality, Causality::Output, "{}", v.name);
         }
         for (n, _, _) in PLANT_INPUTS {
-            assert_eq!(c.variable(n).unwrap().causality, crate::Causality::Output);
+            assert_eq!(c.variable(n).unwrap().causality, Causality::Output);
         }
     }
 }

@@ -1,9 +1,8 @@
-//! The Dahlquist test FMU of the FMI layer: x' = -k x + u.
+//! The variable table of the Dahlquist test FMU: x' = -k x + u.
 //!
-//! Not from the paper: the layer's own test model, with one variable of each
-//! base type and each settable kind, so every getter/setter and permission
-//! rule of the layer is exercised.
-use crate::{Causality, ModelDescription, Type, Variability};
+//! One variable of each base type and each settable kind, so every getter/setter and
+//! permission rule of the layer is exercised.
+use model_description::{Builder, Causality, ModelDescription, Type, Variability};
 
 /// Value references, in table order (the builder checks `vr == index`).
 pub mod vr {
@@ -20,7 +19,12 @@ pub mod vr {
 
 /// The description of `dahlquist`.
 pub fn description() -> ModelDescription {
-    let mut b = super::builder("Dahlquist", "dahlquist", "Dahlquist test equation x' = -k*x + u, solved exactly per step");
+    let mut b = Builder::new("Dahlquist", "dahlquist", "Dahlquist test equation x' = -k*x + u, solved exactly per step");
+    // this workspace's identity (the GUID namespace keeps the GUID the FMU has always had)
+    b.author("rdmv-fmu")
+        .version(env!("CARGO_PKG_VERSION"))
+        .generation_tool(concat!("rdmv-fmu model-description ", env!("CARGO_PKG_VERSION")))
+        .guid_namespace("urn:rdmv-fmu:modelDescription");
     b.log_category("logSolver", "Solver diagnostics (one line per step)");
     b.default_experiment(0.0, Some(10.0), 0.1);
     let vrs = [

@@ -1,10 +1,43 @@
-//! `rdmv_plant`: the RDMV dynamic model of Section 2 with the disturbances of Section 4.
+//! The variable table of `rdmv_plant`: the RDMV dynamic model of Section 2 with the
+//! disturbances of Section 4; the source of the glue's value references and of the FMU's
+//! `modelDescription.xml`.
 //!
 //! Inputs are the control inputs of eq. 27; outputs and parameters come from
 //! the plant crate's own tables (`rdmv_plant::OUTPUTS`, `rdmv_plant::PLANT_PARAMS`),
 //! the single source of truth for names, units, defaults and symbols.
-use crate::{Builder, Causality, ModelDescription, Type, Variability};
-use rdmv_plant::{Case, Integrator, OUTPUTS, PLANT_PARAMS};
+//!
+//! Until the plant/controller contract has a crate of its own (issue 12), this module also
+//! holds what the other rdmv FMUs' tables share with it: the coupling inputs [`INPUTS`], the
+//! `Case` enumeration, the parameter rows and the project's identity ([`builder`]).
+use model_description::{Builder, Causality, ModelDescription, Type, Variability};
+use rdmv_plant::{Case, Integrator, Param, OUTPUTS, PLANT_PARAMS};
+
+/// A [`Builder`] with the project's identity, for every rdmv FMU's table: author and version,
+/// generation tool and GUID namespace (the one the GUIDs have always been derived in).
+pub fn builder(model_name: &'static str, model_identifier: &'static str, description: &'static str) -> Builder {
+    let mut b = Builder::new(model_name, model_identifier, description);
+    b.author("rdmv-fmu")
+        .version(env!("CARGO_PKG_VERSION"))
+        .generation_tool(concat!("rdmv-fmu model-description ", env!("CARGO_PKG_VERSION")))
+        .guid_namespace("urn:rdmv-fmu:modelDescription");
+    b
+}
+
+/// Appends documented parameter rows (the physics and control crates' tables: name, symbol,
+/// unit, default, source) as fixed Real parameters named `<prefix><name>`; `what` starts
+/// each description. Unit "1" or "-" means dimensionless (no unit).
+pub fn parameter_rows<'a>(b: &mut Builder, rows: impl IntoIterator<Item = &'a Param>, prefix: &str, what: &str) {
+    for p in rows {
+        let unit = if p.unit == "1" || p.unit == "-" { "" } else { p.unit };
+        b.parameter_real(
+            &format!("{prefix}{}", p.name),
+            p.default,
+            unit,
+            &format!("{what}{} [{}; {}]", p.description, p.symbol, p.source),
+            Variability::Fixed,
+        );
+    }
+}
 
 /// The control inputs (eq. 27): name, unit, description. The coupling contract.
 pub const INPUTS: [(&str, &str, &str); 7] = [
@@ -23,7 +56,7 @@ pub const DEFAULT_CASE: Case = Case::OcdRan;
 pub const DEFAULT_SEED: i32 = 1;
 
 /// The `Case` enumeration (the disturbance cases of Fig. 7), shared by the plants' tables.
-pub(crate) fn case_enumeration(b: &mut Builder) {
+pub fn case_enumeration(b: &mut Builder) {
     b.enumeration(
         "Case",
         &[
@@ -37,7 +70,7 @@ pub(crate) fn case_enumeration(b: &mut Builder) {
 
 /// The description of `rdmv_plant`.
 pub fn description() -> ModelDescription {
-    let mut b = super::builder(
+    let mut b = builder(
         "rdmv_plant",
         "rdmv_plant",
         "RDMV plant (TROV + MRT + HROV, steel frame, two-force member, soil interaction) of Section 2, \
@@ -66,7 +99,7 @@ pub fn description() -> ModelDescription {
     b.parameter_enum("case", "Case", DEFAULT_CASE.code() as i32, "Disturbance case of Fig. 7");
     b.parameter_integer("seed", DEFAULT_SEED, "Seed of the process-noise stream (ChaCha8)", Variability::Fixed);
     b.parameter_enum("integrator", "Integrator", Integrator::Discrete.code() as i32, "Integration option");
-    super::parameter_rows(&mut b, PLANT_PARAMS, "", "");
+    parameter_rows(&mut b, PLANT_PARAMS, "", "");
     b.build()
 }
 
