@@ -51,11 +51,13 @@ impl Builder {
         }
     }
 
+    /// The `author` attribute.
     pub fn author(&mut self, author: &'static str) -> &mut Self {
         self.md.author = author;
         self
     }
 
+    /// The FMU's `version` attribute.
     pub fn version(&mut self, version: &'static str) -> &mut Self {
         self.md.version = version;
         self
@@ -73,6 +75,8 @@ impl Builder {
         self
     }
 
+    /// The co-simulation capability flags (default: what the `fmi2` layer supports,
+    /// [`CoSimCapabilities::default`]).
     pub fn capabilities(&mut self, c: CoSimCapabilities) -> &mut Self {
         self.md.capabilities = c;
         self
@@ -158,14 +162,17 @@ impl Builder {
         self.add(name, description, Causality::Parameter, variability, None, real(Some(start), unit))
     }
 
+    /// An Integer parameter (initial exact).
     pub fn parameter_integer(&mut self, name: &str, start: i32, description: &str, variability: Variability) -> u32 {
         self.add(name, description, Causality::Parameter, variability, None, Type::Integer { start: Some(start), min: None, max: None })
     }
 
+    /// A Boolean parameter (initial exact).
     pub fn parameter_boolean(&mut self, name: &str, start: bool, description: &str, variability: Variability) -> u32 {
         self.add(name, description, Causality::Parameter, variability, None, Type::Boolean { start: Some(start) })
     }
 
+    /// A String parameter (initial exact).
     pub fn parameter_string(&mut self, name: &str, start: &str, description: &str, variability: Variability) -> u32 {
         self.add(name, description, Causality::Parameter, variability, None, Type::String { start: Some(start.to_string()) })
     }
@@ -186,10 +193,12 @@ impl Builder {
         self.add(name, description, Causality::Input, Variability::Continuous, None, real(Some(start), unit))
     }
 
+    /// A discrete Integer input with its start value.
     pub fn input_integer(&mut self, name: &str, start: i32, description: &str) -> u32 {
         self.add(name, description, Causality::Input, Variability::Discrete, None, Type::Integer { start: Some(start), min: None, max: None })
     }
 
+    /// A discrete Boolean input with its start value.
     pub fn input_boolean(&mut self, name: &str, start: bool, description: &str) -> u32 {
         self.add(name, description, Causality::Input, Variability::Discrete, None, Type::Boolean { start: Some(start) })
     }

@@ -1,7 +1,9 @@
-//! Defaults the project's FMUs share: log categories and capability flags.
+//! Defaults of a new description: the standard log categories, the capability flags of the
+//! `fmi2` layer and a default experiment.
 use crate::{CoSimCapabilities, DefaultExperiment, LogCategory};
 
-/// The standard log categories every FMU of the project declares (FMI 2.0, 2.2.4).
+/// The standard log categories (FMI 2.0, 2.2.4) and `logCalls`, which [`crate::Builder::new`]
+/// declares in every description.
 pub fn standard_log_categories() -> Vec<LogCategory> {
     vec![
         LogCategory { name: "logStatusWarning", description: "Log messages with fmi2Warning status" },
@@ -14,7 +16,7 @@ pub fn standard_log_categories() -> Vec<LogCategory> {
     ]
 }
 
-/// What the shared layer supports: variable steps, FMU state get/set and
+/// What the `fmi2` layer supports: variable steps, FMU state get/set and
 /// serialization, no interpolation, no derivatives, many instances per process.
 impl Default for CoSimCapabilities {
     fn default() -> Self {

@@ -1,8 +1,44 @@
-//! The typed description of an FMI 2.0 co-simulation FMU and its `modelDescription.xml` writer.
+//! Typed FMI 2.0 co-simulation model descriptions and their `modelDescription.xml`.
 //!
-//! An FMU's table is built with a [`Builder`]; from it come the value references the glue
-//! uses, the XML the FMU carries ([`ModelDescription::to_xml`]) and its GUID
-//! ([`ModelDescription::guid`]).
+//! An FMU's variable table is built with a [`Builder`], one method per variable, each
+//! returning the new variable's value reference (its index). From the one table come the
+//! value references the FMU's code uses, the XML the FMU carries
+//! ([`ModelDescription::to_xml`]) and its GUID, derived from the content
+//! ([`ModelDescription::guid`]). [`ModelDescription::validate`] checks the rules importers
+//! enforce (names, value references, causality/variability/initial, start values, units,
+//! ranges); [`si_unit`] declares SI units from their symbols. The crate knows no particular
+//! FMU: each FMU crate builds its own table.
+//!
+//! # A minimal FMU's description
+//!
+//! The decay x' = -k x as an FMU with one parameter and one output:
+//!
+//! ```
+//! use model_description::{Builder, Causality, ModelDescription, Variability};
+//!
+//! // the value references the FMU's code reads and writes
+//! const K: u32 = 0;
+//! const X: u32 = 1;
+//!
+//! fn description() -> ModelDescription {
+//!     let mut b = Builder::new("Decay", "decay", "x' = -k x, x(0) = 1");
+//!     b.author("Jane Doe").version("1.0").default_experiment(0.0, Some(10.0), 0.1);
+//!     assert_eq!(b.parameter_real("k", 1.0, "1/s", "decay rate", Variability::Fixed), K);
+//!     assert_eq!(b.output_real("x", "", "the state"), X);
+//!     b.build() // panics naming every rule broken; try_build returns them
+//! }
+//!
+//! let md = description();
+//! assert_eq!(md.vr("x"), X);
+//! assert_eq!(md.variable("k").unwrap().causality, Causality::Parameter);
+//! let xml = md.to_xml(); // the FMU's modelDescription.xml
+//! assert!(xml.contains(r#"<CoSimulation modelIdentifier="decay""#));
+//! assert!(xml.contains(&format!(r#"guid="{}""#, md.guid())));
+//! ```
+//!
+//! The `fmi2` crate makes such a description and a model into the FMU's shared library; its
+//! crate documentation continues this example into a complete FMU.
+#![warn(missing_docs)]
 mod types;
 pub use types::*;
 mod builder;

@@ -7,8 +7,7 @@
 //! nondigit      = "_" | letter
 //! arrayIndices  = unsignedInteger { "," unsignedInteger }
 //! ```
-//! Q-names (quoted) are not used by the project and are refused; array
-//! indices start at 1.
+//! Q-names (quoted) are not supported and are refused; array indices start at 1.
 
 /// Whether `name` is legal under the structured naming convention.
 pub fn is_structured_name(name: &str) -> bool {

@@ -86,7 +86,7 @@ mod tests {
     }
 
     #[test]
-    fn project_units() {
+    fn common_units() {
         assert_eq!(b("m"), [0, 1, 0, 0, 0, 0, 0, 0]);
         assert_eq!(b("s"), [0, 0, 1, 0, 0, 0, 0, 0]);
         assert_eq!(b("rad"), [0, 0, 0, 0, 0, 0, 0, 1]);
