@@ -24,10 +24,12 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 /// this times (1 + |t|): far above rounding of t + h, far below any real step.
 pub const COMMUNICATION_POINT_RTOL: f64 = 1e-12;
 
+/// `fmi2GetTypesPlatform`: `"default"`.
 pub fn get_types_platform() -> *const c_char {
     TYPES_PLATFORM.as_ptr()
 }
 
+/// `fmi2GetVersion`: `"2.0"`.
 pub fn get_version() -> *const c_char {
     VERSION.as_ptr()
 }
@@ -122,6 +124,8 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     }));
 }
 
+/// `fmi2SetDebugLogging`: switches log categories (all with `n` = 0, else the named ones;
+/// an unknown name is refused). See [`crate::logging`].
 pub unsafe fn set_debug_logging<M: Model>(
     c: fmi2Component,
     logging_on: fmi2Boolean,
@@ -143,6 +147,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     })
 }
 
+/// `fmi2SetupExperiment`: the start time (nothing depends on the tolerance or the stop time).
 pub unsafe fn setup_experiment<M: Model>(
     c: fmi2Component,
     tolerance_defined: fmi2Boolean,
@@ -170,6 +175,7 @@ pub unsafe fn setup_experiment<M: Model>(
     })
 }
 
+/// `fmi2EnterInitializationMode`.
 pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2EnterInitializationMode", state::ENTER_INITIALIZATION_MODE, |inst| {
         inst.log.call(|| "fmi2EnterInitializationMode".to_string());
@@ -179,6 +185,8 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
     })
 }
 
+/// `fmi2ExitInitializationMode`: [`Model::exit_initialization`] at the start time; then the
+/// instance steps.
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2ExitInitializationMode", state::EXIT_INITIALIZATION_MODE, |inst| {
         inst.log.call(|| "fmi2ExitInitializationMode".to_string());
@@ -193,6 +201,7 @@ pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status
     })
 }
 
+/// `fmi2Terminate`.
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2Terminate", state::TERMINATE, |inst| {
         inst.log.call(|| "fmi2Terminate".to_string());
@@ -201,6 +210,7 @@ pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
     })
 }
 
+/// `fmi2Reset`: back to Instantiated with the start values and a new [`Model::new`].
 pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2Reset", state::RESET, |inst| {
         inst.log.call(|| "fmi2Reset".to_string());
@@ -228,6 +238,8 @@ fn check_set<M: Model>(inst: &Instance<M>, vrs: &[fmi2ValueReference], ty: BaseT
 
 macro_rules! getter {
     ($name:ident, $fname:literal, $cty:ty, $base:ident, $field:ident, $conv:expr) => {
+        #[doc = concat!("`", $fname, "`: the values of `nvr` variables of this base type (in initialization mode")]
+        #[doc = "computed first by [`Model::calculate`] if anything was set since)."]
         pub unsafe fn $name<M: Model>(
             c: fmi2Component,
             vr: *const fmi2ValueReference,
@@ -253,8 +265,8 @@ getter!(get_real, "fmi2GetReal", fmi2Real, Real, real, |v: &f64| *v);
 getter!(get_integer, "fmi2GetInteger", fmi2Integer, Integer, integer, |v: &i32| *v);
 getter!(get_boolean, "fmi2GetBoolean", fmi2Boolean, Boolean, boolean, |v: &bool| *v as fmi2Boolean);
 
-/// fmi2GetString: the returned pointers stay valid until the next
-/// fmi2GetString (or fmi2Reset/fmi2FreeInstance) of this instance.
+/// `fmi2GetString`: the returned pointers stay valid until the next
+/// `fmi2GetString` (or `fmi2Reset`/`fmi2FreeInstance`) of this instance.
 pub unsafe fn get_string<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -275,6 +287,8 @@ pub unsafe fn get_string<M: Model>(
     })
 }
 
+/// `fmi2SetReal`: checked whole (value references, base type, permission, finite values)
+/// before anything is written.
 pub unsafe fn set_real<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -300,6 +314,7 @@ pub unsafe fn set_real<M: Model>(
     })
 }
 
+/// `fmi2SetInteger`: checked whole before anything is written (also Enumerations).
 pub unsafe fn set_integer<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -319,6 +334,7 @@ pub unsafe fn set_integer<M: Model>(
     })
 }
 
+/// `fmi2SetBoolean`: checked whole before anything is written.
 pub unsafe fn set_boolean<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -338,6 +354,7 @@ pub unsafe fn set_boolean<M: Model>(
     })
 }
 
+/// `fmi2SetString`: checked whole (non-NULL UTF-8 strings) before anything is written.
 pub unsafe fn set_string<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
@@ -367,6 +384,8 @@ pub unsafe fn set_string<M: Model>(
     })
 }
 
+/// `fmi2DoStep`: [`Model::do_step`] from the last communication point (checked) by `h` > 0;
+/// a discarded step (or one with a non-finite Real output) leaves the instance in StepFailed.
 pub unsafe fn do_step<M: Model>(
     c: fmi2Component,
     current: fmi2Real,
@@ -433,6 +452,7 @@ fn non_finite_output<M: Model>(inst: &Instance<M>) -> Option<&'static str> {
     })
 }
 
+/// `fmi2CancelStep`: always refused (no asynchronous steps).
 pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
     // CANCEL_STEP holds only StepInProgress, which is never reached
     // (canRunAsynchronuously = false): the guard always refuses and logs.
@@ -457,6 +477,7 @@ fn unavailable<M: Model>(inst: &mut Instance<M>, fname: &str, kind: c_int) -> Re
     }
 }
 
+/// `fmi2GetStatus`: no status of this type is available (fmi2Discard).
 pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Status) -> fmi2Status {
     guard::<M>(c, "fmi2GetStatus", state::GET_STATUS, |inst| {
         if value.is_null() {
@@ -466,6 +487,7 @@ pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fm
     })
 }
 
+/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
 pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Real) -> fmi2Status {
     guard::<M>(c, "fmi2GetRealStatus", state::GET_STATUS, |inst| {
         if value.is_null() {
@@ -479,6 +501,7 @@ pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, value: *m
     })
 }
 
+/// `fmi2GetIntegerStatus`: no status of this type is available (fmi2Discard).
 pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Integer) -> fmi2Status {
     guard::<M>(c, "fmi2GetIntegerStatus", state::GET_STATUS, |inst| {
         if value.is_null() {
@@ -488,6 +511,7 @@ pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: c_int, value:
     })
 }
 
+/// `fmi2GetBooleanStatus`: `fmi2Terminated` (whether the model asked to end).
 pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Boolean) -> fmi2Status {
     guard::<M>(c, "fmi2GetBooleanStatus", state::GET_STATUS, |inst| {
         if value.is_null() {
@@ -501,6 +525,7 @@ pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: c_int, value:
     })
 }
 
+/// `fmi2GetStringStatus`: no status of this type is available (fmi2Discard).
 pub unsafe fn get_string_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2String) -> fmi2Status {
     guard::<M>(c, "fmi2GetStringStatus", state::GET_STATUS, |inst| {
         if value.is_null() {
@@ -510,20 +535,22 @@ pub unsafe fn get_string_status<M: Model>(c: fmi2Component, kind: c_int, value: 
     })
 }
 
-/// The functions behind capability flags that are false: state-checked, then
-/// fmi2Error with the reason.
+/// `fmi2GetDirectionalDerivative`, like the other functions behind capability flags that
+/// are false: state-checked, then fmi2Error with the reason.
 pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2GetDirectionalDerivative", state::GET_DIRECTIONAL_DERIVATIVE, |_| {
         Err("not supported (providesDirectionalDerivative = false)".to_string())
     })
 }
 
+/// `fmi2SetRealInputDerivatives`: refused (`canInterpolateInputs` = false).
 pub unsafe fn set_real_input_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2SetRealInputDerivatives", state::SET_REAL_INPUT_DERIVATIVES, |_| {
         Err("not supported (canInterpolateInputs = false)".to_string())
     })
 }
 
+/// `fmi2GetRealOutputDerivatives`: refused (`maxOutputDerivativeOrder` = 0).
 pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2GetRealOutputDerivatives", state::GET_REAL_OUTPUT_DERIVATIVES, |_| {
         Err("not supported (maxOutputDerivativeOrder = 0)".to_string())

@@ -1,11 +1,107 @@
-//! The shared FMI 2.0 co-simulation layer.
+//! A generic FMI 2.0 co-simulation export layer: the C ABI and everything behind it.
 //!
-//! An FMU crate implements [`Model`] for its model type and expands
-//! [`export_fmi2!`] once; the layer supplies every `fmi2*` function: the
-//! state machine of the standard ([`state`]), argument checks and set
-//! permissions ([`access`]), logging through the importer's callback
-//! ([`logging`]), FMU state get/set/serialize ([`snapshot`]) and panic
-//! containment ([`instance`]). All state lives in the instance.
+//! An FMU crate implements [`Model`] for its model type (a description from the
+//! `model-description` crate, a constructor, initialization and a step) and expands
+//! [`export_fmi2!`] once in its shared library; the layer supplies every `fmi2*` function:
+//! the state machine of the standard ([`state`]), argument checks and set permissions
+//! ([`access`]), logging through the importer's callback ([`logging`]), FMU state
+//! get/set/serialize ([`snapshot`]) and panic containment ([`instance`]). All state lives in
+//! the instance (no globals: many instances, in many threads). The layer knows no particular
+//! model.
+//!
+//! # A complete minimal FMU
+//!
+//! The decay x' = -k x, solved exactly per step, with one parameter and one output:
+//!
+//! ```
+//! use fmi2::{Log, Model, StepOutcome, Values};
+//! use model_description::{Builder, ModelDescription, Variability};
+//! use std::sync::OnceLock;
+//!
+//! // value references: the variables' indices in the table
+//! const K: usize = 0;
+//! const X: usize = 1;
+//!
+//! fn description() -> ModelDescription {
+//!     let mut b = Builder::new("Decay", "decay", "x' = -k x, x(0) = 1");
+//!     b.default_experiment(0.0, Some(10.0), 0.1);
+//!     assert_eq!(b.parameter_real("k", 1.0, "1/s", "decay rate", Variability::Fixed), K as u32);
+//!     assert_eq!(b.output_real("x", "", "the state"), X as u32);
+//!     b.build()
+//! }
+//!
+//! /// Everything the next step depends on: the layer clones it for fmi2GetFMUstate and
+//! /// serializes it for fmi2SerializeFMUstate.
+//! #[derive(Clone, serde::Serialize, serde::Deserialize)]
+//! pub struct Decay {
+//!     x: f64,
+//! }
+//!
+//! impl Model for Decay {
+//!     fn description() -> &'static ModelDescription {
+//!         static MD: OnceLock<ModelDescription> = OnceLock::new();
+//!         MD.get_or_init(description)
+//!     }
+//!
+//!     fn new(_values: &Values) -> Self {
+//!         Decay { x: 1.0 }
+//!     }
+//!
+//!     // x is an initial unknown: what an importer reads in initialization mode
+//!     fn calculate(&mut self, values: &mut Values, _log: &mut dyn Log) -> Result<(), String> {
+//!         values.real[X] = 1.0;
+//!         Ok(())
+//!     }
+//!
+//!     fn exit_initialization(&mut self, values: &mut Values, _t0: f64, _log: &mut dyn Log) -> Result<(), String> {
+//!         let k = values.real[K];
+//!         if k < 0.0 {
+//!             return Err(format!("k = {k} must be >= 0")); // fmi2Error, logged
+//!         }
+//!         self.x = 1.0;
+//!         values.real[X] = self.x;
+//!         Ok(())
+//!     }
+//!
+//!     fn do_step(&mut self, values: &mut Values, _t: f64, h: f64, _log: &mut dyn Log) -> StepOutcome {
+//!         self.x *= (-values.real[K] * h).exp();
+//!         values.real[X] = self.x;
+//!         StepOutcome::Ok
+//!     }
+//! }
+//!
+//! // the 34 fmi2* functions of the FMU's shared library (crate-type = ["cdylib"])
+//! fmi2::export_fmi2!(Decay);
+//!
+//! fn main() {
+//!     // what the FMU's zip carries: modelDescription.xml and binaries/<platform>/decay.so
+//!     let xml = Decay::description().to_xml();
+//!     assert!(xml.contains(r#"modelIdentifier="decay""#));
+//!
+//!     // the functions above, called as an importer calls them
+//!     use fmi2::ffi::fmi2Status::fmi2OK;
+//!     let fmu = fmi2::testing::Driver::<Decay>::new(false).expect("fmi2Instantiate");
+//!     fmu.init(0.0);
+//!     assert_eq!(fmu.set_real(&[K as u32], &[2.0]), fmi2::ffi::fmi2Status::fmi2Error); // fixed
+//!     assert_eq!(fmu.reset(), fmi2OK);
+//!     assert_eq!(fmu.set_real(&[K as u32], &[2.0]), fmi2OK); // before initialization
+//!     fmu.init(0.0);
+//!     assert_eq!(fmu.step(0.0, 0.1), fmi2OK);
+//!     let x = fmu.get_real(&[X as u32]).unwrap()[0];
+//!     assert!((x - (-0.2f64).exp()).abs() < 1e-15);
+//! }
+//! ```
+//!
+//! # One binary, one set of symbols
+//!
+//! The exported functions are unmangled C symbols, so two crates that expand
+//! [`export_fmi2!`] cannot be linked into one binary. Where a tool or a test links several FMU
+//! crates (to read their descriptions, or to drive them through [`testing::Driver`]), keep the
+//! model and its description in a library crate that exports nothing, and expand
+//! [`export_fmi2!`] in a one-line cdylib crate beside it. The crate's README has the rules the
+//! layer enforces (states, set permissions, arguments, logging, FMU state).
+#![warn(missing_docs)]
+
 pub mod access;
 pub mod api;
 mod export;

@@ -18,13 +18,21 @@ use crate::model::{Log, Severity};
 use model_description::ModelDescription;
 use std::ffi::{CStr, CString};
 
+/// Switches every category on (FMI 2.0, 2.2.4).
 pub const LOG_ALL: &str = "logAll";
+/// One line per FMI function call.
 pub const LOG_CALLS: &str = "logCalls";
+/// Events (a standard category; co-simulation FMUs have none).
 pub const LOG_EVENTS: &str = "logEvents";
+/// Messages with status fmi2Warning.
 pub const LOG_STATUS_WARNING: &str = "logStatusWarning";
+/// Messages with status fmi2Discard.
 pub const LOG_STATUS_DISCARD: &str = "logStatusDiscard";
+/// Messages with status fmi2Error.
 pub const LOG_STATUS_ERROR: &str = "logStatusError";
+/// Messages with status fmi2Fatal.
 pub const LOG_STATUS_FATAL: &str = "logStatusFatal";
+/// Messages with status fmi2Pending.
 pub const LOG_STATUS_PENDING: &str = "logStatusPending";
 
 /// The categories the layer itself needs in every description.
@@ -53,6 +61,7 @@ fn status_category(s: Severity) -> Option<&'static str> {
     }
 }
 
+/// The fmi2Status a message of this severity is logged with.
 pub fn to_status(s: Severity) -> fmi2Status {
     match s {
         Severity::Ok => fmi2Status::fmi2OK,
@@ -84,6 +93,8 @@ pub struct Logger {
 unsafe impl Send for Logger {}
 
 impl Logger {
+    /// The logger of a new instance: the importer's callback and environment, the instance's
+    /// name (copied), the description's categories, switched on as the module doc says.
     pub fn new(
         callback: fmi2CallbackLogger,
         env: fmi2ComponentEnvironment,
@@ -99,6 +110,7 @@ impl Logger {
         Logger { callback, env, name: name.to_owned(), names, cnames, on, all, calls, logging_on }
     }
 
+    /// The instance's own copy of its name, passed to every callback.
     pub fn instance_name(&self) -> &CStr {
         &self.name
     }
@@ -160,14 +172,17 @@ impl Logger {
         }
     }
 
+    /// A message with status fmi2Error in `logStatusError`.
     pub fn error(&mut self, message: &str) {
         self.emit(Severity::Error, LOG_STATUS_ERROR, message);
     }
 
+    /// A message with status fmi2Warning in `logStatusWarning`.
     pub fn warning(&mut self, message: &str) {
         self.emit(Severity::Warning, LOG_STATUS_WARNING, message);
     }
 
+    /// A message with status fmi2Discard in `logStatusDiscard`.
     pub fn discard(&mut self, message: &str) {
         self.emit(Severity::Discard, LOG_STATUS_DISCARD, message);
     }

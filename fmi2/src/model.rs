@@ -14,19 +14,28 @@ use serde::{de::DeserializeOwned, Serialize};
 /// live in `integer`).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Values {
+    /// The Real values.
     pub real: Vec<f64>,
+    /// The Integer and Enumeration values.
     pub integer: Vec<i32>,
+    /// The Boolean values.
     pub boolean: Vec<bool>,
+    /// The String values.
     pub string: Vec<String>,
 }
 
 /// Severity of a log message (maps to fmi2Status).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum Severity {
+    /// Information (fmi2OK): shown only where its category is on.
     Ok,
+    /// fmi2Warning.
     Warning,
+    /// fmi2Discard.
     Discard,
+    /// fmi2Error.
     Error,
+    /// fmi2Fatal.
     Fatal,
 }
 
@@ -34,6 +43,7 @@ pub enum Severity {
 /// log categories (e.g. "logStatusWarning", "logSolver"); the layer filters it
 /// by `fmi2SetDebugLogging` and forwards it to the importer's callback.
 pub trait Log {
+    /// Logs `message` (plain text: it is passed as the argument of a `"%s"` format).
     fn log(&mut self, severity: Severity, category: &str, message: &str);
 
     /// Whether a message of this severity and category would be passed on:
@@ -46,6 +56,7 @@ pub trait Log {
 /// The result of a model's step (or initialization).
 #[derive(Debug, Clone, PartialEq)]
 pub enum StepOutcome {
+    /// Step done.
     Ok,
     /// Step done, with a warning already logged.
     Warning,

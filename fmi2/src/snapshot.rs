@@ -139,6 +139,7 @@ fn deserialize<M: Model>(inst: &Instance<M>, bytes: &[u8]) -> Result<Snapshot<M>
     Ok(snap)
 }
 
+/// `fmi2GetFMUstate`: a copy of the instance (a new one, or the given one updated in place).
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
     guard::<M>(c, "fmi2GetFMUstate", state::GET_FMU_STATE, |inst| {
         inst.log.call(|| "fmi2GetFMUstate".to_string());
@@ -156,6 +157,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) ->
     })
 }
 
+/// `fmi2SetFMUstate`: the instance as it was when the state was taken.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
     guard::<M>(c, "fmi2SetFMUstate", state::SET_FMU_STATE, |inst| {
         inst.log.call(|| "fmi2SetFMUstate".to_string());
@@ -165,6 +167,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, s: fmi2FMUstate) -> fmi2
     })
 }
 
+/// `fmi2FreeFMUstate` (a NULL state is ignored).
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
     guard::<M>(c, "fmi2FreeFMUstate", state::FREE_FMU_STATE, |inst| {
         inst.log.call(|| "fmi2FreeFMUstate".to_string());
@@ -182,6 +185,7 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) -
     })
 }
 
+/// `fmi2SerializedFMUstateSize`: the length of the serialized form (module doc).
 pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status {
     guard::<M>(c, "fmi2SerializedFMUstateSize", state::SERIALIZED_FMU_STATE_SIZE, |inst| {
         if size.is_null() {
@@ -193,6 +197,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, s: fmi2FMUst
     })
 }
 
+/// `fmi2SerializeFMUstate`: the state in the serialized form (module doc).
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: fmi2Component,
     s: fmi2FMUstate,
@@ -213,6 +218,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     })
 }
 
+/// `fmi2DeSerializeFMUstate`: a state from its serialized form, checked (magic, version,
+/// this FMU's GUID, length, checksum, fitting values) before it is used.
 pub unsafe fn deserialize_fmu_state<M: Model>(
     c: fmi2Component,
     buf: *const fmi2Byte,

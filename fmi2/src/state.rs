@@ -14,15 +14,25 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[repr(u16)]
 pub enum State {
+    /// No instance (before `fmi2Instantiate`, after `fmi2FreeInstance`).
     StartAndEnd = 1 << 0,
+    /// After `fmi2Instantiate` or `fmi2Reset`: start values may be set.
     Instantiated = 1 << 1,
+    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
     InitializationMode = 1 << 2,
+    /// Ready for the next `fmi2DoStep`.
     StepComplete = 1 << 3,
+    /// During an asynchronous step (never reached).
     StepInProgress = 1 << 4,
+    /// After a discarded step: read, reset, restore a state or terminate.
     StepFailed = 1 << 5,
+    /// After `fmi2CancelStep` (never reached).
     StepCanceled = 1 << 6,
+    /// After `fmi2Terminate`.
     Terminated = 1 << 7,
+    /// After an fmi2Error: only reads, `fmi2Reset`, `fmi2SetFMUstate` and `fmi2FreeInstance`.
     Error = 1 << 8,
+    /// After an fmi2Fatal: only `fmi2FreeInstance`.
     Fatal = 1 << 9,
 }
 
@@ -41,10 +51,12 @@ pub const ALL_STATES: [State; 10] = [
 ];
 
 impl State {
+    /// The state's bit in a [`Mask`].
     pub fn bit(self) -> u16 {
         self as u16
     }
 
+    /// The standard's name of the state, e.g. `"StepComplete"`.
     pub fn name(self) -> &'static str {
         match self {
             State::StartAndEnd => "StartAndEnd",
@@ -61,11 +73,15 @@ impl State {
     }
 }
 
-/// A set of states (bit mask).
+/// A set of states (bit mask): where a function may be called.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Mask(pub u16);
+pub struct Mask(
+    /// The [`State::bit`]s of the states in the set.
+    pub u16,
+);
 
 impl Mask {
+    /// Whether `s` is in the set.
     pub fn contains(self, s: State) -> bool {
         self.0 & s.bit() != 0
     }
@@ -102,29 +118,49 @@ const FREE_LIKE: Mask = m(&[Instantiated, InitializationMode, StepComplete, Step
 /// The getters (values in StepFailed/StepCanceled/Error are for debugging only).
 const GET_LIKE: Mask = m(&[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
 
+/// Where `fmi2SetDebugLogging` may be called.
 pub const SET_DEBUG_LOGGING: Mask = ALIVE;
-/// Our deviation: FREE_LIKE plus Fatal (see the module doc).
+/// Where `fmi2FreeInstance` may be called; our deviation: FREE_LIKE plus Fatal (see the
+/// module doc).
 pub const FREE_INSTANCE: Mask = Mask(FREE_LIKE.0 | Fatal as u16);
+/// Where `fmi2SetupExperiment` may be called.
 pub const SETUP_EXPERIMENT: Mask = m(&[Instantiated]);
+/// Where `fmi2EnterInitializationMode` may be called.
 pub const ENTER_INITIALIZATION_MODE: Mask = m(&[Instantiated]);
+/// Where `fmi2ExitInitializationMode` may be called.
 pub const EXIT_INITIALIZATION_MODE: Mask = m(&[InitializationMode]);
+/// Where `fmi2Terminate` may be called.
 pub const TERMINATE: Mask = m(&[StepComplete, StepFailed]);
+/// Where `fmi2Reset` may be called.
 pub const RESET: Mask = FREE_LIKE;
+/// Where the `fmi2Get{Real,Integer,Boolean,String}` functions may be called.
 pub const GET: Mask = GET_LIKE;
-/// Which variables may be set in which of these states is decided per
-/// variable by [`crate::access::may_set`].
+/// Where the `fmi2Set{Real,Integer,Boolean,String}` functions may be called; which variables
+/// may be set in which of these states is decided per variable by [`crate::access::may_set`].
 pub const SET: Mask = m(&[Instantiated, InitializationMode, StepComplete]);
+/// Where `fmi2GetFMUstate` may be called.
 pub const GET_FMU_STATE: Mask = FREE_LIKE;
+/// Where `fmi2SetFMUstate` may be called.
 pub const SET_FMU_STATE: Mask = FREE_LIKE;
+/// Where `fmi2FreeFMUstate` may be called.
 pub const FREE_FMU_STATE: Mask = FREE_LIKE;
+/// Where `fmi2SerializedFMUstateSize` may be called.
 pub const SERIALIZED_FMU_STATE_SIZE: Mask = FREE_LIKE;
+/// Where `fmi2SerializeFMUstate` may be called.
 pub const SERIALIZE_FMU_STATE: Mask = FREE_LIKE;
+/// Where `fmi2DeSerializeFMUstate` may be called.
 pub const DESERIALIZE_FMU_STATE: Mask = FREE_LIKE;
+/// Where `fmi2GetDirectionalDerivative` may be called.
 pub const GET_DIRECTIONAL_DERIVATIVE: Mask = GET_LIKE;
+/// Where `fmi2SetRealInputDerivatives` may be called.
 pub const SET_REAL_INPUT_DERIVATIVES: Mask = m(&[Instantiated, InitializationMode, StepComplete]);
+/// Where `fmi2GetRealOutputDerivatives` may be called.
 pub const GET_REAL_OUTPUT_DERIVATIVES: Mask = m(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+/// Where `fmi2DoStep` may be called.
 pub const DO_STEP: Mask = m(&[StepComplete]);
+/// Where `fmi2CancelStep` may be called.
 pub const CANCEL_STEP: Mask = m(&[StepInProgress]);
+/// Where the `fmi2Get*Status` functions may be called.
 pub const GET_STATUS: Mask = m(&[StepComplete, StepInProgress, StepFailed, Terminated]);
 
 #[cfg(test)]

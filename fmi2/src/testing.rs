@@ -34,11 +34,15 @@ use std::sync::Mutex;
 /// One recorded log call.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Record {
+    /// The status the FMU passed.
     pub status: fmi2Status,
+    /// The category the FMU passed.
     pub category: String,
+    /// The message (the `"%s"` argument).
     pub message: String,
-    /// The instance name the FMU passed, and its address (the FMU's own copy).
+    /// The instance name the FMU passed.
     pub name: String,
+    /// The address of that name (the FMU's own copy, not the importer's).
     pub name_ptr: usize,
     /// The componentEnvironment pointer the FMU passed back.
     pub env: usize,
@@ -51,6 +55,7 @@ pub struct Record {
 /// What a test passes as componentEnvironment to [`recording_logger`]: the records land here.
 #[derive(Default)]
 pub struct Env {
+    /// Every log call, in order.
     pub recs: Mutex<Vec<Record>>,
 }
 
@@ -91,6 +96,7 @@ pub fn recording_logger() -> fmi2CallbackLogger {
 
 /// One instance of `M` driven through the layer, with its recorded log.
 pub struct Driver<M: Model> {
+    /// The instance, for calling [`crate::api`] functions the driver does not wrap.
     pub c: fmi2Component,
     env: Box<Env>,
     _functions: Box<fmi2CallbackFunctions>,
@@ -122,10 +128,12 @@ impl<M: Model> Driver<M> {
         Ok(Driver { c, env, _functions: functions, _m: PhantomData })
     }
 
+    /// Every log call so far.
     pub fn logs(&self) -> Vec<Record> {
         self.env.recs.lock().map(|r| r.clone()).unwrap_or_default()
     }
 
+    /// Forgets the log calls so far.
     pub fn clear_logs(&self) {
         if let Ok(mut r) = self.env.recs.lock() {
             r.clear();
@@ -142,12 +150,15 @@ impl<M: Model> Driver<M> {
         M::description().vr(name)
     }
 
+    /// `fmi2SetupExperiment` at `t0` (no tolerance, no stop time).
     pub fn setup(&self, t0: f64) -> fmi2Status {
         unsafe { api::setup_experiment::<M>(self.c, 0, 0.0, t0, 0, 0.0) }
     }
+    /// `fmi2EnterInitializationMode`.
     pub fn enter(&self) -> fmi2Status {
         unsafe { api::enter_initialization_mode::<M>(self.c) }
     }
+    /// `fmi2ExitInitializationMode`.
     pub fn exit(&self) -> fmi2Status {
         unsafe { api::exit_initialization_mode::<M>(self.c) }
     }
@@ -157,34 +168,42 @@ impl<M: Model> Driver<M> {
         assert_eq!(self.enter(), fmi2Status::fmi2OK, "{:#?}", self.logs());
         assert_eq!(self.exit(), fmi2Status::fmi2OK, "{:#?}", self.logs());
     }
+    /// `fmi2DoStep(t, h)`.
     pub fn step(&self, t: f64, h: f64) -> fmi2Status {
         unsafe { api::do_step::<M>(self.c, t, h, 0) }
     }
+    /// `fmi2Reset`.
     pub fn reset(&self) -> fmi2Status {
         unsafe { api::reset::<M>(self.c) }
     }
+    /// `fmi2Terminate`.
     pub fn terminate(&self) -> fmi2Status {
         unsafe { api::terminate::<M>(self.c) }
     }
+    /// `fmi2SetReal`.
     pub fn set_real(&self, vrs: &[u32], vals: &[f64]) -> fmi2Status {
         assert_eq!(vrs.len(), vals.len());
         unsafe { api::set_real::<M>(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
     }
+    /// `fmi2SetInteger`.
     pub fn set_integer(&self, vrs: &[u32], vals: &[i32]) -> fmi2Status {
         assert_eq!(vrs.len(), vals.len());
         unsafe { api::set_integer::<M>(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
     }
+    /// `fmi2SetBoolean`.
     pub fn set_boolean(&self, vrs: &[u32], vals: &[bool]) -> fmi2Status {
         assert_eq!(vrs.len(), vals.len());
         let v: Vec<i32> = vals.iter().map(|b| *b as i32).collect();
         unsafe { api::set_boolean::<M>(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
     }
+    /// `fmi2SetString`.
     pub fn set_string(&self, vrs: &[u32], vals: &[&str]) -> fmi2Status {
         assert_eq!(vrs.len(), vals.len());
         let cs: Vec<CString> = vals.iter().map(|s| CString::new(*s).expect("no NUL")).collect();
         let ps: Vec<*const c_char> = cs.iter().map(|c| c.as_ptr()).collect();
         unsafe { api::set_string::<M>(self.c, vrs.as_ptr(), vrs.len(), ps.as_ptr()) }
     }
+    /// `fmi2GetReal`: the values, or the status if not fmi2OK.
     pub fn get_real(&self, vrs: &[u32]) -> Result<Vec<f64>, fmi2Status> {
         let mut out = vec![f64::NAN; vrs.len()];
         match unsafe { api::get_real::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
@@ -192,6 +211,7 @@ impl<M: Model> Driver<M> {
             s => Err(s),
         }
     }
+    /// `fmi2GetInteger`: the values, or the status if not fmi2OK.
     pub fn get_integer(&self, vrs: &[u32]) -> Result<Vec<i32>, fmi2Status> {
         let mut out = vec![0; vrs.len()];
         match unsafe { api::get_integer::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
@@ -199,6 +219,7 @@ impl<M: Model> Driver<M> {
             s => Err(s),
         }
     }
+    /// `fmi2GetBoolean`: the values, or the status if not fmi2OK.
     pub fn get_boolean(&self, vrs: &[u32]) -> Result<Vec<bool>, fmi2Status> {
         let mut out = vec![0; vrs.len()];
         match unsafe { api::get_boolean::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
@@ -206,6 +227,7 @@ impl<M: Model> Driver<M> {
             s => Err(s),
         }
     }
+    /// `fmi2GetString`: the values, or the status if not fmi2OK.
     pub fn get_string(&self, vrs: &[u32]) -> Result<Vec<String>, fmi2Status> {
         let mut out = vec![std::ptr::null(); vrs.len()];
         match unsafe { api::get_string::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
@@ -223,9 +245,11 @@ impl<M: Model> Driver<M> {
             st => Err(st),
         }
     }
+    /// `fmi2SetFMUstate`.
     pub fn set_state(&self, s: fmi2FMUstate) -> fmi2Status {
         unsafe { snapshot::set_fmu_state::<M>(self.c, s) }
     }
+    /// `fmi2FreeFMUstate`.
     pub fn free_state(&self, mut s: fmi2FMUstate) -> fmi2Status {
         unsafe { snapshot::free_fmu_state::<M>(self.c, &mut s) }
     }
