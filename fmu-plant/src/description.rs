@@ -18,8 +18,7 @@ pub fn builder(model_name: &'static str, model_identifier: &'static str, descrip
     let mut b = Builder::new(model_name, model_identifier, description);
     b.author("rdmv-fmu")
         .version(env!("CARGO_PKG_VERSION"))
-        .generation_tool(concat!("rdmv-fmu model-description ", env!("CARGO_PKG_VERSION")))
-        .guid_namespace("urn:rdmv-fmu:modelDescription");
+        .generator(concat!("rdmv-fmu model-description ", env!("CARGO_PKG_VERSION")), "urn:rdmv-fmu:modelDescription");
     b
 }
 

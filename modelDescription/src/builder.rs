@@ -29,8 +29,8 @@ pub struct Builder {
 impl Builder {
     /// A description with the standard log categories, the layer's default
     /// capabilities, no author or version (set them with [`Builder::author`] and
-    /// [`Builder::version`]), this crate as the generation tool, the default GUID
-    /// namespace ([`DEFAULT_GUID_NAMESPACE`]) and no variables.
+    /// [`Builder::version`]), this crate as the generator ([`Builder::generator`]) and no
+    /// variables.
     pub fn new(model_name: &'static str, model_identifier: &'static str, description: &'static str) -> Self {
         Builder {
             md: ModelDescription {
@@ -63,15 +63,11 @@ impl Builder {
         self
     }
 
-    /// The `generationTool` attribute (default [`GENERATION_TOOL`]).
-    pub fn generation_tool(&mut self, tool: &'static str) -> &mut Self {
-        self.md.generation_tool = tool;
-        self
-    }
-
-    /// The name whose UUID is the namespace of the GUID (see [`ModelDescription::guid`]).
-    pub fn guid_namespace(&mut self, namespace: &'static str) -> &mut Self {
-        self.md.guid_namespace = namespace;
+    /// Who generates the description: the `generationTool` attribute (default
+    /// [`GENERATION_TOOL`]) and the name whose UUID is the namespace of its GUIDs (default
+    /// [`DEFAULT_GUID_NAMESPACE`], see [`ModelDescription::guid`]).
+    pub fn generator(&mut self, tool: &'static str, guid_namespace: &'static str) -> &mut Self {
+        (self.md.generation_tool, self.md.guid_namespace) = (tool, guid_namespace);
         self
     }
 

@@ -130,7 +130,7 @@ fn identity_is_the_producers() {
     let plain = sample();
     assert_eq!(doc_of(&plain), [None, None, Some(GENERATION_TOOL.to_string())]);
     let mut b = Builder::new("Sample", "sample", "");
-    b.author("someone").version("2.1").generation_tool("tool 1");
+    b.author("someone").version("2.1").generator("tool 1", DEFAULT_GUID_NAMESPACE);
     assert_eq!(doc_of(&b.build()), [Some("someone".into()), Some("2.1".into()), Some("tool 1".into())]);
     // the namespace changes the GUID, not the XML without it
     let mut other = plain.clone();

@@ -23,8 +23,7 @@ pub fn description() -> ModelDescription {
     // this workspace's identity (the GUID namespace keeps the GUID the FMU has always had)
     b.author("rdmv-fmu")
         .version(env!("CARGO_PKG_VERSION"))
-        .generation_tool(concat!("rdmv-fmu model-description ", env!("CARGO_PKG_VERSION")))
-        .guid_namespace("urn:rdmv-fmu:modelDescription");
+        .generator(concat!("rdmv-fmu model-description ", env!("CARGO_PKG_VERSION")), "urn:rdmv-fmu:modelDescription");
     b.log_category("logSolver", "Solver diagnostics (one line per step)");
     b.default_experiment(0.0, Some(10.0), 0.1);
     let vrs = [
