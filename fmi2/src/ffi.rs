@@ -131,6 +131,15 @@ pub struct fmi2CallbackFunctions {
     pub componentEnvironment: fmi2ComponentEnvironment,
 }
 
+impl fmi2CallbackFunctions {
+    /// An importer's callbacks with a logger only: `logger` is called with `env` as its
+    /// componentEnvironment; no memory functions (the layer uses none) and no stepFinished
+    /// (no asynchronous steps).
+    pub fn with_logger(logger: fmi2CallbackLogger, env: fmi2ComponentEnvironment) -> Self {
+        fmi2CallbackFunctions { logger: Some(logger), allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: env }
+    }
+}
+
 /// `fmi2GetTypesPlatform()`.
 pub const TYPES_PLATFORM: &std::ffi::CStr = c"default";
 /// `fmi2GetVersion()`.

@@ -110,13 +110,7 @@ impl<M: Model> Driver<M> {
     /// fmi2Instantiate with the description's GUID; `Err(log)` if it gives NULL.
     pub fn new(logging_on: bool) -> Result<Self, Vec<Record>> {
         let env = Box::new(Env { recs: Mutex::new(Vec::new()) });
-        let functions = Box::new(fmi2CallbackFunctions {
-            logger: Some(recording_logger()),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*env as *const Env as *mut c_void,
-        });
+        let functions = Box::new(fmi2CallbackFunctions::with_logger(recording_logger(), &*env as *const Env as *mut c_void));
         let guid = CString::new(M::description().guid()).expect("GUID without NUL");
         let c = unsafe {
             api::instantiate::<M>(c"test".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &*functions, 0, logging_on as i32)

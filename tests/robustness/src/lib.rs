@@ -231,13 +231,7 @@ impl Inst {
     pub fn new(kind: Kind, name: &str, logging_on: bool) -> Option<Inst> {
         let api = kind.api();
         let env = Box::<Env>::default();
-        let functions = Box::new(fmi2CallbackFunctions {
-            logger: Some(logger()),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*env as *const Env as *mut c_void,
-        });
+        let functions = Box::new(fmi2CallbackFunctions::with_logger(logger(), &*env as *const Env as *mut c_void));
         let name = CString::new(name).unwrap();
         let c = unsafe {
             (api.instantiate)(name.as_ptr(), 1, kind.guid().as_ptr(), c"file:///tmp".as_ptr(), &*functions, 0, logging_on as c_int)

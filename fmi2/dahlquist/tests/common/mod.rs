@@ -34,13 +34,7 @@ impl Fmu {
 
     pub fn try_new(name: &str, ty: i32, guid: &CStr, logging_on: bool) -> Result<Fmu, Vec<Rec>> {
         let env = Box::new(Env { recs: Mutex::new(Vec::new()) });
-        let functions = Box::new(fmi2CallbackFunctions {
-            logger: Some(logger()),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*env as *const Env as *mut c_void,
-        });
+        let functions = Box::new(fmi2CallbackFunctions::with_logger(logger(), &*env as *const Env as *mut c_void));
         let name = CString::new(name).unwrap();
         let c = unsafe {
             fmi2Instantiate(name.as_ptr(), ty, guid.as_ptr(), std::ptr::null(), &*functions, 0, logging_on as i32)

@@ -867,13 +867,7 @@ impl Seq {
 fn refused_instantiations(g: &mut Gen, kind: Kind, stats: &mut Stats) -> R {
     let api = kind.api();
     let env = Box::<Env>::default();
-    let mut f = fmi2::ffi::fmi2CallbackFunctions {
-        logger: Some(logger()),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: &*env as *const Env as *mut c_void,
-    };
+    let mut f = fmi2::ffi::fmi2CallbackFunctions::with_logger(logger(), &*env as *const Env as *mut c_void);
     let guid = kind.guid().as_ptr();
     let other = KINDS[(kind as usize + 1) % 3].guid().as_ptr();
     for _ in 0..g.below(3) {
