@@ -1,9 +1,10 @@
 //! FMU state: get/set/free a heap snapshot of an instance (values, model,
 //! times, state), and its serialization.
 //!
-//! Serialized form (little endian): magic `rdmvFMUS` (8 bytes), format version
-//! (u32), FNV-1a hash of the FMU's GUID (u64), payload length (u64), FNV-1a
-//! checksum of the payload (u64), then the payload: the snapshot in postcard.
+//! Serialized form (little endian): magic `fmi2STAT` (8 bytes, the layer's own,
+//! the same for every FMU), format version (u32), FNV-1a hash of the FMU's GUID
+//! (u64, which tells one FMU's states from another's), payload length (u64),
+//! FNV-1a checksum of the payload (u64), then the payload: the snapshot in postcard.
 //! A buffer that is truncated, corrupt, of another version or of another FMU
 //! is refused with a log line. f64 values round-trip bit for bit, so a
 //! restored state continues bit-identically.
@@ -19,12 +20,12 @@ use crate::model::{Model, Values};
 use crate::state::{self, State};
 use serde::{Deserialize, Serialize};
 
-const MAGIC: [u8; 8] = *b"rdmvFMUS";
+const MAGIC: [u8; 8] = *b"fmi2STAT";
 /// Bump when the snapshot layout changes.
 pub const FORMAT_VERSION: u32 = 1;
 const HEADER_LEN: usize = 8 + 4 + 8 + 8 + 8;
-/// First word of a live in-memory snapshot ("rdmvSNAP").
-const BOX_MAGIC: u64 = u64::from_le_bytes(*b"rdmvSNAP");
+/// First word of a live in-memory snapshot ("fmi2SNAP").
+const BOX_MAGIC: u64 = u64::from_le_bytes(*b"fmi2SNAP");
 
 #[derive(Clone, Serialize, Deserialize)]
 pub(crate) struct Snapshot<M> {
@@ -138,6 +139,7 @@ fn deserialize<M: Model>(inst: &Instance<M>, bytes: &[u8]) -> Result<Snapshot<M>
     Ok(snap)
 }
 
+/// `fmi2GetFMUstate`: a copy of the instance (a new one, or the given one updated in place).
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
     guard::<M>(c, "fmi2GetFMUstate", state::GET_FMU_STATE, |inst| {
         inst.log.call(|| "fmi2GetFMUstate".to_string());
@@ -155,6 +157,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) ->
     })
 }
 
+/// `fmi2SetFMUstate`: the instance as it was when the state was taken.
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
     guard::<M>(c, "fmi2SetFMUstate", state::SET_FMU_STATE, |inst| {
         inst.log.call(|| "fmi2SetFMUstate".to_string());
@@ -164,6 +167,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, s: fmi2FMUstate) -> fmi2
     })
 }
 
+/// `fmi2FreeFMUstate` (a NULL state is ignored).
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
     guard::<M>(c, "fmi2FreeFMUstate", state::FREE_FMU_STATE, |inst| {
         inst.log.call(|| "fmi2FreeFMUstate".to_string());
@@ -181,6 +185,7 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) -
     })
 }
 
+/// `fmi2SerializedFMUstateSize`: the length of the serialized form (module doc).
 pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status {
     guard::<M>(c, "fmi2SerializedFMUstateSize", state::SERIALIZED_FMU_STATE_SIZE, |inst| {
         if size.is_null() {
@@ -192,6 +197,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, s: fmi2FMUst
     })
 }
 
+/// `fmi2SerializeFMUstate`: the state in the serialized form (module doc).
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: fmi2Component,
     s: fmi2FMUstate,
@@ -212,6 +218,8 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     })
 }
 
+/// `fmi2DeSerializeFMUstate`: a state from its serialized form, checked (magic, version,
+/// this FMU's GUID, length, checksum, fitting values) before it is used.
 pub unsafe fn deserialize_fmu_state<M: Model>(
     c: fmi2Component,
     buf: *const fmi2Byte,

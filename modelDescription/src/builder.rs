@@ -13,6 +13,12 @@ use crate::{
     Initial, LogCategory, ModelDescription, Type, Unit, Variability, Variable,
 };
 
+/// The default `generationTool`: this crate and its version.
+pub const GENERATION_TOOL: &str = concat!("model-description ", env!("CARGO_PKG_VERSION"));
+
+/// The default GUID namespace name (see [`ModelDescription::guid`]).
+pub const DEFAULT_GUID_NAMESPACE: &str = "urn:model-description:guid";
+
 /// Builds a [`ModelDescription`]; each variable method returns the new
 /// variable's value reference (= its index). Units used by a Real are declared
 /// automatically when [`si_unit`] knows them; others need [`Builder::unit`].
@@ -22,16 +28,19 @@ pub struct Builder {
 
 impl Builder {
     /// A description with the standard log categories, the layer's default
-    /// capabilities, author/version of the project and no variables.
+    /// capabilities, no author or version (set them with [`Builder::author`] and
+    /// [`Builder::version`]), this crate as the generator ([`Builder::generator`]) and no
+    /// variables.
     pub fn new(model_name: &'static str, model_identifier: &'static str, description: &'static str) -> Self {
         Builder {
             md: ModelDescription {
                 model_name,
                 model_identifier,
                 description,
-                author: "rdmv-fmu",
-                version: env!("CARGO_PKG_VERSION"),
-                generation_tool: concat!("rdmv-fmu model-description ", env!("CARGO_PKG_VERSION")),
+                author: "",
+                version: "",
+                generation_tool: GENERATION_TOOL,
+                guid_namespace: DEFAULT_GUID_NAMESPACE,
                 units: Vec::new(),
                 enum_types: Vec::new(),
                 log_categories: standard_log_categories(),
@@ -42,16 +51,28 @@ impl Builder {
         }
     }
 
+    /// The `author` attribute.
     pub fn author(&mut self, author: &'static str) -> &mut Self {
         self.md.author = author;
         self
     }
 
+    /// The FMU's `version` attribute.
     pub fn version(&mut self, version: &'static str) -> &mut Self {
         self.md.version = version;
         self
     }
 
+    /// Who generates the description: the `generationTool` attribute (default
+    /// [`GENERATION_TOOL`]) and the name whose UUID is the namespace of its GUIDs (default
+    /// [`DEFAULT_GUID_NAMESPACE`], see [`ModelDescription::guid`]).
+    pub fn generator(&mut self, tool: &'static str, guid_namespace: &'static str) -> &mut Self {
+        (self.md.generation_tool, self.md.guid_namespace) = (tool, guid_namespace);
+        self
+    }
+
+    /// The co-simulation capability flags (default: what the `fmi2` layer supports,
+    /// [`CoSimCapabilities::default`]).
     pub fn capabilities(&mut self, c: CoSimCapabilities) -> &mut Self {
         self.md.capabilities = c;
         self
@@ -137,14 +158,17 @@ impl Builder {
         self.add(name, description, Causality::Parameter, variability, None, real(Some(start), unit))
     }
 
+    /// An Integer parameter (initial exact).
     pub fn parameter_integer(&mut self, name: &str, start: i32, description: &str, variability: Variability) -> u32 {
         self.add(name, description, Causality::Parameter, variability, None, Type::Integer { start: Some(start), min: None, max: None })
     }
 
+    /// A Boolean parameter (initial exact).
     pub fn parameter_boolean(&mut self, name: &str, start: bool, description: &str, variability: Variability) -> u32 {
         self.add(name, description, Causality::Parameter, variability, None, Type::Boolean { start: Some(start) })
     }
 
+    /// A String parameter (initial exact).
     pub fn parameter_string(&mut self, name: &str, start: &str, description: &str, variability: Variability) -> u32 {
         self.add(name, description, Causality::Parameter, variability, None, Type::String { start: Some(start.to_string()) })
     }
@@ -165,10 +189,12 @@ impl Builder {
         self.add(name, description, Causality::Input, Variability::Continuous, None, real(Some(start), unit))
     }
 
+    /// A discrete Integer input with its start value.
     pub fn input_integer(&mut self, name: &str, start: i32, description: &str) -> u32 {
         self.add(name, description, Causality::Input, Variability::Discrete, None, Type::Integer { start: Some(start), min: None, max: None })
     }
 
+    /// A discrete Boolean input with its start value.
     pub fn input_boolean(&mut self, name: &str, start: bool, description: &str) -> u32 {
         self.add(name, description, Causality::Input, Variability::Discrete, None, Type::Boolean { start: Some(start) })
     }

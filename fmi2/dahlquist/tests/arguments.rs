@@ -2,9 +2,9 @@
 //! component cannot be logged to, so it only returns fmi2Error).
 mod common;
 use common::*;
-use dahlquist::*;
+use dahlquist_cdylib::*;
 use fmi2::ffi::*;
-use model_description::tables::dahlquist::vr;
+use dahlquist::description::vr;
 use std::ffi::CString;
 use std::os::raw::c_char;
 use std::ptr::{null, null_mut};

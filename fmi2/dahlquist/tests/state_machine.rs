@@ -8,9 +8,9 @@
 //! fatal errors): StepInProgress, StepCanceled, Fatal.
 mod common;
 use common::*;
-use dahlquist::*;
+use dahlquist_cdylib::*;
 use fmi2::ffi::*;
-use model_description::tables::dahlquist::vr;
+use dahlquist::description::vr;
 use std::ffi::CString;
 
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
 
 /// The actuators in output order: TROV (eq. 54) then HROV (eq. 57).
-pub const ACTUATORS: [&str; 7] = ["tau2.FX", "tau2.FY", "tau2.TN", "tau3.FX", "tau3.FY", "tau3.FZ", "tau3.TN"];
+pub use rdmv_model::CONTROL_INPUTS as ACTUATORS;
 
 /// The diagnostics' state (part of the controller's snapshot).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -77,7 +77,7 @@ impl Authority {
                 self.warned[j] = false;
             } else if !self.warned[j] && frac[j] >= p.diag_warn_fraction && growth > p.diag_warn_growth {
                 self.warned[j] = true;
-                named.push(format!("{} ({:.0} % of the last {} samples at a bound)", ACTUATORS[j], 100.0 * frac[j], self.at_bound.len()));
+                named.push(format!("{} ({:.0} % of the last {} samples at a bound)", ACTUATORS[j].0, 100.0 * frac[j], self.at_bound.len()));
             }
         }
         let warning = (!named.is_empty()).then(|| {

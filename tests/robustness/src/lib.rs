@@ -2,7 +2,7 @@
 //! called through its `fmi2*` symbols, as an importer does, with a recording logger.
 //!
 //! The libraries are the cdylibs cargo builds for this crate's (unused) dependencies:
-//! `librdmv_plant_fmu.so`, `librdmv_lmpc.so`, `librdmv_mpc.so`, looked up in
+//! `libfmu_plant_cdylib.so`, `librdmv_lmpc.so`, `librdmv_mpc.so`, looked up in
 //! `$RDMV_FMU_LIB_DIR`, else next to the test executable (`target/release/deps`) and its
 //! parent (`target/release`). The GUID and the variables come from the description tables
 //! the libraries are built from.
@@ -42,7 +42,7 @@ pub const KINDS: [Kind; 3] = [Kind::Plant, Kind::Lmpc, Kind::Mpc];
 impl Kind {
     pub fn lib_stem(self) -> &'static str {
         match self {
-            Kind::Plant => "rdmv_plant_fmu",
+            Kind::Plant => "fmu_plant_cdylib",
             Kind::Lmpc => "rdmv_lmpc",
             Kind::Mpc => "rdmv_mpc",
         }
@@ -51,8 +51,8 @@ impl Kind {
     pub fn description(self) -> &'static ModelDescription {
         static MD: OnceLock<[ModelDescription; 3]> = OnceLock::new();
         let all = MD.get_or_init(|| {
-            use model_description::tables::{controller, plant};
-            [plant::description(), controller::lmpc(), controller::mpc()]
+            use fmu_controller::description::{lmpc, mpc};
+            [fmu_plant::description::description(), lmpc(), mpc()]
         });
         &all[self as usize]
     }
@@ -231,13 +231,7 @@ impl Inst {
     pub fn new(kind: Kind, name: &str, logging_on: bool) -> Option<Inst> {
         let api = kind.api();
         let env = Box::<Env>::default();
-        let functions = Box::new(fmi2CallbackFunctions {
-            logger: Some(logger()),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*env as *const Env as *mut c_void,
-        });
+        let functions = Box::new(fmi2CallbackFunctions::with_logger(logger(), &*env as *const Env as *mut c_void));
         let name = CString::new(name).unwrap();
         let c = unsafe {
             (api.instantiate)(name.as_ptr(), 1, kind.guid().as_ptr(), c"file:///tmp".as_ptr(), &*functions, 0, logging_on as c_int)

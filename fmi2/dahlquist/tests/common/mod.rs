@@ -1,11 +1,11 @@
-//! Test harness: calls the exported `fmi2*` functions of the dahlquist rlib
-//! directly, with the layer's recording logger (`fmi2::testing`, whose module doc
+//! Test harness: calls the exported `fmi2*` functions of dahlquist.fmu's library
+//! (`dahlquist-cdylib`) directly, with the layer's recording logger (`fmi2::testing`, whose module doc
 //! explains the test-only ABI shim for the variadic logger).
 #![allow(dead_code)]
 
-use dahlquist::*;
+use dahlquist_cdylib::*;
 use fmi2::ffi::*;
-use model_description::tables::dahlquist::vr;
+use dahlquist::description::vr;
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
 use std::sync::Mutex;
@@ -34,13 +34,7 @@ impl Fmu {
 
     pub fn try_new(name: &str, ty: i32, guid: &CStr, logging_on: bool) -> Result<Fmu, Vec<Rec>> {
         let env = Box::new(Env { recs: Mutex::new(Vec::new()) });
-        let functions = Box::new(fmi2CallbackFunctions {
-            logger: Some(logger()),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: &*env as *const Env as *mut c_void,
-        });
+        let functions = Box::new(fmi2CallbackFunctions::with_logger(logger(), &*env as *const Env as *mut c_void));
         let name = CString::new(name).unwrap();
         let c = unsafe {
             fmi2Instantiate(name.as_ptr(), ty, guid.as_ptr(), std::ptr::null(), &*functions, 0, logging_on as i32)
