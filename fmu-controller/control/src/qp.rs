@@ -1,10 +1,24 @@
-//! A dense QP `min 1/2 x'Hx + q'x  s.t.  G x <= h` solved by clarabel; the solver object is
-//! built once from canonical data and then only updated (data-update API), so that a solver
-//! rebuilt after a snapshot restore behaves bit for bit like the one it replaces.
+//! The condensed dense QPs `min 1/2 x'Hx + q'x  s.t.  G x <= h` of the OCPs (G constant per
+//! OCP; H, q, h change between solves), as a role, [`QpSolver`], with two backends chosen by
+//! the parameter `qp.backend` ([`QpBackend`]):
+//! - [`DenseQp`]: clarabel's interior-point method; the solver object is built once from
+//!   canonical data and then only updated (data-update API), so that a solver rebuilt after a
+//!   snapshot restore behaves bit for bit like the one it replaces (no warm start);
+//! - [`ActiveSetQp`](crate::active_set::ActiveSetQp): the dual active-set method of Goldfarb and
+//!   Idnani (1983), warm-started from the previous solve's active set, which the caller keeps in
+//!   its serialized state ([`QpSolver::warm_start`]) so that a restored controller continues
+//!   bit for bit.
+//!
+//! [`Qp`] is the one the OCPs hold. Both report the same [`QpSolution`] (x, the duals z >= 0 of
+//! `G x <= h`, s = h - G x, a status code of [`status_code`], time, iterations).
 
+use crate::active_set::ActiveSetQp;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{DMatrix, DVector};
+use serde::{Deserialize, Serialize};
+use std::cell::{Cell, RefCell};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Status code reported to the caller: 0 = not run, 1 Solved, 2 PrimalInfeasible, 3 DualInfeasible,
@@ -52,8 +66,171 @@ pub struct QpSolution {
     pub s: Vec<f64>,
     pub status: i32,
     pub seconds: f64,
-    /// Interior-point iterations.
+    /// Interior-point iterations (clarabel) or working-set changes (active set).
     pub iterations: u32,
+}
+
+/// Which QP solver the OCPs use (`qp.backend`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum QpBackend {
+    /// clarabel's interior-point method (`qp.backend = 0`).
+    #[default]
+    Clarabel,
+    /// The dual active-set method of Goldfarb and Idnani (`qp.backend = 1`).
+    ActiveSet,
+}
+
+impl QpBackend {
+    /// Both, in code order.
+    pub const ALL: [QpBackend; 2] = [QpBackend::Clarabel, QpBackend::ActiveSet];
+
+    /// The backend of a `qp.backend` value (None: no such backend).
+    pub fn from_code(code: u32) -> Option<Self> {
+        match code {
+            0 => Some(QpBackend::Clarabel),
+            1 => Some(QpBackend::ActiveSet),
+            _ => None,
+        }
+    }
+
+    /// The `qp.backend` value.
+    pub fn code(self) -> u32 {
+        match self {
+            QpBackend::Clarabel => 0,
+            QpBackend::ActiveSet => 1,
+        }
+    }
+
+    /// A short name (benchmarks, logs).
+    pub fn name(self) -> &'static str {
+        match self {
+            QpBackend::Clarabel => "clarabel",
+            QpBackend::ActiveSet => "active-set",
+        }
+    }
+}
+
+/// The role: solve one condensed dense QP `min 1/2 x'Hx + q'x s.t. G x <= h` of a fixed shape
+/// and a constant G (given at construction) for each sample's H, q, h.
+pub trait QpSolver {
+    /// Number of variables n.
+    fn n(&self) -> usize;
+    /// Number of inequality rows m of G.
+    fn m(&self) -> usize;
+    /// Solve with this sample's H (symmetric positive definite), q and h; failures are statuses.
+    fn solve(&mut self, h: &DMatrix<f64>, q: &DVector<f64>, hb: &DVector<f64>) -> QpSolution;
+    /// The state the next solve warm-starts from (active rows of G; empty: none, or no warm start).
+    fn warm_start(&self) -> &[u16];
+    /// Replace that state (a restored snapshot's); ignored by a backend without warm start.
+    fn set_warm_start(&mut self, rows: &[u16]);
+    /// Which backend this is.
+    fn backend(&self) -> QpBackend;
+}
+
+/// One QP solved by a recording thread (see [`record_qps`]): the data, G shared with the solver.
+#[derive(Clone, Debug)]
+pub struct RecordedQp {
+    pub h: DMatrix<f64>,
+    pub q: DVector<f64>,
+    pub g: Arc<DMatrix<f64>>,
+    pub hb: DVector<f64>,
+    pub solution: QpSolution,
+    pub backend: QpBackend,
+}
+
+thread_local! {
+    static RECORDING: Cell<bool> = const { Cell::new(false) };
+    static RECORDED: RefCell<Vec<RecordedQp>> = const { RefCell::new(Vec::new()) };
+}
+
+/// Record every QP solved through [`Qp`] on this thread from now on (`true`) or stop (`false`):
+/// the benchmarks export a run's QPs with it. Off by default; off, it costs one flag test.
+pub fn record_qps(on: bool) {
+    RECORDING.with(|r| r.set(on));
+}
+
+/// The QPs recorded on this thread since the last call, in solve order.
+pub fn take_recorded_qps() -> Vec<RecordedQp> {
+    RECORDED.with(|r| std::mem::take(&mut *r.borrow_mut()))
+}
+
+/// The QP an OCP holds: one of the backends behind the [`QpSolver`] role.
+pub struct Qp {
+    solver: QpImpl,
+    g: Arc<DMatrix<f64>>,
+}
+
+enum QpImpl {
+    Clarabel { qp: Box<DenseQp>, canonical_h: DMatrix<f64> },
+    ActiveSet(Box<ActiveSetQp>),
+}
+
+impl Qp {
+    /// A QP of n variables and the constant G with the given backend. `pattern`: H's sparsity
+    /// (clarabel only, see [`DenseQp::with_pattern`]); `canonical_h`: the H clarabel's solver is
+    /// built from once (its equilibration; [`DenseQp::solve`]). `max_iter`: clarabel's iteration
+    /// limit or the active set's limit on working-set changes; `tol`: clarabel's gap and
+    /// feasibility tolerance, or the active set's accepted row violation (relative to |g_i| + |h_i|).
+    pub fn new(backend: QpBackend, n: usize, g: &DMatrix<f64>, pattern: Option<&DMatrix<f64>>, canonical_h: &DMatrix<f64>, max_iter: u32, tol: f64) -> Self {
+        let solver = match backend {
+            QpBackend::Clarabel => QpImpl::Clarabel { qp: Box::new(DenseQp::with_pattern(n, g, pattern, max_iter, tol)), canonical_h: canonical_h.clone() },
+            QpBackend::ActiveSet => QpImpl::ActiveSet(Box::new(ActiveSetQp::new(n, g, max_iter, tol))),
+        };
+        Self { solver, g: Arc::new(g.clone()) }
+    }
+
+    /// The constant constraint matrix G.
+    pub fn g(&self) -> &DMatrix<f64> {
+        &self.g
+    }
+}
+
+impl QpSolver for Qp {
+    fn n(&self) -> usize {
+        match &self.solver {
+            QpImpl::Clarabel { qp, .. } => qp.n(),
+            QpImpl::ActiveSet(qp) => qp.n(),
+        }
+    }
+
+    fn m(&self) -> usize {
+        match &self.solver {
+            QpImpl::Clarabel { qp, .. } => qp.m(),
+            QpImpl::ActiveSet(qp) => qp.m(),
+        }
+    }
+
+    fn solve(&mut self, h: &DMatrix<f64>, q: &DVector<f64>, hb: &DVector<f64>) -> QpSolution {
+        let sol = match &mut self.solver {
+            QpImpl::Clarabel { qp, canonical_h } => qp.solve(canonical_h, h, q, hb),
+            QpImpl::ActiveSet(qp) => qp.solve(h, q, hb),
+        };
+        if RECORDING.with(|r| r.get()) {
+            let rec = RecordedQp { h: h.clone(), q: q.clone(), g: self.g.clone(), hb: hb.clone(), solution: sol.clone(), backend: self.backend() };
+            RECORDED.with(|r| r.borrow_mut().push(rec));
+        }
+        sol
+    }
+
+    fn warm_start(&self) -> &[u16] {
+        match &self.solver {
+            QpImpl::Clarabel { .. } => &[],
+            QpImpl::ActiveSet(qp) => qp.warm_start(),
+        }
+    }
+
+    fn set_warm_start(&mut self, rows: &[u16]) {
+        if let QpImpl::ActiveSet(qp) = &mut self.solver {
+            qp.set_warm_start(rows);
+        }
+    }
+
+    fn backend(&self) -> QpBackend {
+        match &self.solver {
+            QpImpl::Clarabel { .. } => QpBackend::Clarabel,
+            QpImpl::ActiveSet(_) => QpBackend::ActiveSet,
+        }
+    }
 }
 
 /// A QP of fixed size and fixed constraint matrix G; H, q, h change between solves. H is passed

@@ -1,0 +1,570 @@
+//! A dense dual active-set QP solver: the method of Goldfarb and Idnani,
+//!
+//! > D. Goldfarb, A. Idnani, "A numerically stable dual method for solving strictly convex
+//! > quadratic programs", Mathematical Programming 27 (1983) 1-33,
+//!
+//! for `min 1/2 x'Hx + q'x  s.t.  G x <= h` with H strictly positive definite, written from the
+//! paper (nalgebra for the data, plain loops on column-major slices inside).
+//!
+//! The method keeps a *dual feasible* pair: x minimizes the cost on the working set A of
+//! constraints held as equalities, with multipliers u >= 0. It starts at the unconstrained
+//! minimum `x = -H^-1 q` (A empty), then repeatedly picks the most violated constraint p and
+//! moves x and u along the primal and dual step directions until p holds with equality (a *full
+//! step*: p joins A) or a multiplier of A reaches 0 first (a *partial step*: that constraint
+//! leaves A, then p is tried again). The dual objective grows at every step, so no working set
+//! repeats and the method ends after finitely many changes; if no step can make p feasible (no
+//! primal direction and no multiplier to decrease) the QP is infeasible.
+//!
+//! Numerics as in the paper (section 4): with `H = L L'` (Cholesky) the matrix
+//! `J = L^-T Q` and the upper triangular R of `L^-1 N_A = Q [R; 0]` (N_A: the normals of A)
+//! are updated by Givens rotations when a constraint is added or dropped (O(n^2) each), never
+//! refactored. Then `z = J2 J2' n_p` is the primal step direction and `r = R^-1 J1' n_p` the dual
+//! one (J1 = the first |A| columns of J, J2 the others).
+//!
+//! Warm start (the MPC use: the active set of the previous sample is usually the next one's, or
+//! close): given a working set W, its constraints are factorized into J, R one by one (skipping
+//! any that is linearly dependent on those before), x and u are the equality-constrained
+//! minimizer on W and its multipliers, and while some multiplier is negative the most negative
+//! one is dropped (each a counted iteration). That is a dual feasible start, from which the
+//! method goes on as above: the same optimum (unique, H > 0), reached in fewer changes when W is
+//! close to the optimal active set. The set W is the active set of the last Solved call, so the
+//! result depends on the solve history: a caller that snapshots its state must keep it
+//! (`warm_start` / `set_warm_start`), and with the same W the same data give the same bits.
+//!
+//! G is constant (given at construction) and stored by rows with its nonzeros only: the MPC
+//! rows are +-e_i (box) and +-(e_i - e_j) (increments), so `G x`, `J' n_p` cost O(n) per row.
+//! H is factorized when it differs from the last one (bit for bit): the LMPC's constant H once.
+//! A non positive definite (or non-finite) H, q or h gives status 9 (NumericalError).
+
+use crate::qp::{QpSolution, STATUS_SETUP_ERROR};
+use nalgebra::{DMatrix, DVector};
+use std::time::Instant;
+
+/// Status codes of `qp::status_code` used here.
+const SOLVED: i32 = 1;
+const PRIMAL_INFEASIBLE: i32 = 2;
+const MAX_ITERATIONS: i32 = 7;
+const NUMERICAL_ERROR: i32 = 9;
+
+/// A constraint normal counts as linearly dependent on the working set's when the part of
+/// `J' n` outside the working set's columns is below this fraction of `|J' n|`.
+const DEPENDENT: f64 = 1e-10;
+
+/// The Goldfarb-Idnani solver of one QP shape (n variables, the constant m x n matrix G).
+#[derive(Clone, Debug)]
+pub struct ActiveSetQp {
+    n: usize,
+    m: usize,
+    /// G by rows: row i's nonzeros are cols/vals[rp[i]..rp[i + 1]].
+    rp: Vec<usize>,
+    cols: Vec<usize>,
+    vals: Vec<f64>,
+    /// Euclidean norm of each row (violations are compared as distances).
+    row_norm: Vec<f64>,
+    max_iter: u32,
+    tol: f64,
+    /// The H last factorized (row-major copy, symmetrized) and its L^-T (column-major, upper).
+    h_last: Vec<f64>,
+    linv_t: Vec<f64>,
+    factor_ok: bool,
+    // working storage (column-major n x n)
+    j: Vec<f64>,
+    r: Vec<f64>,
+    active: Vec<usize>,
+    in_active: Vec<bool>,
+    u: Vec<f64>,
+    x: Vec<f64>,
+    d: Vec<f64>,
+    z: Vec<f64>,
+    rv: Vec<f64>,
+    s: Vec<f64>,
+    /// The active set of the last Solved call (the next call's warm start), in the order added.
+    warm: Vec<u16>,
+}
+
+impl ActiveSetQp {
+    /// A QP with n variables and the constant constraint matrix G (rows = inequalities);
+    /// `max_iter` bounds the working-set changes per solve, `tol` the accepted violation of a
+    /// row, relative to `|g_i| + |h_i|`.
+    pub fn new(n: usize, g: &DMatrix<f64>, max_iter: u32, tol: f64) -> Self {
+        assert_eq!(g.ncols(), n);
+        let m = g.nrows();
+        assert!(m < u16::MAX as usize, "at most 65534 rows");
+        let (mut rp, mut cols, mut vals, mut row_norm) = (vec![0], Vec::new(), Vec::new(), Vec::with_capacity(m));
+        for i in 0..m {
+            let mut nn = 0.0;
+            for k in 0..n {
+                let v = g[(i, k)];
+                if v != 0.0 {
+                    cols.push(k);
+                    vals.push(v);
+                    nn += v * v;
+                }
+            }
+            rp.push(cols.len());
+            row_norm.push(nn.sqrt());
+        }
+        Self {
+            n,
+            m,
+            rp,
+            cols,
+            vals,
+            row_norm,
+            max_iter,
+            tol,
+            h_last: Vec::new(),
+            linv_t: vec![0.0; n * n],
+            factor_ok: false,
+            j: vec![0.0; n * n],
+            r: vec![0.0; n * n],
+            active: Vec::with_capacity(n),
+            in_active: vec![false; m],
+            u: Vec::with_capacity(n),
+            x: vec![0.0; n],
+            d: vec![0.0; n],
+            z: vec![0.0; n],
+            rv: vec![0.0; n],
+            s: vec![0.0; m],
+            warm: Vec::new(),
+        }
+    }
+
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    pub fn m(&self) -> usize {
+        self.m
+    }
+
+    /// The active set of the last Solved call (rows of G, in the order they were added): the
+    /// next solve's warm start.
+    pub fn warm_start(&self) -> &[u16] {
+        &self.warm
+    }
+
+    /// Set the next solve's warm start (rows of G; out-of-range rows are ignored).
+    pub fn set_warm_start(&mut self, rows: &[u16]) {
+        self.warm.clear();
+        self.warm.extend(rows.iter().copied().filter(|&i| (i as usize) < self.m));
+    }
+
+    /// Cholesky H = L L' of the symmetrized H and J0 = L^-T; false if H is not (numerically)
+    /// positive definite or not finite.
+    fn factorize(&mut self, h: &DMatrix<f64>) -> bool {
+        let n = self.n;
+        let sym = |k: usize| 0.5 * (h[(k / n, k % n)] + h[(k % n, k / n)]);
+        if self.factor_ok && (0..n * n).all(|k| sym(k).to_bits() == self.h_last[k].to_bits()) {
+            return true;
+        }
+        self.factor_ok = false;
+        self.h_last.clear();
+        self.h_last.extend((0..n * n).map(sym));
+        // L lower, column-major: l[i + j n]
+        let mut l = vec![0.0; n * n];
+        let dmax = (0..n).fold(0.0f64, |a, i| a.max(self.h_last[i * n + i].abs()));
+        for jc in 0..n {
+            let mut dj = self.h_last[jc * n + jc];
+            for k in 0..jc {
+                dj -= l[jc + k * n] * l[jc + k * n];
+            }
+            // strictly positive definite, with a margin for rounding (relative to H's diagonal)
+            if !(dj.is_finite() && dj > 1e-14 * dmax.max(f64::MIN_POSITIVE)) {
+                return false;
+            }
+            let ljj = dj.sqrt();
+            l[jc + jc * n] = ljj;
+            for i in jc + 1..n {
+                let mut v = self.h_last[i * n + jc];
+                for k in 0..jc {
+                    v -= l[i + k * n] * l[jc + k * n];
+                }
+                l[i + jc * n] = v / ljj;
+            }
+        }
+        // L^-1 (lower) column by column by forward substitution, stored transposed: J0 = L^-T
+        // is upper triangular, J0[i, c] = (L^-1)[c, i]
+        self.linv_t.iter_mut().for_each(|v| *v = 0.0);
+        let mut col = vec![0.0; n];
+        for c in 0..n {
+            // solve L y = e_c; y_i = 0 for i < c
+            col.iter_mut().for_each(|v| *v = 0.0);
+            col[c] = 1.0 / l[c + c * n];
+            for i in c + 1..n {
+                let mut v = 0.0;
+                for k in c..i {
+                    v -= l[i + k * n] * col[k];
+                }
+                col[i] = v / l[i + i * n];
+            }
+            // (L^-1)[i, c] = col[i] -> J0[c, i]
+            for i in c..n {
+                self.linv_t[c + i * n] = col[i];
+            }
+        }
+        if self.linv_t.iter().any(|v| !v.is_finite()) {
+            return false;
+        }
+        self.factor_ok = true;
+        true
+    }
+
+    /// d = J' n_i for the normal n_i = -g_i of row i.
+    fn j_t_normal(&mut self, i: usize) {
+        let n = self.n;
+        for c in 0..n {
+            let col = &self.j[c * n..(c + 1) * n];
+            let mut v = 0.0;
+            for k in self.rp[i]..self.rp[i + 1] {
+                v -= self.vals[k] * col[self.cols[k]];
+            }
+            self.d[c] = v;
+        }
+    }
+
+    /// g_i' x.
+    fn row_dot(&self, i: usize, x: &[f64]) -> f64 {
+        (self.rp[i]..self.rp[i + 1]).map(|k| self.vals[k] * x[self.cols[k]]).sum()
+    }
+
+    /// Whether the normal whose J' n is in `d` is linearly dependent on the working set's.
+    fn dependent(&self) -> bool {
+        let q = self.active.len();
+        let all: f64 = self.d.iter().map(|v| v * v).sum();
+        let outside: f64 = self.d[q..].iter().map(|v| v * v).sum();
+        outside <= DEPENDENT * DEPENDENT * all
+    }
+
+    /// Add row i (its J' n in `d`) to the working set with multiplier ui: Givens rotations zero
+    /// d[q+1..n] into d[q] (applied to J's columns), d[0..=q] becomes R's new column.
+    fn add(&mut self, i: usize, ui: f64) {
+        let (n, q) = (self.n, self.active.len());
+        for c in (q + 1..n).rev() {
+            let (a, b) = (self.d[c - 1], self.d[c]);
+            if b == 0.0 {
+                continue;
+            }
+            let hyp = a.hypot(b);
+            let (cs, sn) = (a / hyp, b / hyp);
+            self.d[c - 1] = hyp;
+            self.d[c] = 0.0;
+            let (left, right) = self.j.split_at_mut(c * n);
+            let (cl, cr) = (&mut left[(c - 1) * n..], &mut right[..n]);
+            for k in 0..n {
+                let (p, r) = (cl[k], cr[k]);
+                cl[k] = cs * p + sn * r;
+                cr[k] = -sn * p + cs * r;
+            }
+        }
+        for k in 0..=q {
+            self.r[k + q * n] = self.d[k];
+        }
+        self.active.push(i);
+        self.in_active[i] = true;
+        self.u.push(ui);
+    }
+
+    /// Drop the working set's entry at position k: R's columns after k shift left and the
+    /// subdiagonal they bring is rotated away (the same rotations on J's columns).
+    fn drop(&mut self, k: usize) {
+        let (n, q) = (self.n, self.active.len());
+        for c in k..q - 1 {
+            for row in 0..=c + 1 {
+                self.r[row + c * n] = self.r[row + (c + 1) * n];
+            }
+        }
+        for row in 0..q {
+            self.r[row + (q - 1) * n] = 0.0;
+        }
+        for c in k..q - 1 {
+            let (a, b) = (self.r[c + c * n], self.r[c + 1 + c * n]);
+            if b == 0.0 {
+                continue;
+            }
+            let hyp = a.hypot(b);
+            let (cs, sn) = (a / hyp, b / hyp);
+            self.r[c + c * n] = hyp;
+            self.r[c + 1 + c * n] = 0.0;
+            for jc in c + 1..q - 1 {
+                let (p, r) = (self.r[c + jc * n], self.r[c + 1 + jc * n]);
+                self.r[c + jc * n] = cs * p + sn * r;
+                self.r[c + 1 + jc * n] = -sn * p + cs * r;
+            }
+            let (left, right) = self.j.split_at_mut((c + 1) * n);
+            let (cl, cr) = (&mut left[c * n..], &mut right[..n]);
+            for row in 0..n {
+                let (p, r) = (cl[row], cr[row]);
+                cl[row] = cs * p + sn * r;
+                cr[row] = -sn * p + cs * r;
+            }
+        }
+        let i = self.active.remove(k);
+        self.in_active[i] = false;
+        self.u.remove(k);
+    }
+
+    /// x and u of the equality-constrained minimizer on the working set (n_j'x = -h_j):
+    /// v = R^-T b, x = J1 v - J2 J2' q, u = R^-1 (v + J1' q), b_j = -h_{A_j}.
+    fn eqp(&mut self, q: &[f64], hb: &[f64]) {
+        let (n, na) = (self.n, self.active.len());
+        let v = &mut self.rv;
+        for i in 0..na {
+            let mut t = -hb[self.active[i]];
+            for k in 0..i {
+                t -= self.r[k + i * n] * v[k];
+            }
+            v[i] = t / self.r[i + i * n];
+        }
+        self.x.iter_mut().for_each(|x| *x = 0.0);
+        for c in 0..n {
+            let col = &self.j[c * n..(c + 1) * n];
+            let jq: f64 = col.iter().zip(q).map(|(a, b)| a * b).sum();
+            let w = if c < na {
+                self.z[c] = v[c] + jq; // u's right-hand side, kept in z for the back substitution
+                v[c]
+            } else {
+                -jq
+            };
+            for (x, a) in self.x.iter_mut().zip(col) {
+                *x += w * a;
+            }
+        }
+        for i in (0..na).rev() {
+            let mut t = self.z[i];
+            for k in i + 1..na {
+                t -= self.r[i + k * n] * self.u[k];
+            }
+            self.u[i] = t / self.r[i + i * n];
+        }
+    }
+
+    /// Solve with H (strictly positive definite), q, h.
+    pub fn solve(&mut self, h: &DMatrix<f64>, q: &DVector<f64>, hb: &DVector<f64>) -> QpSolution {
+        let t0 = Instant::now();
+        let (n, m) = (self.n, self.m);
+        let out = |me: &Self, status: i32, iterations: u32, t0: Instant| {
+            let mut z = vec![0.0; m];
+            if status == SOLVED {
+                for (k, &i) in me.active.iter().enumerate() {
+                    z[i] = me.u[k].max(0.0);
+                }
+            }
+            let x = if status == SOLVED { me.x.clone() } else { vec![0.0; n] };
+            let s = if status == SOLVED { me.s.clone() } else { vec![0.0; m] };
+            QpSolution { x, z, s, status, seconds: t0.elapsed().as_secs_f64(), iterations }
+        };
+        if h.shape() != (n, n) || q.len() != n || hb.len() != m {
+            self.warm.clear();
+            return out(self, STATUS_SETUP_ERROR, 0, t0);
+        }
+        if !q.iter().chain(hb.iter()).all(|v| v.is_finite()) || !self.factorize(h) {
+            self.warm.clear();
+            return out(self, NUMERICAL_ERROR, 0, t0);
+        }
+        let (q, hb) = (q.as_slice(), hb.as_slice());
+        self.j.copy_from_slice(&self.linv_t);
+        self.r.iter_mut().for_each(|v| *v = 0.0);
+        for &i in &self.active {
+            self.in_active[i] = false;
+        }
+        self.active.clear();
+        self.u.clear();
+        let mut iterations = 0u32;
+        // warm start: factorize W (independent rows only), x and u on it, negative u dropped
+        let warm = std::mem::take(&mut self.warm);
+        for &w in &warm {
+            let i = w as usize;
+            if self.in_active[i] || self.active.len() == n {
+                continue;
+            }
+            self.j_t_normal(i);
+            if !self.dependent() {
+                self.add(i, 0.0);
+            }
+        }
+        self.warm = warm;
+        self.eqp(q, hb);
+        loop {
+            let (k, umin) = self.u.iter().enumerate().fold((usize::MAX, 0.0), |(k, m), (j, &v)| if v < m { (j, v) } else { (k, m) });
+            if umin >= 0.0 {
+                break;
+            }
+            if iterations >= self.max_iter {
+                self.warm.clear();
+                return out(self, MAX_ITERATIONS, iterations, t0);
+            }
+            self.drop(k);
+            iterations += 1;
+            self.eqp(q, hb);
+        }
+        loop {
+            // step 1: the most violated row (as a distance), ties to the lowest index
+            let mut p = usize::MAX;
+            let mut worst = 0.0;
+            for i in 0..m {
+                let si = hb[i] - self.row_dot(i, &self.x);
+                self.s[i] = si;
+                if self.in_active[i] || self.row_norm[i] == 0.0 {
+                    continue;
+                }
+                if si < -self.tol * (self.row_norm[i] + hb[i].abs()) && si / self.row_norm[i] < worst {
+                    worst = si / self.row_norm[i];
+                    p = i;
+                }
+            }
+            if p == usize::MAX {
+                if !self.x.iter().all(|v| v.is_finite()) {
+                    self.warm.clear();
+                    return out(self, NUMERICAL_ERROR, iterations, t0);
+                }
+                self.warm.clear();
+                self.warm.extend(self.active.iter().map(|&i| i as u16));
+                return out(self, SOLVED, iterations, t0);
+            }
+            let mut sp = self.s[p];
+            let mut up = 0.0;
+            // step 2: move along the primal/dual directions until p is added
+            loop {
+                if iterations >= self.max_iter {
+                    self.warm.clear();
+                    return out(self, MAX_ITERATIONS, iterations, t0);
+                }
+                let na = self.active.len();
+                self.j_t_normal(p);
+                // z = J2 d2, r = R^-1 d1
+                self.z.iter_mut().for_each(|v| *v = 0.0);
+                for c in na..n {
+                    let dc = self.d[c];
+                    if dc != 0.0 {
+                        for (zk, a) in self.z.iter_mut().zip(&self.j[c * n..(c + 1) * n]) {
+                            *zk += dc * a;
+                        }
+                    }
+                }
+                for i in (0..na).rev() {
+                    let mut t = self.d[i];
+                    for k in i + 1..na {
+                        t -= self.r[i + k * n] * self.rv[k];
+                    }
+                    self.rv[i] = t / self.r[i + i * n];
+                }
+                // partial step length: the first multiplier of A to reach 0
+                let rmax = self.rv[..na].iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                let (mut t1, mut kdrop) = (f64::INFINITY, usize::MAX);
+                for jx in 0..na {
+                    let rj = self.rv[jx];
+                    if rj > 1e-13 * rmax {
+                        let tj = self.u[jx] / rj;
+                        if tj < t1 {
+                            t1 = tj;
+                            kdrop = jx;
+                        }
+                    }
+                }
+                // full step length: p satisfied with equality (z'n_p = |d2|^2)
+                let t2 = if self.dependent() { f64::INFINITY } else { -sp / self.d[na..].iter().map(|v| v * v).sum::<f64>() };
+                if !t1.is_finite() && !t2.is_finite() {
+                    self.warm.clear();
+                    return out(self, PRIMAL_INFEASIBLE, iterations, t0);
+                }
+                iterations += 1;
+                if !t2.is_finite() {
+                    // dual step only: p's normal is in the span of A's; drop the blocking one
+                    for jx in 0..na {
+                        self.u[jx] -= t1 * self.rv[jx];
+                    }
+                    up += t1;
+                    self.drop(kdrop);
+                    continue;
+                }
+                let t = t1.min(t2);
+                for (xk, zk) in self.x.iter_mut().zip(&self.z) {
+                    *xk += t * zk;
+                }
+                for jx in 0..na {
+                    self.u[jx] -= t * self.rv[jx];
+                }
+                up += t;
+                if t2 <= t1 {
+                    self.add(p, up);
+                    break;
+                }
+                self.drop(kdrop);
+                sp = hb[p] - self.row_dot(p, &self.x);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The two-variable example of the quadprog documentation: min 1/2 (x^2 + y^2) + x
+    /// s.t. x + 2y >= 1: x = -0.6, y = 0.8, multiplier 0.4.
+    #[test]
+    fn small_example() {
+        let g = DMatrix::from_row_slice(1, 2, &[-1.0, -2.0]);
+        let mut qp = ActiveSetQp::new(2, &g, 50, 1e-12);
+        let h = DMatrix::identity(2, 2);
+        let s = qp.solve(&h, &DVector::from_row_slice(&[1.0, 0.0]), &DVector::from_row_slice(&[-1.0]));
+        assert_eq!(s.status, SOLVED);
+        assert!((s.x[0] + 0.6).abs() < 1e-14 && (s.x[1] - 0.8).abs() < 1e-14, "{:?}", s.x);
+        assert!((s.z[0] - 0.4).abs() < 1e-14, "{:?}", s.z);
+        assert_eq!(qp.warm_start(), &[0]);
+        // warm: the same answer, no working-set change
+        let w = qp.solve(&h, &DVector::from_row_slice(&[1.0, 0.0]), &DVector::from_row_slice(&[-1.0]));
+        assert_eq!(w.iterations, 0);
+        assert!((w.x[0] + 0.6).abs() < 1e-14 && (w.x[1] - 0.8).abs() < 1e-14);
+    }
+
+    #[test]
+    fn infeasible_and_not_positive_definite() {
+        let g = DMatrix::from_row_slice(2, 1, &[1.0, -1.0]);
+        let mut qp = ActiveSetQp::new(1, &g, 50, 1e-9);
+        let h = DMatrix::from_element(1, 1, 1.0);
+        let s = qp.solve(&h, &DVector::from_element(1, 0.0), &DVector::from_row_slice(&[-1.0, -1.0]));
+        assert_eq!(s.status, PRIMAL_INFEASIBLE);
+        let s = qp.solve(&h, &DVector::from_element(1, 0.0), &DVector::from_row_slice(&[2.0, 1.0]));
+        assert_eq!(s.status, SOLVED);
+        assert_eq!(s.x, vec![0.0]);
+        for bad in [0.0, -1.0, f64::NAN] {
+            let s = qp.solve(&DMatrix::from_element(1, 1, bad), &DVector::from_element(1, 0.0), &DVector::from_row_slice(&[2.0, 1.0]));
+            assert_eq!(s.status, NUMERICAL_ERROR, "H = {bad}");
+        }
+        let s = qp.solve(&h, &DVector::from_element(1, f64::INFINITY), &DVector::from_row_slice(&[2.0, 1.0]));
+        assert_eq!(s.status, NUMERICAL_ERROR);
+    }
+
+    /// A warm start far from the optimum (every row) still gives the cold solution, dropping
+    /// the wrong rows, and a warm start at the optimum needs no change.
+    #[test]
+    fn warm_start_reaches_the_cold_optimum() {
+        let n = 6;
+        let mut g = DMatrix::zeros(2 * n, n);
+        for i in 0..n {
+            g[(i, i)] = 1.0;
+            g[(n + i, i)] = -1.0;
+        }
+        let h = DMatrix::from_fn(n, n, |i, j| if i == j { 4.0 } else { 1.0 / (1.0 + (i as f64 - j as f64).abs()) });
+        let q = DVector::from_fn(n, |i, _| if i % 2 == 0 { 3.0 } else { -5.0 });
+        let hb = DVector::from_element(2 * n, 0.5);
+        let mut cold = ActiveSetQp::new(n, &g, 100, 1e-12);
+        let a = cold.solve(&h, &q, &hb);
+        assert_eq!(a.status, SOLVED);
+        let mut warm = ActiveSetQp::new(n, &g, 100, 1e-12);
+        warm.set_warm_start(&(0..2 * n as u16).collect::<Vec<_>>());
+        let b = warm.solve(&h, &q, &hb);
+        assert_eq!(b.status, SOLVED);
+        for k in 0..n {
+            assert!((a.x[k] - b.x[k]).abs() < 1e-12, "{:?} {:?}", a.x, b.x);
+        }
+        // warm from its own optimum: no change, the same point (to rounding: W is refactorized)
+        let c = cold.solve(&h, &q, &hb);
+        assert_eq!(c.iterations, 0);
+        for k in 0..n {
+            assert!((a.x[k] - c.x[k]).abs() < 1e-14, "{:?} {:?}", a.x, c.x);
+        }
+    }
+}
