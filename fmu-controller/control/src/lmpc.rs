@@ -78,7 +78,9 @@ pub struct Lmpc {
     pub r_eff: Vec<f64>,
     cd: Condensed,
     h: DMatrix<f64>,
+    /// The penalized increments dU(i)_j as rows over U, and their (stage i, channel j).
     d_pen: DMatrix<f64>,
+    pen_rows: Vec<(usize, usize)>,
     g: DMatrix<f64>,
     qp: DenseQp,
 }
@@ -105,9 +107,28 @@ impl Lmpc {
             }
         }
         d_pen.copy_from(&d_all.rows(0, npen * nu));
+        let mut pen_rows: Vec<(usize, usize)> = (0..npen * nu).map(|k| (k / nu, k % nu)).collect();
         let w: Vec<f64> = (0..n).flat_map(|i| if i + 1 == n { spec.p.clone() } else { spec.q.clone() }).collect();
         let rbar: Vec<f64> = (0..npen * nu).map(|k| r_eff[k % nu]).collect();
-        let h = (gtwg(&cd.gamma, &w) + gtwg(&d_pen, &rbar)) * 2.0;
+        let mut h = (gtwg(&cd.gamma, &w) + gtwg(&d_pen, &rbar)) * 2.0;
+        // A channel whose last input U(N-1)_j reaches no tracked output within the horizon (TN2:
+        // torque -> r -> delta one period later; FZ: thrust -> w -> z) is left out of cost 53/56,
+        // which penalizes dU(i) for i <= N-2 only: H is singular there and the OCP's optimal set
+        // a segment along U(N-1)_j, on which nothing else depends (U(N-1)_j = U(N-2)_j is always
+        // feasible and costs nothing). The point that holds the input is selected by the
+        // channel's increment weight on dU(N-1)_j: H strictly positive definite (the active-set
+        // backend needs it), the same optimal value and U(0..N-2) (CONTROLLER.md, "QP backends").
+        let free: Vec<usize> = (0..nu).filter(|&j| h[((n - 1) * nu + j, (n - 1) * nu + j)] == 0.0).collect();
+        if !free.is_empty() {
+            let mut extra = DMatrix::zeros(free.len(), nv);
+            for (r, &j) in free.iter().enumerate() {
+                extra.row_mut(r).copy_from(&d_all.row((n - 1) * nu + j));
+                pen_rows.push((n - 1, j));
+            }
+            let wx: Vec<f64> = free.iter().map(|&j| r_eff[j]).collect();
+            h += gtwg(&extra, &wx) * 2.0;
+            d_pen = DMatrix::from_fn(pen_rows.len(), nv, |r, c| if r < npen * nu { d_pen[(r, c)] } else { extra[(r - npen * nu, c)] });
+        }
         // G = [I; -I; D; -D] with D the increment rows i = 1..N-1: the increment from the applied
         // input (i = 0) bounds U(0) alone, so it is merged into U(0)'s box rows (same feasible set,
         // 2 nu rows fewer)
@@ -120,7 +141,7 @@ impl Lmpc {
         // H is constant: its own nonzeros are the pattern (with the diagonal A, B of eqs. 28-29
         // the input channels decouple, H is block diagonal per channel after permutation)
         let qp = DenseQp::with_pattern(nv, &g, Some(&h), spec.max_iter, spec.tol);
-        Self { spec, r_eff, cd, h, d_pen, g, qp }
+        Self { spec, r_eff, cd, h, d_pen, pen_rows, g, qp }
     }
 
     pub fn nu(&self) -> usize {
@@ -157,11 +178,9 @@ impl Lmpc {
             *v *= if i + 1 == n { self.spec.p[k % ny] } else { self.spec.q[k % ny] };
         }
         let mut q = self.cd.gamma.transpose() * e0 * 2.0;
-        if n > 1 {
-            let mut rd0 = DVector::zeros((n - 1) * nu);
-            for j in 0..nu {
-                rd0[j] = self.r_eff[j] * up[j];
-            }
+        if !self.pen_rows.is_empty() {
+            // dU(0) = U(0) - U(-1): its rows carry the previous input
+            let rd0 = DVector::from_iterator(self.pen_rows.len(), self.pen_rows.iter().map(|&(i, j)| if i == 0 { self.r_eff[j] * up[j] } else { 0.0 }));
             q -= self.d_pen.transpose() * rd0 * 2.0;
         }
         // rows as in `new`: box (U(0)'s intersected with |U(0) - U(-1)| <= dU_max), then the
