@@ -40,7 +40,8 @@ pub struct Output {
     pub solve_time: [f64; 4],
     /// Status code (qp::status_code) of OCP 43, 44, 55, 58.
     pub status: [i32; 4],
-    /// Interior-point iterations of OCP 43, 44, 55, 58.
+    /// Iterations of OCP 43, 44, 55, 58 (clarabel's interior-point iterations, or the active
+    /// set's working-set changes).
     pub iterations: [u32; 4],
     /// KI window sizes (TROV, HROV).
     pub ki_window: [usize; 2],
@@ -98,6 +99,10 @@ struct State {
     nu1_bar_last: Option<[f64; 3]>,
     #[serde(default)]
     nu3_bar_last: Option<[f64; 3]>,
+    /// The QPs' warm starts (active sets of OCP 43, 44, 55, 58; empty with clarabel): part of
+    /// the state so that a restored controller's rebuilt QPs start where the originals would.
+    #[serde(default)]
+    qp_warm: [Vec<u16>; 4],
 }
 
 /// Derived objects (QP solvers, model matrices); rebuilt lazily, never serialized.
@@ -106,6 +111,19 @@ struct Cache {
     dmpc3: PlanarDmpc,
     lmpc2: Lmpc,
     lmpc3: Lmpc,
+}
+
+impl Cache {
+    fn warm_starts(&self) -> [&[u16]; 4] {
+        [self.dmpc1.warm_start(), self.dmpc3.warm_start(), self.lmpc2.warm_start(), self.lmpc3.warm_start()]
+    }
+
+    fn set_warm_starts(&mut self, w: &[Vec<u16>; 4]) {
+        self.dmpc1.set_warm_start(&w[0]);
+        self.dmpc3.set_warm_start(&w[1]);
+        self.lmpc2.set_warm_start(&w[2]);
+        self.lmpc3.set_warm_start(&w[3]);
+    }
 }
 
 /// The cooperative controller (LMPC or nominal MPC variant).
@@ -193,6 +211,7 @@ impl Controller {
             authority: Default::default(),
             nu1_bar_last: None,
             nu3_bar_last: None,
+            qp_warm: Default::default(),
         };
         Ok(Self { variant, params, plant: plant_params, reference, state, cache: None })
     }
@@ -223,14 +242,14 @@ impl Controller {
 
     fn build_cache(&self) -> Cache {
         let p = &self.params;
-        let dmpc1 = PlanarDmpc::new(p.n_l, p.t_l, p.q_l1, p.p_l1, p.r_l1, p.dnu1_max, p.qp_max_iter, p.qp_tol);
+        let dmpc1 = PlanarDmpc::new(p.n_l, p.t_l, p.q_l1, p.p_l1, p.r_l1, p.dnu1_max, p.qp_max_iter, p.qp_tol).with_backend(p.backend());
         let (mut q3, mut p3) = (p.q_l3.to_vec(), p.p_l3.to_vec());
         if p.dmpc_sync_sway {
             // the sway synchronization speed weighted as the surge one (eq. 42, our reading)
             q3.push(p.q_l3[3]);
             p3.push(p.p_l3[3]);
         }
-        let dmpc3 = PlanarDmpc::with_outputs(p.n_l, p.t_l, q3, p3, p.r_l3, p.dnu3_max, p.qp_max_iter, p.qp_tol);
+        let dmpc3 = PlanarDmpc::with_outputs(p.n_l, p.t_l, q3, p3, p.r_l3, p.dnu3_max, p.qp_max_iter, p.qp_tol).with_backend(p.backend());
         let ((a2, b2), (a3, b3)) = self.trov_hrov_ab();
         let lmpc2 = Lmpc::new(LmpcSpec::trov(p, a2, b2, select(&[0, 1, 3], 4)));
         let lmpc3 = Lmpc::new(LmpcSpec::hrov(&p, a3, b3, select(&[0, 1, 2, 4], 5)));
@@ -277,7 +296,9 @@ impl Controller {
             });
         }
         if self.cache.is_none() {
-            self.cache = Some(Box::new(self.build_cache()));
+            let mut cache = self.build_cache();
+            cache.set_warm_starts(&self.state.qp_warm);
+            self.cache = Some(Box::new(cache));
         }
         let p = self.params.clone();
         let mut cache = self.cache.take().expect("built above");
@@ -521,6 +542,10 @@ impl Controller {
         self.state.x2_prev = Some(m.x2());
         self.state.x3_prev = Some(m.x3());
         self.state.k += 1;
+        for (w, c) in self.state.qp_warm.iter_mut().zip(cache.warm_starts()) {
+            w.clear();
+            w.extend_from_slice(c);
+        }
         out.fallbacks = self.state.fallbacks;
         out.warnings = warn;
         self.cache = Some(cache);

@@ -2,7 +2,7 @@
 //! OCP 44 (HROV, cost 42), each condensed into a QP over the speed increments.
 
 use crate::condense::{condense, gtwg};
-use crate::qp::{DenseQp, QpSolution};
+use crate::qp::{Qp, QpBackend, QpSolution, QpSolver};
 use nalgebra::{DMatrix, DVector};
 
 /// Kinematic state chi = (x, y, psi, u, v, r) of eq. 36.
@@ -49,9 +49,13 @@ pub struct PlanarDmpc {
     pub p: Vec<f64>,
     pub r: [f64; 3],
     pub u_max: [f64; 3],
-    qp: DenseQp,
+    qp: Qp,
     canonical_h: DMatrix<f64>,
+    /// H's structural pattern over every heading (clarabel's sparsity).
+    pattern: DMatrix<f64>,
     hb: DVector<f64>,
+    max_iter: u32,
+    tol: f64,
 }
 
 impl PlanarDmpc {
@@ -68,7 +72,8 @@ impl PlanarDmpc {
         g.view_mut((0, 0), (nv, nv)).fill_with_identity();
         g.view_mut((nv, 0), (nv, nv)).copy_from(&(-DMatrix::<f64>::identity(nv, nv)));
         let hb = DVector::from_fn(2 * nv, |i, _| u_max[i % 3]);
-        let mut me = Self { n, t, q, p, r, u_max, qp: DenseQp::new(nv, &g, max_iter, tol), canonical_h: DMatrix::zeros(0, 0), hb };
+        let qp = Qp::new(QpBackend::Clarabel, nv, &g, None, &DMatrix::identity(nv, nv), max_iter, tol);
+        let mut me = Self { n, t, q, p, r, u_max, qp, canonical_h: DMatrix::zeros(0, 0), pattern: DMatrix::zeros(0, 0), hb, max_iter, tol };
         me.canonical_h = me.hessian(0.0).0;
         // H's structural pattern over every heading (Remark 1: H depends on psi through J(psi));
         // the entries are trigonometric polynomials in psi, so their union of nonzeros over a few
@@ -77,8 +82,33 @@ impl PlanarDmpc {
         for psi in [0.3, 0.7, 1.3, 2.1, 2.9, -0.5, -1.7, -2.6] {
             pattern += me.hessian(psi).0.abs();
         }
-        me.qp = DenseQp::with_pattern(nv, &g, Some(&pattern), max_iter, tol);
+        me.qp = Qp::new(QpBackend::Clarabel, nv, &g, Some(&pattern), &me.canonical_h, max_iter, tol);
+        me.pattern = pattern;
         me
+    }
+
+    /// The same OCP solved by `backend` (`qp.backend`; `new` gives clarabel).
+    pub fn with_backend(mut self, backend: QpBackend) -> Self {
+        if backend != self.qp.backend() {
+            let g = self.qp.g().clone();
+            self.qp = Qp::new(backend, 3 * self.n, &g, Some(&self.pattern), &self.canonical_h, self.max_iter, self.tol);
+        }
+        self
+    }
+
+    /// The QP's warm-start state (its active set; empty for clarabel), for the caller's snapshot.
+    pub fn warm_start(&self) -> &[u16] {
+        self.qp.warm_start()
+    }
+
+    /// Restore the QP's warm-start state (from a snapshot).
+    pub fn set_warm_start(&mut self, rows: &[u16]) {
+        self.qp.set_warm_start(rows);
+    }
+
+    /// The QP backend in use.
+    pub fn backend(&self) -> QpBackend {
+        self.qp.backend()
     }
 
     /// Number of tracked outputs.
@@ -121,7 +151,7 @@ impl PlanarDmpc {
     pub fn solve<R: AsRef<[f64]>>(&mut self, chi0: &Chi, refs: &[R]) -> (Vec<[f64; 3]>, QpSolution) {
         assert_eq!(refs.len(), self.n);
         let (h, q) = self.cost(chi0, refs);
-        let sol = self.qp.solve(&self.canonical_h, &h, &q, &self.hb);
+        let sol = self.qp.solve(&h, &q, &self.hb);
         let plan = (0..self.n).map(|i| [sol.x[3 * i], sol.x[3 * i + 1], sol.x[3 * i + 2]]).collect();
         (plan, sol)
     }
@@ -129,11 +159,7 @@ impl PlanarDmpc {
     /// The QP data of the last call's shape, for tests: (H, q, G, h) at chi0/refs.
     pub fn qp_data<R: AsRef<[f64]>>(&self, chi0: &Chi, refs: &[R]) -> (DMatrix<f64>, DVector<f64>, DMatrix<f64>, DVector<f64>) {
         let (h, q) = self.cost(chi0, refs);
-        let nv = 3 * self.n;
-        let mut g = DMatrix::zeros(2 * nv, nv);
-        g.view_mut((0, 0), (nv, nv)).fill_with_identity();
-        g.view_mut((nv, 0), (nv, nv)).copy_from(&(-DMatrix::<f64>::identity(nv, nv)));
-        (h, q, g, self.hb.clone())
+        (h, q, self.qp.g().clone(), self.hb.clone())
     }
 }
 

@@ -5,7 +5,7 @@
 //! The nominal MPC uses the same OCP with f_hat replaced by the nominal g of eq. 78.
 
 use crate::condense::{condense, gtwg, Condensed};
-use crate::qp::{DenseQp, QpSolution};
+use crate::qp::{Qp, QpBackend, QpSolution, QpSolver};
 use nalgebra::{DMatrix, DVector};
 
 /// Setup of one tracking OCP.
@@ -26,8 +26,10 @@ pub struct LmpcSpec {
     pub u_max: Vec<f64>,
     pub du_max: Vec<f64>,
     pub max_iter: u32,
-    /// clarabel's gap and feasibility tolerance.
+    /// clarabel's gap and feasibility tolerance (the active set's accepted violation).
     pub tol: f64,
+    /// The QP solver (`qp.backend`).
+    pub backend: QpBackend,
 }
 
 impl LmpcSpec {
@@ -48,6 +50,7 @@ impl LmpcSpec {
             du_max: p.dtau2_max.to_vec(),
             max_iter: p.qp_max_iter,
             tol: p.qp_tol,
+            backend: p.backend(),
         }
     }
 
@@ -68,6 +71,7 @@ impl LmpcSpec {
             du_max: p.dtau3_max.to_vec(),
             max_iter: p.qp_max_iter,
             tol: p.qp_tol,
+            backend: p.backend(),
         }
     }
 }
@@ -82,7 +86,7 @@ pub struct Lmpc {
     d_pen: DMatrix<f64>,
     pen_rows: Vec<(usize, usize)>,
     g: DMatrix<f64>,
-    qp: DenseQp,
+    qp: Qp,
 }
 
 impl Lmpc {
@@ -140,12 +144,22 @@ impl Lmpc {
         g.view_mut((2 * nv + ninc, 0), (ninc, nv)).copy_from(&(-d_all.rows(nu, ninc)));
         // H is constant: its own nonzeros are the pattern (with the diagonal A, B of eqs. 28-29
         // the input channels decouple, H is block diagonal per channel after permutation)
-        let qp = DenseQp::with_pattern(nv, &g, Some(&h), spec.max_iter, spec.tol);
+        let qp = Qp::new(spec.backend, nv, &g, Some(&h), &h, spec.max_iter, spec.tol);
         Self { spec, r_eff, cd, h, d_pen, pen_rows, g, qp }
     }
 
     pub fn nu(&self) -> usize {
         self.spec.b.ncols()
+    }
+
+    /// The QP's warm-start state (its active set; empty for clarabel), for the caller's snapshot.
+    pub fn warm_start(&self) -> &[u16] {
+        self.qp.warm_start()
+    }
+
+    /// Restore the QP's warm-start state (from a snapshot).
+    pub fn set_warm_start(&mut self, rows: &[u16]) {
+        self.qp.set_warm_start(rows);
     }
 
     /// The previous input projected onto the input box (keeps the QP feasible: U = u_prev is).
@@ -206,7 +220,7 @@ impl Lmpc {
     /// Solve OCP 55/58; returns the input plan U(0..N) and the raw solution.
     pub fn solve(&mut self, x0: &[f64], f_hat: &[f64], y_ref: &[f64], u_prev: &[f64]) -> (Vec<Vec<f64>>, QpSolution) {
         let (q, hb) = self.linear_terms(x0, f_hat, y_ref, u_prev);
-        let sol = self.qp.solve(&self.h, &self.h, &q, &hb);
+        let sol = self.qp.solve(&self.h, &q, &hb);
         let nu = self.nu();
         let plan = (0..self.spec.n).map(|i| sol.x[i * nu..(i + 1) * nu].to_vec()).collect();
         (plan, sol)
@@ -217,7 +231,7 @@ impl Lmpc {
     pub fn solve_stages(&mut self, x0: &[f64], f_stages: &[Vec<f64>], y_ref: &[f64], u_prev: &[f64]) -> (Vec<Vec<f64>>, QpSolution) {
         let fs = DVector::from_iterator(f_stages.len() * self.spec.a.nrows(), f_stages.iter().flat_map(|f| f.iter().copied()));
         let (q, hb) = self.linear_terms_offset(x0, &self.cd.psi_stage * fs, y_ref, u_prev);
-        let sol = self.qp.solve(&self.h, &self.h, &q, &hb);
+        let sol = self.qp.solve(&self.h, &q, &hb);
         let nu = self.nu();
         let plan = (0..self.spec.n).map(|i| sol.x[i * nu..(i + 1) * nu].to_vec()).collect();
         (plan, sol)

@@ -2,6 +2,7 @@
 //! nominal MPC differs), names in the FMI structured grammar, and the typed struct read from it.
 
 pub use rdmv_plant::params::Param;
+use crate::qp::QpBackend;
 use serde::{Deserialize, Serialize};
 
 /// Which controller: the paper's LMPC (learned f, Table 4) or the nominal MPC baseline (eq. 78, Table 6).
@@ -130,8 +131,9 @@ pub const CONTROL_PARAMS: &[Param] = &[
     p("u1_min", "-", "m/s", 0.05, "guard of eq. 46: |u1_bar| below this is replaced by this (with its sign)", "our choice"),
     p("delta_max", "-", "rad", 0.5, "clamp of delta_bar from eq. 46", "our choice"),
     p("dmpc.share_mrt_plan", "-", "1", 1.0, "1: OCP 44 predicts the MRT with OCP 43's optimal plan, chi1(i+1) = A1 chi1(i) + B1 U1*(i) (the distributed-MPC exchange); 0: with zero increments, chi1(i+1) = A1 chi1(i), as printed", "our reading of eq. 44 (the printed line drops B1 U1*; CONTROLLER.md)"),
-    p("qp.max_iter", "-", "1", 100.0, "clarabel iteration limit per QP", "our choice"),
-    p("qp.tol", "-", "1", 1e-9, "clarabel gap and feasibility tolerance (abs and rel) per QP", "our choice (measured, tests/qp_tolerance.rs: inputs of OCPs 55/58 within 0.003 N (3e-5 of the bound) of a 1e-11 solve; 1e-7 left them loose by 0.055 N (6e-4); clarabel's default 1e-8)"),
+    p("qp.max_iter", "-", "1", 100.0, "iteration limit per QP: clarabel's interior-point iterations, or the active set's working-set changes", "our choice"),
+    p("qp.tol", "-", "1", 1e-9, "per QP: clarabel's gap and feasibility tolerance (abs and rel); the active set's accepted violation of a row g_i x <= h_i, relative to |g_i| + |h_i|", "our choice (measured, tests/qp_tolerance.rs: inputs of OCPs 55/58 within 0.003 N (3e-5 of the bound) of a 1e-11 solve; 1e-7 left them loose by 0.055 N (6e-4); clarabel's default 1e-8)"),
+    p("qp.backend", "-", "1", 0.0, "QP solver of OCPs 43, 44, 55, 58: 0 clarabel (interior point); 1 dual active set (Goldfarb-Idnani 1983), warm-started from the previous sample's active set", "our choice (issue 14, CONTROLLER.md \"QP backends\")"),
     p("input_delay", "-", "1", 0.0, "samples between the controller's output and its application to the plant: 0 Gauss-Seidel master (controller, then plant), 1 Jacobi master (the plant steps on the previous exchange); with 1 the KI samples (eq. 47) use the input actually applied over the last period (the output before the last)", "our choice (co-simulation masters, issue 4)"),
     p("init.balance_link", "-", "1", 2.0, "the first previous HROV heave input FZ: 2 the model's static balance of the link at the reference sinkage (T_link of the model's soil closure at dz_r, link vertical); 1 the balance of the measured link force T_link cos(phi) cos(theta); 0 zero", "our choice (the scenario starts at the heave equilibrium); 2 by default: a Jacobi master's first step can come before any exchange (fmpy's simulate_ssp feeds zeros), and with the plastic soil closure a heave thrust ramped up from 0 at 3 N/step lets the MRT sink 0.16 m"),
     // f_hat support of OCPs 55/58 (eq. 52) and authority diagnostics (issue 11, items 4 and 5)
@@ -244,6 +246,8 @@ pub struct ControlParams {
     pub dmpc_share_mrt_plan: bool,
     pub qp_max_iter: u32,
     pub qp_tol: f64,
+    /// `qp.backend`: 0 clarabel, 1 active set ([`ControlParams::backend`]).
+    pub qp_backend: u32,
     pub input_delay: u32,
     pub init_balance_link: u8,
     pub fhat_per_stage: bool,
@@ -319,6 +323,7 @@ impl ControlParams {
             dmpc_share_mrt_plan: g("dmpc.share_mrt_plan") != 0.0,
             qp_max_iter: g("qp.max_iter").round().clamp(0.0, 1e6) as u32,
             qp_tol: g("qp.tol"),
+            qp_backend: g("qp.backend").round().clamp(0.0, 1e6) as u32,
             input_delay: g("input_delay").round().clamp(0.0, 10.0) as u32,
             init_balance_link: g("init.balance_link").round().clamp(0.0, 2.0) as u8,
             fhat_per_stage: g("lmpc.fhat_per_stage") != 0.0,
@@ -333,6 +338,17 @@ impl ControlParams {
             dmpc_sync_sway: g("dmpc.sync_sway") != 0.0,
             delay_predict: g("delay.predict").round().clamp(0.0, 10.0) as u32,
         }
+    }
+
+    /// The QP solver of `qp.backend` (clarabel for an invalid code, which `validate` refuses).
+    pub fn backend(&self) -> QpBackend {
+        QpBackend::from_code(self.qp_backend).unwrap_or_default()
+    }
+
+    /// The same parameters with the QP solver `backend`.
+    pub fn with_backend(mut self, backend: QpBackend) -> Self {
+        self.qp_backend = backend.code();
+        self
     }
 
     /// Check ranges; the message names the offending parameter.
@@ -372,6 +388,7 @@ impl ControlParams {
         if !(self.qp_tol.is_finite() && self.qp_tol > 0.0 && self.qp_tol < 1e-2) { return Err(format!("qp.tol must be in (0, 1e-2), got {}", self.qp_tol)); }
         if self.input_delay > 1 { return Err(format!("input_delay must be 0 or 1, got {}", self.input_delay)); }
         if self.qp_max_iter == 0 { return Err("qp.max_iter must be >= 1".into()); }
+        if QpBackend::from_code(self.qp_backend).is_none() { return Err(format!("qp.backend must be 0 (clarabel) or 1 (active set), got {}", self.qp_backend)); }
         if self.sqp_max > 20 { return Err(format!("lmpc.sqp_max must be in 0..=20, got {}", self.sqp_max)); }
         if !(self.sqp_tol.is_finite() && self.sqp_tol >= 0.0) { return Err(format!("lmpc.sqp_tol must be finite and >= 0, got {}", self.sqp_tol)); }
         if !(1..=100_000).contains(&self.diag_window) { return Err(format!("diag.window must be in 1..=100000, got {}", self.diag_window)); }

@@ -64,6 +64,9 @@ pub struct SingleRovController {
     tau_last: [f64; 4],
     plan: Option<Vec<Vec<f64>>>,
     pub fallbacks: u64,
+    /// The QPs' warm starts (planner, LMPC; empty with clarabel), kept for a restored snapshot.
+    #[serde(default)]
+    qp_warm: [Vec<u16>; 2],
 }
 
 /// The QPs and model matrices: derived from the parameters, never serialized.
@@ -87,6 +90,7 @@ impl Clone for SingleRovController {
             x_prev: self.x_prev,
             tau_last: self.tau_last,
             plan: self.plan.clone(),
+            qp_warm: self.qp_warm.clone(),
             fallbacks: self.fallbacks,
         }
     }
@@ -115,6 +119,7 @@ impl Cache {
             du_max: vec![c.dnu3_max[2]],
             max_iter: c.qp_max_iter,
             tol: c.qp_tol,
+            backend: c.backend(),
         });
         // LMPC state (u, v, r, w, z, z_r), tracked outputs (u, v, r, z - z_r) -> (0, 0, r_bar, 0):
         // cost 56's e_z. z_r is held over the horizon at z_r(t + T) (OCP 58's constant z_r): its
@@ -155,13 +160,23 @@ impl SingleRovController {
             tau_last: [0.0; 4],
             plan: None,
             fallbacks: 0,
+            qp_warm: Default::default(),
         }
     }
 
     /// One sample at time t with the measured state (u, v, r, w, z, psi): the input tau.
     pub fn step(&mut self, t: f64, x: &[f64; 6]) -> [f64; 4] {
-        let mut cache = self.cache.take().unwrap_or_else(|| Box::new(Cache::new(&self.p)));
+        let mut cache = self.cache.take().unwrap_or_else(|| {
+            let mut c = Box::new(Cache::new(&self.p));
+            c.planner.set_warm_start(&self.qp_warm[0]);
+            c.lmpc.set_warm_start(&self.qp_warm[1]);
+            c
+        });
         let tau = self.step_with(&mut cache, t, x);
+        for (w, c) in self.qp_warm.iter_mut().zip([cache.planner.warm_start(), cache.lmpc.warm_start()]) {
+            w.clear();
+            w.extend_from_slice(c);
+        }
         self.cache = Some(cache);
         tau
     }

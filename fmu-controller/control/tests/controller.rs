@@ -2,6 +2,7 @@
 //! snapshots (serde) and clones deterministically, reads its parameters from the one table.
 
 use rdmv_control::params::{default_of, param_table, ControlParams, Variant, CONTROL_PARAMS, MPC_OVERRIDES};
+use rdmv_control::qp::{status_usable, QpBackend};
 use rdmv_control::{Controller, Measured, Output};
 use rdmv_plant::{Case, Initial, Plant, PlantParams};
 
@@ -19,9 +20,13 @@ fn same(a: &Output, b: &Output) -> bool {
 }
 
 fn setup(variant: Variant) -> (Plant, Controller) {
+    setup_with(variant, ControlParams::defaults(variant).backend())
+}
+
+fn setup_with(variant: Variant, backend: QpBackend) -> (Plant, Controller) {
     let pp = PlantParams::default();
     let plant = Plant::new(pp.clone(), Case::OcdRan, 3, &Initial::from_params(&pp)).unwrap();
-    let c = Controller::new(variant, ControlParams::defaults(variant), pp).unwrap();
+    let c = Controller::new(variant, ControlParams::defaults(variant).with_backend(backend), pp).unwrap();
     (plant, c)
 }
 
@@ -53,21 +58,31 @@ fn invalid_parameters_are_refused() {
     assert!(Controller::new(Variant::Lmpc, p, PlantParams::default()).is_err());
 }
 
+/// With `qp.max_iter = 1` clarabel stops every QP with MaxIterations (7); the active set solves
+/// a QP whose working set needs at most one change from its warm start and stops the others
+/// with 7. Either way every unusable status is one counted fallback and one
+/// warning naming it, and the inputs stay within their box and increment bounds.
 #[test]
 fn forced_solver_failure_falls_back_to_bounded_inputs() {
-    for variant in [Variant::Lmpc, Variant::Mpc] {
-        let (mut plant, mut c) = setup(variant);
+    for (variant, backend) in [Variant::Lmpc, Variant::Mpc].into_iter().flat_map(|v| QpBackend::ALL.map(|b| (v, b))) {
+        let (mut plant, mut c) = setup_with(variant, backend);
         let p = c.params().clone();
         let mut last: Option<Output> = None;
+        let mut failed = 0;
         for k in 0..60 {
             if k == 20 {
-                c.set_qp_max_iter(1); // clarabel stops with MaxIterations
+                c.set_qp_max_iter(1);
             }
             let out = c.step(k as f64 * 0.05, &meas(&plant)).unwrap();
             if k >= 20 {
-                assert!(out.status.iter().all(|&s| s == 7), "{:?}", out.status);
-                assert_eq!(out.warnings.len(), 4, "{:?}", out.warnings);
-                assert!(out.warnings[2].contains("status 7"));
+                let bad: Vec<usize> = (0..4).filter(|&i| !status_usable(out.status[i])).collect();
+                assert!(bad.iter().all(|&i| out.status[i] == 7), "{backend:?}: {:?}", out.status);
+                if backend == QpBackend::Clarabel {
+                    assert_eq!(bad.len(), 4, "{:?}", out.status);
+                }
+                assert_eq!(out.warnings.len(), bad.len(), "{:?}", out.warnings);
+                assert!(out.warnings.iter().all(|w| w.contains("status 7")), "{:?}", out.warnings);
+                failed += bad.len() as u64;
             }
             for j in 0..3 {
                 assert!(out.tau2[j] >= p.tau2_min[j] && out.tau2[j] <= p.tau2_max[j]);
@@ -87,15 +102,23 @@ fn forced_solver_failure_falls_back_to_bounded_inputs() {
             plant.step(out.tau2, out.tau3, 0.05).unwrap();
             last = Some(out);
         }
-        assert_eq!(c.fallbacks(), 40 * 4);
-        assert_eq!(last.unwrap().fallbacks, 160);
+        assert_eq!(c.fallbacks(), failed);
+        assert_eq!(last.unwrap().fallbacks, failed);
+        // clarabel: all four QPs fail; the active set: the LMPC's OCPs 55/58 often need more than
+        // one change (70 of 160 QPs fail, OcdRan seed 3), the MPC's warm-started QPs never do
+        if backend == QpBackend::Clarabel || variant == Variant::Lmpc {
+            assert!(failed >= 40, "{variant:?} {backend:?}: only {failed} failures with qp.max_iter = 1");
+        }
+        println!("{variant:?} {backend:?}: {failed} fallbacks in 40 samples with qp.max_iter = 1");
     }
 }
 
+/// The active set's warm start (the last active sets) is part of the state: a restored or
+/// cloned controller's rebuilt QPs start from it, as the original's do.
 #[test]
 fn snapshot_and_clone_replay_bit_for_bit() {
-    for variant in [Variant::Lmpc, Variant::Mpc] {
-        let (mut plant, mut c) = setup(variant);
+    for (variant, backend) in [Variant::Lmpc, Variant::Mpc].into_iter().flat_map(|v| QpBackend::ALL.map(|b| (v, b))) {
+        let (mut plant, mut c) = setup_with(variant, backend);
         for k in 0..80 {
             let out = c.step(k as f64 * 0.05, &meas(&plant)).unwrap();
             plant.step(out.tau2, out.tau3, 0.05).unwrap();
@@ -110,7 +133,7 @@ fn snapshot_and_clone_replay_bit_for_bit() {
             let a = c.step(t, &m).unwrap();
             let b = restored.step(t, &m).unwrap();
             let d = cloned.step(t, &m).unwrap();
-            assert!(same(&a, &b) && same(&a, &d), "{variant:?} diverged at step {k}");
+            assert!(same(&a, &b) && same(&a, &d), "{variant:?} {backend:?} diverged at step {k}");
             plant.step(a.tau2, a.tau3, 0.05).unwrap();
             plant2.step(a.tau2, a.tau3, 0.05).unwrap();
         }
@@ -166,9 +189,10 @@ fn controller_md_documents_every_parameter() {
 /// `lmpc.sqp_max` per OCP and sample), deterministic and snapshot-safe, without fallbacks.
 #[test]
 fn per_stage_fhat_is_bounded_deterministic_and_reduces_to_held() {
+    for backend in QpBackend::ALL {
     let pp = PlantParams::default();
     let run = |per_stage: bool, sqp_max: u32, steps: usize| -> (Vec<Output>, Controller, Plant) {
-        let mut p = ControlParams::defaults(Variant::Lmpc);
+        let mut p = ControlParams::defaults(Variant::Lmpc).with_backend(backend);
         p.fhat_per_stage = per_stage;
         p.sqp_max = sqp_max;
         let mut plant = Plant::new(pp.clone(), Case::OcdRan, 3, &Initial::from_params(&pp)).unwrap();
@@ -197,8 +221,9 @@ fn per_stage_fhat_is_bounded_deterministic_and_reduces_to_held() {
         let m = meas(&plant);
         let t = k as f64 * 0.05;
         let (a, b, d) = (c.step(t, &m).unwrap(), restored.step(t, &m).unwrap(), cloned.step(t, &m).unwrap());
-        assert!(same(&a, &b) && same(&a, &d), "per stage: diverged at step {k}");
+        assert!(same(&a, &b) && same(&a, &d), "per stage, {backend:?}: diverged at step {k}");
         plant.step(a.tau2, a.tau3, 0.05).unwrap();
+    }
     }
 }
 

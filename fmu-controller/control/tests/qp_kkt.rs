@@ -1,5 +1,6 @@
-//! Each OCP's QP (43, 44, 55, 58): the solution satisfies its constraints and the KKT conditions
-//! on random instances; every clarabel status maps to a code and only Solved/AlmostSolved is usable.
+//! Each OCP's QP (43, 44, 55, 58), with each backend (`qp.backend`): the solution satisfies its
+//! constraints and the KKT conditions on random instances; every clarabel status maps to a code
+//! and only Solved/AlmostSolved is usable; an infeasible QP is reported as such by both.
 
 use clarabel::solver::SolverStatus;
 use nalgebra::{DMatrix, DVector};
@@ -8,7 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use rdmv_control::dmpc::PlanarDmpc;
 use rdmv_control::lmpc::{Lmpc, LmpcSpec};
 use rdmv_control::params::{ControlParams, Variant};
-use rdmv_control::qp::{status_code, status_usable, DenseQp, QpSolution};
+use rdmv_control::qp::{status_code, status_usable, DenseQp, Qp, QpBackend, QpSolution, QpSolver};
 use rdmv_control::Controller;
 use rdmv_plant::params::PlantParams;
 
@@ -33,9 +34,11 @@ fn check_kkt(name: &str, h: &DMatrix<f64>, q: &DVector<f64>, g: &DMatrix<f64>, h
 #[test]
 fn dmpc_qps_satisfy_constraints_and_kkt() {
     let p = ControlParams::defaults(Variant::Lmpc);
+    for backend in QpBackend::ALL {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     for (name, q, pp, r, um) in [("OCP 43", p.q_l1, p.p_l1, p.r_l1, p.dnu1_max), ("OCP 44", p.q_l3, p.p_l3, p.r_l3, p.dnu3_max)] {
-        let mut d = PlanarDmpc::new(p.n_l, p.t_l, q, pp, r, um, 200, p.qp_tol);
+        let mut d = PlanarDmpc::new(p.n_l, p.t_l, q, pp, r, um, 200, p.qp_tol).with_backend(backend);
+        assert_eq!(d.backend(), backend);
         let mut active = 0;
         for _ in 0..40 {
             let chi0 = [rng.random_range(-5.0..5.0), rng.random_range(-5.0..5.0), rng.random_range(-3.0..3.0),
@@ -54,11 +57,13 @@ fn dmpc_qps_satisfy_constraints_and_kkt() {
         }
         assert!(active > 0, "{name}: random instances never reached a bound: test too weak");
     }
+    }
 }
 
 #[test]
 fn lmpc_qps_satisfy_constraints_and_kkt() {
     let pl = PlantParams::default();
+    for backend in QpBackend::ALL {
     let mut rng = ChaCha8Rng::seed_from_u64(2);
     for variant in [Variant::Lmpc, Variant::Mpc] {
         let p = ControlParams::defaults(variant);
@@ -70,8 +75,8 @@ fn lmpc_qps_satisfy_constraints_and_kkt() {
         sel3[(0, 0)] = 1.0; sel3[(1, 1)] = 1.0; sel3[(2, 2)] = 1.0; sel3[(3, 4)] = 1.0;
         for speed_units in [true, false] {
             let specs = [
-                ("OCP 55", LmpcSpec { n: p.n_n, a: a2.clone(), b: b2.clone(), c: sel2.clone(), q: p.q_n2.to_vec(), p: p.p_n2.to_vec(), r: p.r_n2.to_vec(), r_speed_units: speed_units, u_min: p.tau2_min.to_vec(), u_max: p.tau2_max.to_vec(), du_max: p.dtau2_max.to_vec(), max_iter: 200, tol: p.qp_tol }),
-                ("OCP 58", LmpcSpec { n: p.n_n, a: a3.clone(), b: b3.clone(), c: sel3.clone(), q: vec![p.q_n3[0], p.q_n3[1], p.q_n3[2], p.q_z], p: vec![p.p_n3[0], p.p_n3[1], p.p_n3[2], p.p_z], r: p.r_n3.to_vec(), r_speed_units: speed_units, u_min: p.tau3_min.to_vec(), u_max: p.tau3_max.to_vec(), du_max: p.dtau3_max.to_vec(), max_iter: 200, tol: p.qp_tol }),
+                ("OCP 55", LmpcSpec { n: p.n_n, a: a2.clone(), b: b2.clone(), c: sel2.clone(), q: p.q_n2.to_vec(), p: p.p_n2.to_vec(), r: p.r_n2.to_vec(), r_speed_units: speed_units, u_min: p.tau2_min.to_vec(), u_max: p.tau2_max.to_vec(), du_max: p.dtau2_max.to_vec(), max_iter: 200, tol: p.qp_tol, backend }),
+                ("OCP 58", LmpcSpec { n: p.n_n, a: a3.clone(), b: b3.clone(), c: sel3.clone(), q: vec![p.q_n3[0], p.q_n3[1], p.q_n3[2], p.q_z], p: vec![p.p_n3[0], p.p_n3[1], p.p_n3[2], p.p_z], r: p.r_n3.to_vec(), r_speed_units: speed_units, u_min: p.tau3_min.to_vec(), u_max: p.tau3_max.to_vec(), du_max: p.dtau3_max.to_vec(), max_iter: 200, tol: p.qp_tol, backend }),
             ];
             for (name, spec) in specs {
                 let nx = spec.a.nrows();
@@ -101,6 +106,7 @@ fn lmpc_qps_satisfy_constraints_and_kkt() {
                 assert!(active > 0, "{name}: no increment bound active on random instances");
             }
         }
+    }
     }
 }
 
@@ -132,4 +138,29 @@ fn infeasible_qp_reports_primal_infeasible() {
     let sol = qp.solve(&h, &h, &DVector::from_element(1, 0.0), &DVector::from_row_slice(&[2.0, 1.0]));
     assert!(status_usable(sol.status));
     assert!((sol.x[0] - 0.0).abs() < 1e-6);
+    // both backends through the role
+    for backend in QpBackend::ALL {
+        let mut qp = Qp::new(backend, 1, &g, None, &h, 100, 1e-8);
+        let sol = qp.solve(&h, &DVector::from_element(1, 0.0), &DVector::from_row_slice(&[-1.0, -1.0]));
+        assert_eq!(sol.status, status_code(SolverStatus::PrimalInfeasible), "{backend:?}");
+        let sol = qp.solve(&h, &DVector::from_element(1, 0.0), &DVector::from_row_slice(&[2.0, 1.0]));
+        assert!(status_usable(sol.status) && sol.x[0].abs() < 1e-6, "{backend:?}");
+    }
+}
+
+/// H not positive definite: the active set refuses it with NumericalError (9), unusable, and
+/// recovers on the next valid H.
+#[test]
+fn active_set_refuses_an_indefinite_hessian() {
+    let g = DMatrix::from_row_slice(4, 2, &[1.0, 0.0, 0.0, 1.0, -1.0, 0.0, 0.0, -1.0]);
+    let hb = DVector::from_element(4, 1.0);
+    let good = DMatrix::from_row_slice(2, 2, &[2.0, 0.5, 0.5, 1.0]);
+    let mut qp = Qp::new(QpBackend::ActiveSet, 2, &g, None, &good, 100, 1e-9);
+    for bad in [DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]), DMatrix::zeros(2, 2), DMatrix::from_row_slice(2, 2, &[1.0, f64::NAN, f64::NAN, 1.0])] {
+        let sol = qp.solve(&bad, &DVector::from_element(2, 1.0), &hb);
+        assert_eq!(sol.status, status_code(SolverStatus::NumericalError));
+        assert!(!status_usable(sol.status));
+    }
+    let sol = qp.solve(&good, &DVector::from_row_slice(&[1.0, -3.0]), &hb);
+    assert_eq!(sol.status, 1);
 }
