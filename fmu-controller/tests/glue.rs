@@ -149,11 +149,16 @@ fn mpc_fmu_closed_loop_is_the_crates_closed_loop_bit_for_bit() {
     check_against_direct::<Mpc>(Variant::Mpc);
 }
 
+/// With each QP backend (`qp.backend`): the active set's warm start is in the FMU state.
 #[test]
 fn fmu_state_restore_mid_run_continues_bit_for_bit() {
+    for backend in [0.0, 1.0] {
     let p = PlantDrv::new(Case::OcdRan, 0.0);
     let c = Ctl::<Lmpc>::new(false);
-    c.d.init(0.0);
+    assert_eq!(c.d.setup(0.0), OK);
+    assert_eq!(c.set_param("qp.backend", backend), OK);
+    assert_eq!(c.d.enter(), OK);
+    assert_eq!(c.d.exit(), OK, "{:#?}", c.d.logs());
     let n = 60;
     for k in 0..n {
         gs_step(&p, &c, k as f64 * T_N, T_N);
@@ -177,18 +182,21 @@ fn fmu_state_restore_mid_run_continues_bit_for_bit() {
         assert_eq!(p.d.set_state(sp), OK);
         assert_eq!(c.d.set_state(s), OK, "{:#?}", c.d.logs());
         let again = run(n);
-        assert_eq!(first, again, "the restored run differs");
+        assert_eq!(first, again, "qp.backend {backend}: the restored run differs");
     }
     p.d.free_state(sp);
     c.d.free_state(sc);
     c.d.free_state(sc2);
+    }
 }
 
 #[test]
 fn forced_qp_failure_falls_back_to_bounded_inputs_with_warnings() {
+    for backend in [0.0, 1.0] {
     let p = PlantDrv::new(Case::NoOcdRan, 0.0);
     let c = Ctl::<Lmpc>::new(false);
     assert_eq!(c.d.setup(0.0), OK);
+    assert_eq!(c.set_param("qp.backend", backend), OK);
     assert_eq!(c.set_param("qp.max_iter", 1.0), OK);
     assert_eq!(c.d.enter(), OK);
     assert_eq!(c.d.exit(), OK, "{:#?}", c.d.logs());
@@ -211,12 +219,13 @@ fn forced_qp_failure_falls_back_to_bounded_inputs_with_warnings() {
     assert!(warned_steps > 0);
     let w: Vec<_> = c.d.logs().into_iter().filter(|r| r.status == WARNING && r.message.contains("failed with status")).collect();
     assert!(!w.is_empty(), "QP failures are logged as warnings (logging off)");
-    println!("max_iter = 1: {fallbacks} fallbacks in 100 samples, {} warning lines, e.g. {:?}", w.len(), w[0].message);
+    println!("qp.backend {backend}, max_iter = 1: {fallbacks} fallbacks in 100 samples, {} warning lines, e.g. {:?}", w.len(), w[0].message);
+    }
 }
 
 #[test]
 fn bad_parameters_are_refused_at_exit_initialization_naming_the_parameter() {
-    for (name, v) in [("N_n", 0.0), ("N_l", 0.0), ("T_n", 0.0), ("T_n", -0.05), ("T_l", -1.0), ("qp.max_iter", 0.0)] {
+    for (name, v) in [("N_n", 0.0), ("N_l", 0.0), ("T_n", 0.0), ("T_n", -0.05), ("T_l", -1.0), ("qp.max_iter", 0.0), ("qp.backend", 2.0)] {
         let c = Ctl::<Lmpc>::new(false);
         assert_eq!(c.d.setup(0.0), OK);
         assert_eq!(c.set_param(name, v), OK, "{name} is settable before initialization");
