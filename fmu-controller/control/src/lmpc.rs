@@ -119,11 +119,15 @@ impl Lmpc {
         // torque -> r -> delta one period later; FZ: thrust -> w -> z) is left out of cost 53/56,
         // which penalizes dU(i) for i <= N-2 only: H is singular there and the OCP's optimal set
         // a segment along U(N-1)_j, on which nothing else depends (U(N-1)_j = U(N-2)_j is always
-        // feasible and costs nothing). The point that holds the input is selected by the
-        // channel's increment weight on dU(N-1)_j: H strictly positive definite (the active-set
-        // backend needs it), the same optimal value and U(0..N-2) (CONTROLLER.md, "QP backends").
+        // feasible and costs nothing). For the active set, which needs H strictly positive
+        // definite, the point that holds the input is selected by the channel's increment weight
+        // on dU(N-1)_j: the same optimal value and U(0..N-2). clarabel (interior point) solves
+        // the singular H as printed and picks a point of the segment itself; giving it the hold
+        // term too changed its closed loop only in the 5th digit under Gauss-Seidel, but moved
+        // the Jacobi loop near its stability margin (OcdRan seed 2 no longer left the path), so
+        // clarabel's QPs stay as they were (CONTROLLER.md, "QP backends").
         let free: Vec<usize> = (0..nu).filter(|&j| h[((n - 1) * nu + j, (n - 1) * nu + j)] == 0.0).collect();
-        if !free.is_empty() {
+        if spec.backend == QpBackend::ActiveSet && !free.is_empty() {
             let mut extra = DMatrix::zeros(free.len(), nv);
             for (r, &j) in free.iter().enumerate() {
                 extra.row_mut(r).copy_from(&d_all.row((n - 1) * nu + j));
