@@ -6,7 +6,7 @@
 //! file holds each OCP's G once and per sample H, q, h, our x, solve time and iterations. Then
 //! every recorded QP is re-solved, per OCP and backend: clarabel (built once per OCP, H's
 //! pattern, as in the controller), the active set warm-started from the previous sample's
-//! active set (as in the controller), cold (no warm start, H's factorization cached), and fresh
+//! active set as it was (no shift: the controller's OCPs 55/58 shift it by one stage), cold (no warm start, H's factorization cached), and fresh
 //! (a new solver per QP: G's rows and H's Cholesky each time, what a one-shot call does).
 //! Medians go to stdout and to `out.bin.rust.csv` (read by the Python script).
 //!
@@ -91,13 +91,15 @@ fn main() {
     println!("{} QPs of {duration} s (qp.backend {}, LMPC, OcdRan seed 1) written to {out} ({} bytes)", 4 * qps[0].len(), backend.name(), f.len());
     // re-solve: per OCP and mode, median seconds and iterations
     let mut csv = String::from("ocp,mode,median_us,median_iterations,max_iterations,max_x_diff\n");
-    println!("| OCP | n x m | in the run ({}) | clarabel | active set, warm | active set, cold | active set, fresh | iterations warm / cold (median, max) |", backend.name());
+    println!("| OCP | n x m | in the run ({}; iterations median / max) | clarabel | active set, warm | active set, cold | active set, fresh | iterations warm / cold (median, max) |", backend.name());
     println!("|---|---|---|---|---|---|---|---|");
     for (i, list) in qps.iter().enumerate() {
         let g = list[0].g.as_ref().clone();
         let (m, n) = g.shape();
         let pattern = list.iter().fold(DMatrix::<f64>::zeros(n, n), |a, q| a + q.h.abs());
         let run_med = median(list.iter().map(|q| q.solution.seconds).collect());
+        let run_it = median(list.iter().map(|q| q.solution.iterations as f64).collect());
+        let run_itmax = list.iter().map(|q| q.solution.iterations).max().unwrap_or(0);
         let mut cells = Vec::new();
         let mut its = Vec::new();
         for mode in ["clarabel", "warm", "cold", "fresh"] {
@@ -127,7 +129,7 @@ fn main() {
                 its.push(format!("{im} / {itmax}"));
             }
         }
-        println!("| {} | {n} x {m} | {:.1} us | {} | {} |", OCPS[i], run_med * 1e6, cells.join(" | "), its.join(", "));
+        println!("| {} | {n} x {m} | {:.1} us ({run_it} / {run_itmax}) | {} | {} |", OCPS[i], run_med * 1e6, cells.join(" | "), its.join(", "));
     }
     std::fs::write(format!("{out}.rust.csv"), csv).unwrap();
     println!("medians written to {out}.rust.csv");
