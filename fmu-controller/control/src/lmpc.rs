@@ -5,7 +5,7 @@
 //! The nominal MPC uses the same OCP with f_hat replaced by the nominal g of eq. 78.
 
 use crate::condense::{condense, gtwg, Condensed};
-use crate::qp::{DenseQp, QpSolution};
+use crate::qp::{Qp, QpBackend, QpSolution, QpSolver};
 use nalgebra::{DMatrix, DVector};
 
 /// Setup of one tracking OCP.
@@ -26,8 +26,10 @@ pub struct LmpcSpec {
     pub u_max: Vec<f64>,
     pub du_max: Vec<f64>,
     pub max_iter: u32,
-    /// clarabel's gap and feasibility tolerance.
+    /// clarabel's gap and feasibility tolerance (the active set's accepted violation).
     pub tol: f64,
+    /// The QP solver (`qp.backend`).
+    pub backend: QpBackend,
 }
 
 impl LmpcSpec {
@@ -48,6 +50,7 @@ impl LmpcSpec {
             du_max: p.dtau2_max.to_vec(),
             max_iter: p.qp_max_iter,
             tol: p.qp_tol,
+            backend: p.backend(),
         }
     }
 
@@ -68,6 +71,7 @@ impl LmpcSpec {
             du_max: p.dtau3_max.to_vec(),
             max_iter: p.qp_max_iter,
             tol: p.qp_tol,
+            backend: p.backend(),
         }
     }
 }
@@ -78,9 +82,11 @@ pub struct Lmpc {
     pub r_eff: Vec<f64>,
     cd: Condensed,
     h: DMatrix<f64>,
+    /// The penalized increments dU(i)_j as rows over U, and their (stage i, channel j).
     d_pen: DMatrix<f64>,
+    pen_rows: Vec<(usize, usize)>,
     g: DMatrix<f64>,
-    qp: DenseQp,
+    qp: Qp,
 }
 
 impl Lmpc {
@@ -105,9 +111,32 @@ impl Lmpc {
             }
         }
         d_pen.copy_from(&d_all.rows(0, npen * nu));
+        let mut pen_rows: Vec<(usize, usize)> = (0..npen * nu).map(|k| (k / nu, k % nu)).collect();
         let w: Vec<f64> = (0..n).flat_map(|i| if i + 1 == n { spec.p.clone() } else { spec.q.clone() }).collect();
         let rbar: Vec<f64> = (0..npen * nu).map(|k| r_eff[k % nu]).collect();
-        let h = (gtwg(&cd.gamma, &w) + gtwg(&d_pen, &rbar)) * 2.0;
+        let mut h = (gtwg(&cd.gamma, &w) + gtwg(&d_pen, &rbar)) * 2.0;
+        // A channel whose last input U(N-1)_j reaches no tracked output within the horizon (TN2:
+        // torque -> r -> delta one period later; FZ: thrust -> w -> z) is left out of cost 53/56,
+        // which penalizes dU(i) for i <= N-2 only: H is singular there and the OCP's optimal set
+        // a segment along U(N-1)_j, on which nothing else depends (U(N-1)_j = U(N-2)_j is always
+        // feasible and costs nothing). For the active set, which needs H strictly positive
+        // definite, the point that holds the input is selected by the channel's increment weight
+        // on dU(N-1)_j: the same optimal value and U(0..N-2). clarabel (interior point) solves
+        // the singular H as printed and picks a point of the segment itself; giving it the hold
+        // term too changed its closed loop only in the 5th digit under Gauss-Seidel, but moved
+        // the Jacobi loop near its stability margin (OcdRan seed 2 no longer left the path), so
+        // clarabel's QPs stay as they were (CONTROLLER.md, "QP backends").
+        let free: Vec<usize> = (0..nu).filter(|&j| h[((n - 1) * nu + j, (n - 1) * nu + j)] == 0.0).collect();
+        if spec.backend == QpBackend::ActiveSet && !free.is_empty() {
+            let mut extra = DMatrix::zeros(free.len(), nv);
+            for (r, &j) in free.iter().enumerate() {
+                extra.row_mut(r).copy_from(&d_all.row((n - 1) * nu + j));
+                pen_rows.push((n - 1, j));
+            }
+            let wx: Vec<f64> = free.iter().map(|&j| r_eff[j]).collect();
+            h += gtwg(&extra, &wx) * 2.0;
+            d_pen = DMatrix::from_fn(pen_rows.len(), nv, |r, c| if r < npen * nu { d_pen[(r, c)] } else { extra[(r - npen * nu, c)] });
+        }
         // G = [I; -I; D; -D] with D the increment rows i = 1..N-1: the increment from the applied
         // input (i = 0) bounds U(0) alone, so it is merged into U(0)'s box rows (same feasible set,
         // 2 nu rows fewer)
@@ -119,12 +148,22 @@ impl Lmpc {
         g.view_mut((2 * nv + ninc, 0), (ninc, nv)).copy_from(&(-d_all.rows(nu, ninc)));
         // H is constant: its own nonzeros are the pattern (with the diagonal A, B of eqs. 28-29
         // the input channels decouple, H is block diagonal per channel after permutation)
-        let qp = DenseQp::with_pattern(nv, &g, Some(&h), spec.max_iter, spec.tol);
-        Self { spec, r_eff, cd, h, d_pen, g, qp }
+        let qp = Qp::new(spec.backend, nv, &g, Some(&h), &h, spec.max_iter, spec.tol);
+        Self { spec, r_eff, cd, h, d_pen, pen_rows, g, qp }
     }
 
     pub fn nu(&self) -> usize {
         self.spec.b.ncols()
+    }
+
+    /// The QP's warm-start state (its active set; empty for clarabel), for the caller's snapshot.
+    pub fn warm_start(&self) -> &[u16] {
+        self.qp.warm_start()
+    }
+
+    /// Restore the QP's warm-start state (from a snapshot).
+    pub fn set_warm_start(&mut self, rows: &[u16]) {
+        self.qp.set_warm_start(rows);
     }
 
     /// The previous input projected onto the input box (keeps the QP feasible: U = u_prev is).
@@ -157,11 +196,9 @@ impl Lmpc {
             *v *= if i + 1 == n { self.spec.p[k % ny] } else { self.spec.q[k % ny] };
         }
         let mut q = self.cd.gamma.transpose() * e0 * 2.0;
-        if n > 1 {
-            let mut rd0 = DVector::zeros((n - 1) * nu);
-            for j in 0..nu {
-                rd0[j] = self.r_eff[j] * up[j];
-            }
+        if !self.pen_rows.is_empty() {
+            // dU(0) = U(0) - U(-1): its rows carry the previous input
+            let rd0 = DVector::from_iterator(self.pen_rows.len(), self.pen_rows.iter().map(|&(i, j)| if i == 0 { self.r_eff[j] * up[j] } else { 0.0 }));
             q -= self.d_pen.transpose() * rd0 * 2.0;
         }
         // rows as in `new`: box (U(0)'s intersected with |U(0) - U(-1)| <= dU_max), then the
@@ -187,7 +224,7 @@ impl Lmpc {
     /// Solve OCP 55/58; returns the input plan U(0..N) and the raw solution.
     pub fn solve(&mut self, x0: &[f64], f_hat: &[f64], y_ref: &[f64], u_prev: &[f64]) -> (Vec<Vec<f64>>, QpSolution) {
         let (q, hb) = self.linear_terms(x0, f_hat, y_ref, u_prev);
-        let sol = self.qp.solve(&self.h, &self.h, &q, &hb);
+        let sol = self.qp.solve(&self.h, &q, &hb);
         let nu = self.nu();
         let plan = (0..self.spec.n).map(|i| sol.x[i * nu..(i + 1) * nu].to_vec()).collect();
         (plan, sol)
@@ -198,7 +235,7 @@ impl Lmpc {
     pub fn solve_stages(&mut self, x0: &[f64], f_stages: &[Vec<f64>], y_ref: &[f64], u_prev: &[f64]) -> (Vec<Vec<f64>>, QpSolution) {
         let fs = DVector::from_iterator(f_stages.len() * self.spec.a.nrows(), f_stages.iter().flat_map(|f| f.iter().copied()));
         let (q, hb) = self.linear_terms_offset(x0, &self.cd.psi_stage * fs, y_ref, u_prev);
-        let sol = self.qp.solve(&self.h, &self.h, &q, &hb);
+        let sol = self.qp.solve(&self.h, &q, &hb);
         let nu = self.nu();
         let plan = (0..self.spec.n).map(|i| sol.x[i * nu..(i + 1) * nu].to_vec()).collect();
         (plan, sol)
