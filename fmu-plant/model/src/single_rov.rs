@@ -1,6 +1,6 @@
 //! Section 4.1 (Table 2): the degenerate case, a single ROV (the HROV without the two-force
 //! member) under the ocean current. Plain Rust physics of the `rdmv_single_rov` FMU and of the
-//! controller crate's cross-check loop (`rdmv_control::single_rov::run`).
+//! controller crate's cross-check loop (`rdmv-control`'s tests/common/single_rov.rs).
 //!
 //! Our choices (the paper gives neither the ROV of [38] nor its references; MODEL.md, "Single
 //! ROV"):
