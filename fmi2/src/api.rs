@@ -15,7 +15,7 @@ use crate::instance::{fnv1a, guard, instance, panic_message, retire, slice, slic
 use crate::logging::{cstring, log_without_instance, Logger};
 use crate::model::{Model, Severity, StepOutcome};
 use crate::state::{self, State};
-use model_description::{BaseType, Causality};
+use model_description::{BaseType, Causality, Type, Variable};
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -236,6 +236,24 @@ fn check_set<M: Model>(inst: &Instance<M>, vrs: &[fmi2ValueReference], ty: BaseT
     Ok(())
 }
 
+/// `Ok` if `x` lies in the variable's declared `[min, max]` (FMI 2.0, 2.2.7: a value outside
+/// is not allowed), else the refusal quoting the value given.
+fn in_range<T: PartialOrd + Copy + std::fmt::Display>(k: usize, v: &Variable, x: T, min: Option<T>, max: Option<T>) -> Result<(), String> {
+    let below = min.is_some_and(|m| x < m);
+    let above = max.is_some_and(|m| x > m);
+    if below || above {
+        let end = |e: Option<T>| e.map_or_else(|| "none".to_string(), |e| e.to_string());
+        return Err(format!(
+            "value[{k}] = {x} for \"{}\" (vr {}) is outside its declared range min = {}, max = {}; value unchanged",
+            v.name,
+            v.value_reference,
+            end(min),
+            end(max)
+        ));
+    }
+    Ok(())
+}
+
 macro_rules! getter {
     ($name:ident, $fname:literal, $cty:ty, $base:ident, $field:ident, $conv:expr) => {
         #[doc = concat!("`", $fname, "`: the values of `nvr` variables of this base type (in initialization mode")]
@@ -301,9 +319,12 @@ pub unsafe fn set_real<M: Model>(
         let vals = slice(value, nvr, "value")?;
         check_set(inst, vrs, BaseType::Real)?;
         for (k, (r, x)) in vrs.iter().zip(vals).enumerate() {
+            let v = &inst.md.variables[*r as usize];
             if !x.is_finite() {
-                let name = &inst.md.variables[*r as usize].name;
-                return Err(format!("value[{k}] = {x} for \"{name}\" (vr {r}) is not finite; value unchanged"));
+                return Err(format!("value[{k}] = {x} for \"{}\" (vr {r}) is not finite; value unchanged", v.name));
+            }
+            if let Type::Real { min, max, .. } = v.ty {
+                in_range(k, v, *x, min, max)?;
             }
         }
         for (r, x) in vrs.iter().zip(vals) {
@@ -326,6 +347,12 @@ pub unsafe fn set_integer<M: Model>(
         let vrs = slice(vr, nvr, "vr")?;
         let vals = slice(value, nvr, "value")?;
         check_set(inst, vrs, BaseType::Integer)?;
+        for (k, (r, x)) in vrs.iter().zip(vals).enumerate() {
+            let v = &inst.md.variables[*r as usize];
+            if let Type::Integer { min, max, .. } = v.ty {
+                in_range(k, v, *x, min, max)?;
+            }
+        }
         for (r, x) in vrs.iter().zip(vals) {
             inst.values.integer[*r as usize] = *x;
         }

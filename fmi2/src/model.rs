@@ -4,7 +4,7 @@
 //! state machine, logging and FMU-state handling; a model only reads its
 //! parameters and inputs from [`Values`] and writes its outputs back.
 
-use model_description::ModelDescription;
+use model_description::{BaseType, ModelDescription};
 use serde::{de::DeserializeOwned, Serialize};
 
 /// Every variable's current value, indexed by value reference.
@@ -22,6 +22,26 @@ pub struct Values {
     pub boolean: Vec<bool>,
     /// The String values.
     pub string: Vec<String>,
+}
+
+impl Values {
+    /// The value of variable `vr` of base type `ty` as a number: a Real as it is, an Integer
+    /// (or Enumeration) converted, a Boolean as 0 or 1; NaN for a String. For models that
+    /// read typed parameters by one numeric lookup.
+    pub fn number(&self, ty: BaseType, vr: usize) -> f64 {
+        match ty {
+            BaseType::Real => self.real[vr],
+            BaseType::Integer => self.integer[vr] as f64,
+            BaseType::Boolean => f64::from(u8::from(self.boolean[vr])),
+            BaseType::String => f64::NAN,
+        }
+    }
+
+    /// The value of the variable named `name` of `md` as a number ([`Values::number`]),
+    /// `None` if `md` has no such variable.
+    pub fn number_of(&self, md: &ModelDescription, name: &str) -> Option<f64> {
+        md.variable(name).map(|v| self.number(v.base_type(), v.value_reference as usize))
+    }
 }
 
 /// Severity of a log message (maps to fmi2Status).

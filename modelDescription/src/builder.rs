@@ -46,6 +46,7 @@ impl Builder {
                 log_categories: standard_log_categories(),
                 capabilities: CoSimCapabilities::default(),
                 default_experiment: DefaultExperiment::default(),
+                direct_feedthrough: false,
                 variables: Vec::new(),
             },
         }
@@ -81,6 +82,13 @@ impl Builder {
     /// DefaultExperiment: start, optional stop, communication step size.
     pub fn default_experiment(&mut self, start: f64, stop: Option<f64>, step: f64) -> &mut Self {
         self.md.default_experiment = DefaultExperiment { start_time: start, stop_time: stop, tolerance: None, step_size: step };
+        self
+    }
+
+    /// Whether outputs depend on inputs set at the same communication point (default false:
+    /// see [`ModelDescription::direct_feedthrough`]).
+    pub fn direct_feedthrough(&mut self, yes: bool) -> &mut Self {
+        self.md.direct_feedthrough = yes;
         self
     }
 
@@ -141,6 +149,18 @@ impl Builder {
         self
     }
 
+    /// Sets min and/or max of a Real variable added before (`None` leaves that end open).
+    pub fn bounds(&mut self, vr: u32, lo: Option<f64>, hi: Option<f64>) -> &mut Self {
+        match &mut self.md.variables[vr as usize].ty {
+            Type::Real { min, max, .. } => {
+                *min = lo;
+                *max = hi;
+            }
+            _ => panic!("bounds() on a non-Real variable"),
+        }
+        self
+    }
+
     /// Sets min and max of an Integer variable added before.
     pub fn range_integer(&mut self, vr: u32, lo: i32, hi: i32) -> &mut Self {
         match &mut self.md.variables[vr as usize].ty {
@@ -161,6 +181,19 @@ impl Builder {
     /// An Integer parameter (initial exact).
     pub fn parameter_integer(&mut self, name: &str, start: i32, description: &str, variability: Variability) -> u32 {
         self.add(name, description, Causality::Parameter, variability, None, Type::Integer { start: Some(start), min: None, max: None })
+    }
+
+    /// A fixed Integer parameter whose values name items (name, value, description): what an
+    /// Enumeration says, for importers that ignore Enumerations (the FMI Library's masters).
+    /// `min`/`max` span the values; the description lists them as `value = name (what)`, e.g.
+    /// `"Disturbance case: 0 = NoOcdRan (no current), 1 = Ocd (current)"`.
+    pub fn parameter_integer_items(&mut self, name: &str, start: i32, description: &str, items: &[(&str, i32, &str)]) -> u32 {
+        let list = items.iter().map(|(n, v, d)| if d.is_empty() { format!("{v} = {n}") } else { format!("{v} = {n} ({d})") }).collect::<Vec<_>>();
+        let vr = self.parameter_integer(name, start, &format!("{description}: {}", list.join(", ")), Variability::Fixed);
+        let lo = items.iter().map(|i| i.1).min().unwrap_or(start);
+        let hi = items.iter().map(|i| i.1).max().unwrap_or(start);
+        self.range_integer(vr, lo, hi);
+        vr
     }
 
     /// A Boolean parameter (initial exact).

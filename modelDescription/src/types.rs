@@ -237,6 +237,12 @@ pub struct ModelDescription {
     pub capabilities: CoSimCapabilities,
     /// DefaultExperiment.
     pub default_experiment: DefaultExperiment,
+    /// Whether an output can depend on an input set at the same communication point. `false`
+    /// (the default, and the case of a co-simulation FMU whose outputs are those its last
+    /// `fmi2DoStep` computed): every `ModelStructure/Outputs/Unknown` says so with
+    /// `dependencies=""`. `true`: the attribute is left out, which by the standard means that
+    /// each output depends on every input, and a master must order the calls accordingly.
+    pub direct_feedthrough: bool,
     /// In value-reference order: `variables[i].value_reference == i`.
     pub variables: Vec<Variable>,
 }

@@ -199,8 +199,11 @@ impl ModelDescription {
         let outputs: Vec<usize> = self.outputs().map(index).collect();
         if !outputs.is_empty() {
             x.push_str("    <Outputs>\n");
+            // no direct feedthrough: an output depends on none of the inputs set at the same
+            // communication point (FMI 2.0, 2.2.8: an empty list)
+            let deps = if self.direct_feedthrough { "" } else { " dependencies=\"\"" };
             for i in outputs {
-                let _ = writeln!(x, "      <Unknown index=\"{i}\"/>");
+                let _ = writeln!(x, "      <Unknown index=\"{i}\"{deps}/>");
             }
             x.push_str("    </Outputs>\n");
         }
