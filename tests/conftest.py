@@ -63,3 +63,11 @@ def pytest_generate_tests(metafunc):
 def all_fmus(request) -> list[Path]:
     """Every .fmu under test, for tests that need several at once."""
     return fmu_files(request.config)
+
+
+@pytest.fixture(autouse=True)
+def _fmpy_log_proxy_stays_valid():
+    """After each test, fmpy's native log proxy targets a live callback (fmi_log.reanchor)."""
+    yield
+    from fmi_log import reanchor
+    reanchor()

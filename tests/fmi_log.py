@@ -53,3 +53,16 @@ class Log:
 
     def problems(self, min_status: int = 1) -> list[Record]:
         return [r for r in self.records if r.status >= min_status]
+
+
+_anchor: Log | None = None
+
+
+def reanchor() -> None:
+    """Point fmpy's proxy at a Log that lives until the next call. The proxy keeps one target
+    per process, the logger of the latest callbacks given to `addLoggerProxy`; fmpy's
+    `simulate_fmu(logger=...)` makes that a callback object it frees when it returns, so any
+    later instance created with fmpy's default callbacks (whose logger is the proxy itself)
+    would log into freed memory: a crash of the test process, not of an FMU."""
+    global _anchor
+    _anchor = Log()

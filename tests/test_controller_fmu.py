@@ -18,6 +18,7 @@ import pytest
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import FMU2Slave
 from fmi_log import Log
+from rdmv_cosim.fmu import integer_items
 
 CONTROLLERS = ("rdmv_lmpc", "rdmv_mpc")
 DURATION = 150.0
@@ -50,9 +51,10 @@ class Fmu:
     def names(self, causality: str) -> list[str]:
         return [v.name for v in self.md.modelVariables if v.causality == causality]
 
-    def enum_value(self, type_name: str, item: str) -> int:
-        t = next(t for t in self.md.typeDefinitions if t.name == type_name)
-        return int(next(i.value for i in t.items if i.name == item))
+    def item_value(self, name: str, item: str) -> int:
+        """The code of a named value of the Integer choice parameter `name` (the FMUs list them
+        in its description as `code = Name`, rdmv_cosim.fmu.integer_items)."""
+        return integer_items(self.vars[name])[item]
 
     def start(self, log: Log, params: dict, t0: float = 0.0) -> FMU2Slave:
         s = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir, modelIdentifier=self.md.coSimulation.modelIdentifier,
@@ -63,6 +65,8 @@ class Fmu:
             var = self.vars[k]
             if var.type in ("Integer", "Enumeration"):
                 s.setInteger([var.valueReference], [int(v)])
+            elif var.type == "Boolean":
+                s.setBoolean([var.valueReference], [bool(v)])
             else:
                 s.setReal([var.valueReference], [float(v)])
         s.enterInitializationMode()
@@ -128,7 +132,7 @@ def run_loop(fmus: dict[str, Fmu], ctrl_name: str, master: str, case: str = "NoO
     log = Log()
     p = ctrl_s = None
     try:
-        p = plant.start(log, {"case": plant.enum_value("Case", case), "seed": 1})
+        p = plant.start(log, {"case": plant.item_value("case", case), "seed": 1})
         # a Jacobi master tells the controller of its one-sample delay (input_delay = 1, README
         # "Co-simulation"; issue 11: the default DMPC reading relies on the compensation)
         c = ctrl_s = ctrl.start(log, {"input_delay": 1.0} if master == "jacobi" else {})
@@ -264,7 +268,7 @@ def test_a_step_that_skips_samples_warns_once_with_logging_off(fmus, ctrl):
     plant, c_fmu = fmus["rdmv_plant"], fmus[ctrl]
     w = wire(plant, c_fmu)
     log = Log()
-    p = plant.start(log, {"case": plant.enum_value("Case", "NoOcdRan")})
+    p = plant.start(log, {"case": plant.item_value("case", "NoOcdRan")})
     c = c_fmu.start(log, {})
     try:
         h = 0.1
@@ -300,7 +304,7 @@ def test_authority_outputs_and_the_saturation_warning(fmus, ctrl):
         return  # the MPC's path loss on the paper's path is item 1's subject, not tested here
     w = wire(plant, c_fmu)
     log = Log()
-    p = plant.start(log, {"case": plant.enum_value("Case", "OcdRan"), "seed": 1})
+    p = plant.start(log, {"case": plant.item_value("case", "OcdRan"), "seed": 1})
     c = c_fmu.start(log, {"ref.omega": 0.08})
     vrs = [c_fmu.vars[n].valueReference for n in AUTHORITY]
     tn_max = 0.0

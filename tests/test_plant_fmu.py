@@ -30,6 +30,7 @@ from fmpy.fmi2 import (
 from fmpy.logging import addLoggerProxy
 
 from conftest import ROOT
+from rdmv_cosim.fmu import integer_items
 
 INPUTS = ["tau2.FX", "tau2.FY", "tau2.TN", "tau3.FX", "tau3.FY", "tau3.FZ", "tau3.TN"]
 CONTRACT = [
@@ -154,7 +155,11 @@ def test_the_coupling_contract_is_in_the_description(plant_fmu, outputs):
         assert by_name[n].causality == "input" and by_name[n].type == "Real", n
     for n in CONTRACT:
         assert n in outputs, n
-    assert by_name["case"].type == "Enumeration" and by_name["seed"].type == "Integer"
+    # Integers (masters on the FMI Library ignore Enumerations), with their ranges and names
+    assert by_name["case"].type == "Integer" and by_name["seed"].type == "Integer"
+    assert (by_name["case"].min, by_name["case"].max) == ("0", "3")
+    assert integer_items(by_name["case"]) == {"NoOcdRan": 0, "Ocd": 1, "OcdRan": 2, "OcdRanGs": 3}
+    assert integer_items(by_name["integrator"]) == {"discrete": 0, "rk4": 1}
 
 
 @pytest.mark.parametrize("case", list(CASES))
@@ -187,24 +192,26 @@ def test_150_s_with_an_input_signal_match_the_rust_model(plant_fmu, outputs, tra
 
 
 @pytest.mark.parametrize(
-    "name,value,expect",
+    "name,value,call,expect",
     [
-        ("m1", 0.0, "m1"),
-        ("m2", -1.0, "m2"),
-        ("L1", 0.0, "L1"),
-        ("substep", 0.1, "substep"),
-        ("case", 9, "case = 9"),
-        ("seed", -4, "seed = -4"),
-        ("integrator", 3, "integrator = 3"),
+        # at an open end (m1 > 0: declared min 0) or across parameters: at initialization
+        ("m1", 0.0, "fmi2ExitInitializationMode", "m1 = 0"),
+        ("L1", 0.0, "fmi2ExitInitializationMode", "L1 = 0"),
+        ("substep", 0.1, "fmi2ExitInitializationMode", "substep = 0.1"),
+        # outside the declared min/max: refused by the setter itself, quoting the value given
+        ("m2", -1.0, "fmi2SetReal", '-1 for "m2"'),
+        ("case", 9, "fmi2SetInteger", '9 for "case"'),
+        ("seed", -4, "fmi2SetInteger", '-4 for "seed"'),
+        ("integrator", 3, "fmi2SetInteger", '3 for "integrator"'),
     ],
 )
-def test_bad_parameters_fail_at_initialization_with_a_logged_message(plant_fmu, outputs, name, value, expect):
+def test_bad_parameters_are_refused_with_a_logged_message(plant_fmu, outputs, name, value, call, expect):
     log = Recorder()
     with pytest.raises(FMICallException) as err:
         simulate_fmu(str(plant_fmu), stop_time=1.0, output_interval=H, start_values={name: value}, logger=log)
-    assert "fmi2ExitInitializationMode" in str(err.value), err.value
+    assert call in str(err.value), err.value
     msgs = log.errors()
-    assert any("fmi2ExitInitializationMode" in m and expect in m for m in msgs), log.records
+    assert any(call in m and expect in m for m in msgs), log.records
     # the host survives and a good run in the same process still works
     res = simulate(plant_fmu, outputs, CASES["NoOcdRan"], stop=1.0)
     assert np.all(np.isfinite(res["mrt.x"]))

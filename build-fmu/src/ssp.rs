@@ -212,14 +212,23 @@ fn component(x: &mut String, element: &str, file: &str, md: &ModelDescription, c
     }
     x.push_str("        </ssd:Connectors>\n");
     let (name, value) = JACOBI_BINDING;
-    let bound = element == CONTROLLER
-        && md.variables.iter().any(|v| v.name == name && v.causality == Causality::Parameter && v.base_type() == BaseType::Real);
-    if bound {
+    // the binding's value element is the parameter's type (SSP 1.0, ssv: Real or Integer)
+    let bound = md
+        .variables
+        .iter()
+        .find(|v| element == CONTROLLER && v.name == name && v.causality == Causality::Parameter)
+        .and_then(|v| match v.base_type() {
+            BaseType::Real => Some("Real"),
+            BaseType::Integer => Some("Integer"),
+            _ => None,
+        });
+    if let Some(ty) = bound {
         x.push_str("        <ssd:ParameterBindings>\n          <ssd:ParameterBinding>\n            <ssd:ParameterValues>\n");
         x.push_str("              <ssv:ParameterSet version=\"1.0\" name=\"jacobi\">\n                <ssv:Parameters>\n");
         x.push_str("                  <ssv:Parameter");
         attr(x, "name", name);
-        x.push_str("><ssv:Real");
+        x.push_str("><ssv:");
+        x.push_str(ty);
         attr(x, "value", value);
         x.push_str("/></ssv:Parameter>\n");
         x.push_str("                </ssv:Parameters>\n              </ssv:ParameterSet>\n            </ssd:ParameterValues>\n          </ssd:ParameterBinding>\n        </ssd:ParameterBindings>\n");
@@ -317,10 +326,10 @@ mod tests {
         b.default_experiment(0.0, None, 0.05);
         b.input_real("mrt.x", 0.0, "m", "measured");
         b.output_real("tau.FX", "N", "thrust");
-        b.parameter_real("input_delay", 0.0, "1", "samples of input delay", Variability::Fixed);
+        b.parameter_integer("input_delay", 0, "samples of input delay", Variability::Fixed);
         let x = system_structure("rdmv", ("p.fmu", &plant()), ("c.fmu", &b.build()), 0.05).unwrap();
         assert_eq!(x.matches("<ssd:ParameterBinding>").count(), 1);
-        assert!(x.contains("<ssv:Parameter name=\"input_delay\"><ssv:Real value=\"1\"/></ssv:Parameter>"));
+        assert!(x.contains("<ssv:Parameter name=\"input_delay\"><ssv:Integer value=\"1\"/></ssv:Parameter>"));
         let (comp, bind) = (x.find("<ssd:Component name=\"controller\"").unwrap(), x.find("<ssd:ParameterBindings>").unwrap());
         assert!(comp < bind && bind < x.find("</ssd:Elements>").unwrap());
     }

@@ -13,6 +13,7 @@ import ctypes
 import difflib
 import itertools
 import math
+import re
 import shutil
 
 from fmpy import extract, read_model_description
@@ -109,6 +110,18 @@ class Description:
         return None if v.start is None else convert(v, v.start)
 
 
+_ITEM = re.compile(r"(-?\d+) = ([A-Za-z_][\w.]*)")
+
+
+def integer_items(v) -> dict[str, int]:
+    """The named values of an Integer choice parameter: the FMUs list them in the description
+    as `code = Name (what)` (an Integer with items instead of an Enumeration, which masters on
+    the FMI Library ignore); {} for any other variable."""
+    if v.type != "Integer" or not v.description:
+        return {}
+    return {name: int(code) for code, name in _ITEM.findall(v.description)}
+
+
 def base_type(v) -> str:
     """The FMI base type a variable is accessed as (Enumeration -> Integer)."""
     return "Integer" if v.type == "Enumeration" else v.type
@@ -126,7 +139,15 @@ def convert(v, value):
                 raise ValueError("not finite")
             return x
         if t == "Integer":
-            return _to_int(value)
+            items = integer_items(v)
+            if isinstance(value, str) and items:
+                for name, code in items.items():
+                    if name.lower() == value.strip().lower():
+                        return code
+            x = _to_int(value)
+            if items and x not in items.values():
+                raise ValueError(f"not one of {sorted(items.items(), key=lambda i: i[1])}")
+            return x
         if t == "Enumeration":
             items = v.declaredType.items if v.declaredType is not None else []
             if isinstance(value, str):
@@ -140,6 +161,8 @@ def convert(v, value):
         if t == "Boolean":
             if isinstance(value, bool):
                 return value
+            if isinstance(value, (int, float)) and value in (0, 1):
+                return bool(value)
             s = str(value).strip().lower()
             if s in ("1", "true", "yes", "on"):
                 return True

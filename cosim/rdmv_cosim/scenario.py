@@ -8,7 +8,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import metrics as _m
-from .fmu import CosimError, Description
+from .fmu import CosimError, Description, integer_items
 from .master import Coupling
 from .result import Result
 
@@ -107,8 +107,8 @@ def _first_declared(desc: Description, candidates) -> str | None:
 
 
 def case_value(desc: Description, case: str):
-    """The plant's `case` parameter value for a case name (Enumeration item
-    name, or its index in CASES for an Integer)."""
+    """The plant's `case` parameter value for a case name (the named values of the Integer
+    `case`, an Enumeration item's value, or its index in CASES)."""
     if case not in CASES:
         raise CosimError(f"unknown case {case!r}: one of {', '.join(CASES)}")
     v = desc.variable(CASE_PARAM)
@@ -116,6 +116,9 @@ def case_value(desc: Description, case: str):
         for it in v.declaredType.items:
             if it.name.lower() == case.lower():
                 return int(it.value)
+    for name, code in integer_items(v).items():
+        if name.lower() == case.lower():
+            return code
     return CASES.index(case)
 
 

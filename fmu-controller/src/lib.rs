@@ -100,9 +100,9 @@ pub struct ControllerFmu<S: Spec> {
 /// Controller and model parameters from the FMU's parameter values (by table name).
 fn build<S: Spec>(values: &Values) -> Result<Controller, String> {
     let md = S::description();
-    let get = |n: &str| values.real[md.vr(n) as usize];
+    let get = |n: &str| values.number_of(md, n).expect("a parameter of the table");
     debug_assert!(CONTROL_PARAMS.iter().all(|p| md.variable(p.name).is_some()));
-    let params = ControlParams::from_fn(get);
+    let params = ControlParams::try_from_fn(get)?;
     let mut plant = PlantParams::from_fn(|n| get(&format!("model.{n}")));
     plant.integrator = rdmv_model::Integrator::Discrete;
     debug_assert!(PLANT_PARAMS.iter().all(|p| md.variable(&format!("model.{}", p.name)).is_some()));

@@ -225,7 +225,16 @@ fn forced_qp_failure_falls_back_to_bounded_inputs_with_warnings() {
 
 #[test]
 fn bad_parameters_are_refused_at_exit_initialization_naming_the_parameter() {
-    for (name, v) in [("N_n", 0.0), ("N_l", 0.0), ("T_n", 0.0), ("T_n", -0.05), ("T_l", -1.0), ("qp.max_iter", 0.0), ("qp.backend", 2.0)] {
+    // outside the declared min/max: refused at once by fmi2Set*, quoting the value given
+    for (name, v) in [("N_n", 0.0), ("N_l", -1.0), ("N_l", 51.0), ("T_n", -0.05), ("T_l", -1.0), ("qp.max_iter", 0.0), ("qp.backend", 2.0)] {
+        let c = Ctl::<Lmpc>::new(false);
+        assert_eq!(c.d.setup(0.0), OK);
+        assert_eq!(c.set_param(name, v), ERROR, "{name} = {v} is outside its declared range");
+        let errs: Vec<_> = c.d.logs().into_iter().filter(|r| r.status == ERROR).collect();
+        assert!(errs.iter().any(|r| r.message.contains(name) && r.message.contains(&format!("= {v} for"))), "{name} = {v}: {errs:#?}");
+    }
+    // at an open end (declared min 0, the value itself refused): at exit initialization
+    for (name, v) in [("T_n", 0.0), ("T_l", 0.0), ("u1_min", 0.0)] {
         let c = Ctl::<Lmpc>::new(false);
         assert_eq!(c.d.setup(0.0), OK);
         assert_eq!(c.set_param(name, v), OK, "{name} is settable before initialization");
@@ -234,7 +243,7 @@ fn bad_parameters_are_refused_at_exit_initialization_naming_the_parameter() {
         let errs: Vec<_> = c.d.logs().into_iter().filter(|r| r.status == ERROR).collect();
         assert!(errs.iter().any(|r| r.message.contains(name)), "{name} = {v}: {errs:#?}");
     }
-    for (name, v) in [("N_n", 0.0), ("T_n", -0.05)] {
+    for (name, v) in [("T_n", 0.0), ("delta_max", 0.0)] {
         let c = Ctl::<Mpc>::new(false);
         c.d.setup(0.0);
         c.set_param(name, v);

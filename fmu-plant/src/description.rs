@@ -10,7 +10,7 @@
 //! controllers agree on); this module also holds what the other rdmv FMUs' tables share with it:
 //! the `Case` enumeration, the parameter rows and the project's identity ([`builder`]).
 use model_description::{Builder, Causality, ModelDescription, Type, Variability};
-use rdmv_plant::{Case, Integrator, Param, OUTPUTS, PLANT_PARAMS};
+use rdmv_plant::{Case, Domain, Integrator, Param, OUTPUTS, PLANT_PARAMS};
 
 /// A [`Builder`] with the project's identity, for every rdmv FMU's table: author and version,
 /// generation tool and GUID namespace (the one the GUIDs have always been derived in).
@@ -23,18 +23,29 @@ pub fn builder(model_name: &'static str, model_identifier: &'static str, descrip
 }
 
 /// Appends documented parameter rows (the physics and control crates' tables: name, symbol,
-/// unit, default, source) as fixed Real parameters named `<prefix><name>`; `what` starts
-/// each description. Unit "1" or "-" means dimensionless (no unit).
+/// unit, default, domain, source) as fixed parameters named `<prefix><name>`, typed by their
+/// domain: a Real with its `min`/`max`, an Integer with its range, a Boolean (a row's
+/// description reads "1: ..." as true). `what` starts each description. Unit "1" or "-" means
+/// dimensionless (no unit).
 pub fn parameter_rows<'a>(b: &mut Builder, rows: impl IntoIterator<Item = &'a Param>, prefix: &str, what: &str) {
     for p in rows {
         let unit = if p.unit == "1" || p.unit == "-" { "" } else { p.unit };
-        b.parameter_real(
-            &format!("{prefix}{}", p.name),
-            p.default,
-            unit,
-            &format!("{what}{} [{}; {}]", p.description, p.symbol, p.source),
-            Variability::Fixed,
-        );
+        let name = format!("{prefix}{}", p.name);
+        let description = format!("{what}{} [{}; {}]", p.description, p.symbol, p.source);
+        match p.domain {
+            Domain::Real { .. } => {
+                let vr = b.parameter_real(&name, p.default, unit, &description, Variability::Fixed);
+                let (lo, hi) = p.domain.bounds();
+                b.bounds(vr, lo, hi);
+            }
+            Domain::Integer { min, max } => {
+                let vr = b.parameter_integer(&name, p.default as i32, &description, Variability::Fixed);
+                b.range_integer(vr, min, max);
+            }
+            Domain::Boolean => {
+                b.parameter_boolean(&name, p.default != 0.0, &description, Variability::Fixed);
+            }
+        }
     }
 }
 
@@ -47,17 +58,25 @@ pub const DEFAULT_CASE: Case = Case::OcdRan;
 /// Default seed of the noise stream.
 pub const DEFAULT_SEED: i32 = 1;
 
-/// The `Case` enumeration (the disturbance cases of Fig. 7), shared by the plants' tables.
-pub fn case_enumeration(b: &mut Builder) {
-    b.enumeration(
-        "Case",
-        &[
-            ("NoOcdRan", Case::NoOcdRan.code() as i32, "no ocean current, no noise (parametric mismatch only)"),
-            ("Ocd", Case::Ocd.code() as i32, "ocean current of eq. 76"),
-            ("OcdRan", Case::OcdRan.code() as i32, "ocean current + uniform bounded process noise"),
-            ("OcdRanGs", Case::OcdRanGs.code() as i32, "ocean current + non-zero-mean Gaussian noise (clipped to the bound)"),
-        ],
-    );
+/// The disturbance cases of Fig. 7 as items (name, code, what): the plants' `case` parameter.
+pub const CASE_ITEMS: [(&str, i32, &str); 4] = [
+    ("NoOcdRan", Case::NoOcdRan as i32, "no ocean current, no noise: parametric mismatch only"),
+    ("Ocd", Case::Ocd as i32, "ocean current of eq. 76"),
+    ("OcdRan", Case::OcdRan as i32, "ocean current + uniform bounded process noise"),
+    ("OcdRanGs", Case::OcdRanGs as i32, "ocean current + non-zero-mean Gaussian noise clipped to the bound"),
+];
+
+/// The plants' `case` parameter: an Integer with the case items (not an Enumeration, which
+/// masters on the FMI Library ignore).
+pub fn case_parameter(b: &mut Builder) -> u32 {
+    b.parameter_integer_items("case", DEFAULT_CASE.code() as i32, "Disturbance case of Fig. 7", &CASE_ITEMS)
+}
+
+/// The plants' `seed` parameter: the seed of the noise stream, 0..=i32::MAX.
+pub fn seed_parameter(b: &mut Builder) -> u32 {
+    let vr = b.parameter_integer("seed", DEFAULT_SEED, "Seed of the process-noise stream (ChaCha8)", Variability::Fixed);
+    b.range_integer(vr, 0, i32::MAX);
+    vr
 }
 
 /// The description of `rdmv_plant`.
@@ -69,14 +88,6 @@ pub fn description() -> ModelDescription {
          with the ocean current, parametric uncertainty and process noise of Section 4",
     );
     b.log_category("logPhysics", "Plant diagnostics: refused states, integration details");
-    case_enumeration(&mut b);
-    b.enumeration(
-        "Integrator",
-        &[
-            ("discrete", Integrator::Discrete.code() as i32, "the paper's discrete model (eq. 27), explicit Euler substeps"),
-            ("rk4", Integrator::Rk4.code() as i32, "continuous-time model, fixed-step RK4 substeps"),
-        ],
-    );
     b.default_experiment(0.0, Some(150.0), 0.05);
     b.add("time", "Simulation time", Causality::Independent, Variability::Continuous, None, Type::Real { start: None, unit: Some("s"), min: None, max: None });
     // inputs start at the trim that holds the default initial state (no current, no noise):
@@ -88,9 +99,17 @@ pub fn description() -> ModelDescription {
     for o in OUTPUTS.iter().filter(|o| o.name != "time") {
         b.output_real(o.name, o.unit, o.description);
     }
-    b.parameter_enum("case", "Case", DEFAULT_CASE.code() as i32, "Disturbance case of Fig. 7");
-    b.parameter_integer("seed", DEFAULT_SEED, "Seed of the process-noise stream (ChaCha8)", Variability::Fixed);
-    b.parameter_enum("integrator", "Integrator", Integrator::Discrete.code() as i32, "Integration option");
+    case_parameter(&mut b);
+    seed_parameter(&mut b);
+    b.parameter_integer_items(
+        "integrator",
+        Integrator::Discrete.code() as i32,
+        "Integration option",
+        &[
+            ("discrete", Integrator::Discrete.code() as i32, "the paper's discrete model (eq. 27), explicit Euler substeps"),
+            ("rk4", Integrator::Rk4.code() as i32, "continuous-time model, fixed-step RK4 substeps"),
+        ],
+    );
     parameter_rows(&mut b, PLANT_PARAMS, "", "");
     b.build()
 }

@@ -6,7 +6,7 @@ pub mod description;
 use description as table;
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
 use model_description::ModelDescription;
-use rdmv_plant::{Case, Initial, Integrator, Plant, PlantParams, OUTPUTS, PLANT_PARAMS};
+use rdmv_plant::{Case, Initial, Integrator, Plant, PlantParams, OUTPUTS};
 use std::sync::OnceLock;
 
 /// Value references, resolved once by name from the table.
@@ -14,8 +14,6 @@ struct Vrs {
     inputs: [usize; 7],
     /// In `OUTPUTS` order; `None` for outputs the FMU does not expose (`time`).
     outputs: Vec<Option<usize>>,
-    /// In `PLANT_PARAMS` order.
-    params: Vec<usize>,
     case: usize,
     seed: usize,
     integrator: usize,
@@ -31,7 +29,6 @@ fn vrs() -> &'static Vrs {
         Vrs {
             inputs: table::INPUTS.map(|(n, _, _)| vr(n)),
             outputs: OUTPUTS.iter().map(|o| md.variable(o.name).map(|v| v.value_reference as usize)).collect(),
-            params: PLANT_PARAMS.iter().map(|p| vr(p.name)).collect(),
             case: vr("case"),
             seed: vr("seed"),
             integrator: vr("integrator"),
@@ -49,10 +46,8 @@ pub struct PlantFmu {
 /// Builds the plant from the parameter values (refusing invalid ones).
 fn build(values: &Values) -> Result<Plant, String> {
     let v = vrs();
-    let mut params = PlantParams::from_fn(|name| {
-        let i = PLANT_PARAMS.iter().position(|p| p.name == name).expect("parameter in table");
-        values.real[v.params[i]]
-    });
+    let md = PlantFmu::description();
+    let mut params = PlantParams::from_fn(|name| values.number_of(md, name).expect("a parameter of the table"));
     params.integrator = Integrator::from_code(values.integer[v.integrator] as i64)?;
     let case = Case::from_code(values.integer[v.case] as i64)?;
     let seed = values.integer[v.seed];

@@ -11,13 +11,30 @@ enum Bad {
     Int(&'static str, i32),
 }
 
-/// Sets `bad` on a fresh instance, initializes, and checks the refusal; returns the message.
+/// Sets `bad` on a fresh instance and checks the refusal: a value outside the declared
+/// `min`/`max` at once by fmi2Set* (fmi2Error, nothing written, the instance recovers with
+/// fmi2Reset), any
+/// other at fmi2ExitInitializationMode; the message names the parameter and quotes the value
+/// given (`expect`). Returns the message.
 fn refused(bad: &Bad, expect: &str) -> String {
     let d = Fmu::new(false).expect("instantiate");
-    match bad {
-        Bad::Real(n, v) => assert_eq!(d.set_real(&[vr(n)], &[*v]), OK, "set {n}"),
-        Bad::Int(n, v) => assert_eq!(d.set_integer(&[vr(n)], &[*v]), OK, "set {n}"),
+    let (name, st) = match bad {
+        Bad::Real(n, v) => (*n, d.set_real(&[vr(n)], &[*v])),
+        Bad::Int(n, v) => (*n, d.set_integer(&[vr(n)], &[*v])),
+    };
+    if st == fmi2Status::fmi2Error {
+        let logs = d.logs();
+        let rec = logs.iter().find(|r| r.status == fmi2Status::fmi2Error).unwrap_or_else(|| panic!("no error logged: {logs:#?}"));
+        assert!(rec.message.contains(&format!("\"{name}\"")) && rec.message.contains("outside its declared range"), "{:?}", rec.message);
+        assert!(rec.message.contains(expect), "message {:?} does not quote {expect:?}", rec.message);
+        // nothing was written: after fmi2Reset (fmi2Error leaves the instance in Error) it
+        // initializes with its start values and steps
+        assert_eq!(d.reset(), OK);
+        d.init(0.0);
+        assert_eq!(d.step(0.0, 0.05), OK, "{:#?}", d.logs());
+        return rec.message.clone();
     }
+    assert_eq!(st, OK, "set {name}");
     assert_eq!(d.setup(0.0), OK);
     assert_eq!(d.enter(), OK);
     assert_eq!(d.exit(), fmi2Status::fmi2Error, "{:#?}", d.logs());
@@ -26,7 +43,7 @@ fn refused(bad: &Bad, expect: &str) -> String {
         .iter()
         .find(|r| r.status == fmi2Status::fmi2Error && r.message.contains("fmi2ExitInitializationMode"))
         .unwrap_or_else(|| panic!("no error logged: {logs:#?}"));
-    assert!(rec.message.contains(expect), "message {:?} does not name {expect:?}", rec.message);
+    assert!(rec.message.contains(name) && rec.message.contains(expect), "message {:?} does not name {name} = {expect:?}", rec.message);
     assert_eq!(rec.category, "logStatusError");
     assert!(rec.well_formed);
     // the instance is unusable until reset ...
@@ -39,23 +56,24 @@ fn refused(bad: &Bad, expect: &str) -> String {
 }
 
 #[test]
-fn invalid_parameters_are_refused_at_exit_initialization_with_a_message_naming_them() {
+fn invalid_parameters_are_refused_with_a_message_naming_them_and_quoting_the_value() {
     let cases = [
-        (Bad::Real("m1", 0.0), "m1"),
-        (Bad::Real("m2", -48.85), "m2"),
-        (Bad::Real("m3", -1.0), "m3"),
-        (Bad::Real("I3", 0.0), "I3"),
-        (Bad::Real("L1", 0.0), "L1"),
-        (Bad::Real("l", -2.0), "parameter l "),
-        (Bad::Real("substep", 0.1), "substep"),
-        (Bad::Real("T", 0.0), "T"),
-        (Bad::Real("max_link_angle", 2.0), "max_link_angle"),
-        (Bad::Real("mismatch", -1.0), "mismatch"),
-        (Bad::Real("init.sinkage", -0.01), "init.sinkage"),
-        (Bad::Int("case", 4), "case = 4"),
-        (Bad::Int("case", -1), "case = -1"),
-        (Bad::Int("seed", -1), "seed = -1"),
-        (Bad::Int("integrator", 2), "integrator = 2"),
+        (Bad::Real("m1", 0.0), "m1 = 0"),
+        (Bad::Real("m2", -48.85), "-48.85"),
+        (Bad::Real("m3", -1.0), "-1"),
+        (Bad::Real("I3", 0.0), "I3 = 0"),
+        (Bad::Real("L1", 0.0), "L1 = 0"),
+        (Bad::Real("l", -2.0), "-2"),
+        (Bad::Real("substep", 0.1), "substep = 0.1"),
+        (Bad::Real("T", 0.0), "T = 0"),
+        (Bad::Real("max_link_angle", 2.0), "= 2 for"),
+        (Bad::Real("mismatch", -1.0), "mismatch = -1"),
+        (Bad::Real("init.sinkage", -0.01), "-0.01"),
+        (Bad::Int("case", 4), "= 4 for"),
+        (Bad::Int("case", -1), "= -1 for"),
+        (Bad::Int("seed", -1), "= -1 for"),
+        (Bad::Int("integrator", 2), "= 2 for"),
+        (Bad::Int("soil.closure", 2), "= 2 for"),
     ];
     for (bad, expect) in &cases {
         let msg = refused(bad, expect);

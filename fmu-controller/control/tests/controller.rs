@@ -163,6 +163,22 @@ fn parameter_table_is_the_single_source() {
     for o in MPC_OVERRIDES {
         assert!(CONTROL_PARAMS.iter().any(|p| p.name == o.name), "{} overrides nothing", o.name);
     }
+    // the typed view reads every row by exactly one field, and nothing else
+    let d = ControlParams::defaults(Variant::Lmpc);
+    for p in CONTROL_PARAMS {
+        let readers = ControlParams::FIELD_ROWS.iter().filter(|f| **f == p.name || p.name.strip_prefix(**f).is_some_and(|r| r.starts_with('['))).count();
+        assert_eq!(readers, 1, "row {} is read by {readers} fields", p.name);
+        assert_eq!(d.value(p.name), Some(p.default), "row {}", p.name);
+        // each default lies in its own domain, and the domain's kind fits the default
+        p.domain.check(p.name, p.default).unwrap();
+    }
+    for f in ControlParams::FIELD_ROWS {
+        assert!(CONTROL_PARAMS.iter().any(|p| p.name == *f || p.name.starts_with(&format!("{f}["))), "field row {f} is not in the table");
+    }
+    // an override changes the default only (the domain is the row's)
+    for (a, b) in param_table(Variant::Lmpc).iter().zip(param_table(Variant::Mpc)) {
+        assert_eq!(a.domain, b.domain, "{}", a.name);
+    }
     // paper values
     let l = ControlParams::defaults(Variant::Lmpc);
     let m = ControlParams::defaults(Variant::Mpc);
@@ -248,4 +264,29 @@ fn jacobi_all_zero_first_measurement_is_skipped() {
     let mut g = Controller::new(Variant::Lmpc, p, rdmv_plant::PlantParams::default()).unwrap();
     let og = g.step(0.0, &zero).unwrap();
     assert!(og.warnings.iter().all(|w| !w.contains("skipped")), "{:?}", og.warnings);
+}
+
+/// Every parameter is refused just outside its domain (below its min, above its max, off the
+/// integers, not 0/1), quoting the value given, and accepted at its default.
+#[test]
+fn every_parameter_is_refused_just_outside_its_domain() {
+    use rdmv_control::params::Domain;
+    for p in CONTROL_PARAMS {
+        let with = |x: f64| move |n: &str| if n == p.name { x } else { default_of(Variant::Lmpc, n).unwrap() };
+        let (lo, hi) = p.domain.bounds();
+        let mut bad = vec![f64::NAN, f64::INFINITY];
+        match p.domain {
+            Domain::Real { min_open, max_open, .. } => {
+                if let Some(m) = lo { bad.push(m - 1e-9 * (1.0 + m.abs())); if min_open { bad.push(m); } }
+                if let Some(m) = hi { bad.push(m + 1e-9 * (1.0 + m.abs())); if max_open { bad.push(m); } }
+            }
+            Domain::Integer { min, max } => bad.extend([min as f64 - 1.0, max as f64 + 1.0, min as f64 + 0.5]),
+            Domain::Boolean => bad.extend([-1.0, 0.5, 2.0]),
+        }
+        for x in bad {
+            let e = ControlParams::try_from_fn(with(x)).expect_err(&format!("{} = {x} accepted", p.name));
+            assert!(e.contains(p.name) && e.contains(&format!("{x}")), "{}: {e}", p.name);
+        }
+        ControlParams::try_from_fn(with(p.default)).unwrap_or_else(|e| panic!("{}: {e}", p.name));
+    }
 }

@@ -29,13 +29,6 @@ pub fn description() -> ModelDescription {
          OCP-58-like LMPC with Kinky Inference (eqs. 47-52), or the nominal MPC (eq. 78)",
     );
     b.log_category("logSolver", "QP solver diagnostics: fallbacks");
-    b.enumeration(
-        "Variant",
-        &[
-            ("lmpc", 0, "LMPC with the Kinky-Inference f_hat (eqs. 47-52)"),
-            ("mpc", 1, "nominal MPC: f = T g of the nominal model (eq. 78)"),
-        ],
-    );
     b.default_experiment(0.0, Some(150.0), 0.05);
     for (name, unit, desc) in STATE_VARS {
         b.input_real(name, 0.0, unit, &format!("measured: {desc}"));
@@ -49,7 +42,12 @@ pub fn description() -> ModelDescription {
     for (name, desc) in INT_DIAGNOSTICS {
         b.output_integer(name, desc);
     }
-    b.parameter_enum("variant", "Variant", 0, "learned term of the controller's model");
+    b.parameter_integer_items(
+        "variant",
+        0,
+        "learned term of the controller's model",
+        &[("lmpc", 0, "LMPC with the Kinky-Inference f_hat, eqs. 47-52"), ("mpc", 1, "nominal MPC: f = T g of the nominal model, eq. 78")],
+    );
     b.parameter_real("ref.z_amp", 0.5, "m", "depth reference amplitude z_amp (our choice; 0 = hold depth)", Variability::Fixed);
     b.parameter_real("ref.z_omega", 0.05, "rad/s", "depth reference angular frequency z_omega (our choice)", Variability::Fixed);
     parameter_rows(&mut b, PLANT_PARAMS, "model.", "controller's model: ");

@@ -74,7 +74,7 @@ fn build(values: &Values) -> Result<SingleRovController, String> {
     if !(z_amp.is_finite() && z_omega.is_finite()) {
         return Err(format!("ref.z_amp = {z_amp}, ref.z_omega = {z_omega} must be finite"));
     }
-    let plant = PlantParams::from_fn(|n| values.real[md.vr(&format!("model.{n}")) as usize]);
+    let plant = PlantParams::from_fn(|n| values.number_of(md, &format!("model.{n}")).expect("a model parameter of the table"));
     debug_assert!(PLANT_PARAMS.iter().all(|p| md.variable(&format!("model.{}", p.name)).is_some()));
     plant.validate()?;
     Ok(SingleRovController::new(model, plant, SingleRovRef { z_amp, z_omega }))

@@ -1,7 +1,7 @@
 //! Prints the parameter and output tables of MODEL.md (cargo run -p rdmv-plant --example plant_tables).
 fn main() {
-    println!("| name | symbol | unit | default | description | source |");
-    println!("|---|---|---|---|---|---|");
+    println!("| name | symbol | unit | default | domain | description | source |");
+    println!("|---|---|---|---|---|---|---|");
     for p in rdmv_plant::PLANT_PARAMS {
         println!("{}", rdmv_plant::params::markdown_row(p));
     }

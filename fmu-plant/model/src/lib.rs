@@ -11,5 +11,5 @@ pub mod single_rov;
 
 pub use disturbance::Case;
 pub use outputs::{OutputVar, Outputs, OUTPUTS};
-pub use params::{Integrator, Param, PlantParams, PLANT_PARAMS};
+pub use params::{check_rows, Domain, Integrator, Param, PlantParams, PLANT_PARAMS};
 pub use plant::{default_trim, Initial, Plant, PlantError, NX};

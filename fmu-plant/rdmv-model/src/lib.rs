@@ -16,4 +16,4 @@ pub mod trov;
 
 pub use coupling::{Measured, CONTROL_INPUTS, MEASURED_NAMES};
 pub use outputs::{OutputVar, Outputs, OUTPUTS};
-pub use params::{Integrator, Param, PlantParams, PLANT_PARAMS};
+pub use params::{check_rows, Domain, Integrator, Param, PlantParams, PLANT_PARAMS};

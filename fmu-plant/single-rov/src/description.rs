@@ -2,10 +2,10 @@
 //! (Table 2): the HROV without the link (`rdmv_plant::single_rov`). Its controller FMU
 //! `rdmv_single_rov_lmpc` couples with it by names: the controller's inputs are the plant's
 //! outputs (`rov.*`), its outputs the plant's [`INPUTS`] (`tau.*`).
-use fmu_plant::description::{builder, case_enumeration, parameter_rows};
+use fmu_plant::description::{builder, case_parameter, parameter_rows, seed_parameter};
 use model_description::{Causality, ModelDescription, Type, Variability};
 use rdmv_plant::single_rov::STATE_VARS;
-use rdmv_plant::{Case, PLANT_PARAMS};
+use rdmv_plant::PLANT_PARAMS;
 
 /// The plant's inputs, the controller's outputs (eq. 27's U3 of the HROV): name, unit, description.
 pub const INPUTS: [(&str, &str, &str); 4] = [
@@ -29,7 +29,6 @@ pub fn description() -> ModelDescription {
          with the ocean current and process noise of Section 4",
     );
     b.log_category("logPhysics", "Plant diagnostics: refused states and steps");
-    case_enumeration(&mut b);
     b.default_experiment(0.0, Some(150.0), 0.05);
     b.add("time", "Simulation time", Causality::Independent, Variability::Continuous, None, Type::Real { start: None, unit: Some("s"), min: None, max: None });
     for (name, unit, desc) in INPUTS {
@@ -38,8 +37,8 @@ pub fn description() -> ModelDescription {
     for (name, unit, desc) in STATE_VARS {
         b.output_real(name, unit, desc);
     }
-    b.parameter_enum("case", "Case", Case::OcdRan.code() as i32, "Disturbance case of Fig. 7");
-    b.parameter_integer("seed", 1, "Seed of the process-noise stream (ChaCha8)", Variability::Fixed);
+    case_parameter(&mut b);
+    seed_parameter(&mut b);
     b.parameter_real("z0", 0.0, "m", "initial depth coordinate z(0) (on z_r(0) = 0)", Variability::Fixed);
     b.parameter_real("psi0", psi0_default(), "rad", "initial heading psi(0) (on psi_r(0) = atan 0.25)", Variability::Fixed);
     parameter_rows(&mut b, PLANT_PARAMS, "", "");

@@ -8,13 +8,12 @@ use description as table;
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
 use model_description::ModelDescription;
 use rdmv_plant::single_rov::{SingleRovPlant, STATE_VARS};
-use rdmv_plant::{Case, PlantParams, PLANT_PARAMS};
+use rdmv_plant::{Case, PlantParams};
 use std::sync::OnceLock;
 
 struct Vrs {
     inputs: [usize; 4],
     outputs: [usize; 6],
-    params: Vec<usize>,
     case: usize,
     seed: usize,
     z0: usize,
@@ -29,7 +28,6 @@ fn vrs() -> &'static Vrs {
         Vrs {
             inputs: table::INPUTS.map(|(n, _, _)| vr(n)),
             outputs: STATE_VARS.map(|(n, _, _)| vr(n)),
-            params: PLANT_PARAMS.iter().map(|p| vr(p.name)).collect(),
             case: vr("case"),
             seed: vr("seed"),
             z0: vr("z0"),
@@ -53,10 +51,8 @@ pub struct SingleRovFmu {
 
 fn build(values: &Values, start_time: f64) -> Result<SingleRovPlant, String> {
     let v = vrs();
-    let params = PlantParams::from_fn(|name| {
-        let i = PLANT_PARAMS.iter().position(|p| p.name == name).expect("parameter in table");
-        values.real[v.params[i]]
-    });
+    let md = SingleRovFmu::description();
+    let params = PlantParams::from_fn(|name| values.number_of(md, name).expect("a parameter of the table"));
     params.validate()?;
     if params.t_period / params.substep > MAX_SUBSTEPS {
         return Err(format!("T / substep = {} / {} exceeds {MAX_SUBSTEPS:e} substeps per period", params.t_period, params.substep));
