@@ -384,8 +384,16 @@ pub unsafe fn set_string<M: Model>(
     })
 }
 
-/// `fmi2DoStep`: [`Model::do_step`] from the last communication point (checked) by `h` > 0;
-/// a discarded step (or one with a non-finite Real output) leaves the instance in StepFailed.
+/// `fmi2DoStep`: [`Model::do_step`] from the last communication point (checked) by `h` > 0.
+///
+/// A discarded step leaves the instance in StepFailed with fmi2LastSuccessfulTime at the last
+/// communication point and the reason logged (logStatusDiscard): [`StepOutcome::Discard`] with
+/// fmi2Terminated = false (another step may work), [`StepOutcome::Terminate`] with
+/// fmi2Terminated = true (the model cannot go on). A step that the model reports done but whose
+/// Real outputs are not all finite is the layer's own discard, with the outputs restored: it is
+/// a [`StepOutcome::Terminate`] (fmi2Terminated = true), since the layer cannot tell whether a
+/// shorter step would avoid it, and a model that can tell returns its own `Discard` first; a
+/// master that keeps FMU states may still restore one and retry.
 pub unsafe fn do_step<M: Model>(
     c: fmi2Component,
     current: fmi2Real,
@@ -418,7 +426,7 @@ pub unsafe fn do_step<M: Model>(
             StepOutcome::Ok | StepOutcome::Warning => match non_finite_output(inst) {
                 Some(name) => {
                     inst.values.real = reals_before;
-                    StepOutcome::Discard(format!(
+                    StepOutcome::Terminate(format!(
                         "the model produced a non-finite output \"{name}\" (the outputs keep their values of t = {current})"
                     ))
                 }
@@ -436,6 +444,17 @@ pub unsafe fn do_step<M: Model>(
             StepOutcome::Discard(why) => {
                 inst.log.discard(&format!("fmi2DoStep: step from t = {current} by h = {h} discarded: {why}"));
                 inst.last_successful_time = inst.time;
+                inst.state = State::StepFailed;
+                Ok(fmi2Status::fmi2Discard)
+            }
+            StepOutcome::Terminate(why) => {
+                inst.log.discard(&format!(
+                    "fmi2DoStep: step from t = {current} by h = {h} discarded and the simulation cannot continue \
+                     (fmi2Terminated = true, last successful time {}): {why}",
+                    inst.time
+                ));
+                inst.last_successful_time = inst.time;
+                inst.terminated = true;
                 inst.state = State::StepFailed;
                 Ok(fmi2Status::fmi2Discard)
             }
@@ -511,7 +530,9 @@ pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: c_int, value:
     })
 }
 
-/// `fmi2GetBooleanStatus`: `fmi2Terminated` (whether the model asked to end).
+/// `fmi2GetBooleanStatus`: `fmi2Terminated`: true after a step the model ended with
+/// [`StepOutcome::Terminate`] (or the layer's non-finite-output discard), until fmi2Reset (or
+/// fmi2SetFMUstate to a state taken before).
 pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Boolean) -> fmi2Status {
     guard::<M>(c, "fmi2GetBooleanStatus", state::GET_STATUS, |inst| {
         if value.is_null() {

@@ -31,8 +31,9 @@ pub struct Instance<M: Model> {
     /// The current communication point.
     pub(crate) time: f64,
     pub(crate) last_successful_time: f64,
-    /// fmi2Terminated status: the model asked to end the simulation (never set
-    /// by the layer itself).
+    /// fmi2Terminated status: a step ended with [`crate::StepOutcome::Terminate`] (the model,
+    /// or the layer on a non-finite output, says the simulation cannot continue). Cleared by
+    /// fmi2Reset; saved and restored with the FMU state.
     pub(crate) terminated: bool,
     /// Parameters/inputs changed since the last `Model::calculate`.
     pub(crate) dirty: bool,
@@ -133,7 +134,7 @@ pub(crate) unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut 
 ///
 /// NULL or foreign `c` -> fmi2Error without a log (there is nobody to log to);
 /// a state outside `mask` -> fmi2Error with a log naming the function, the
-/// state and the allowed states; `Err(msg)` from `body` -> log
+/// state and the allowed states (in StepFailed also whether fmi2Terminated is set); `Err(msg)` from `body` -> log
 /// "fname: msg", state Error, fmi2Error; a panic in `body` -> log, state
 /// Error, fmi2Error (a panic stays inside its instance, which fmi2Reset or
 /// fmi2SetFMUstate can recover, so it is an instance error, not fmi2Fatal).
@@ -150,11 +151,21 @@ pub(crate) unsafe fn guard<M: Model>(
         return fmi2Status::fmi2Error;
     };
     if !mask.contains(inst.state) {
-        let msg = format!(
+        let mut msg = format!(
             "{fname}: not allowed in state {} (allowed in: {}); illegal call sequence",
             inst.state.name(),
             mask.names()
         );
+        if inst.state == State::StepFailed {
+            // what a master that went on after the discard needs to know
+            msg.push_str(if inst.terminated {
+                "; the last fmi2DoStep was discarded with fmi2Terminated = true: the simulation cannot \
+                 continue (its logStatusDiscard message says why)"
+            } else {
+                "; the last fmi2DoStep was discarded (fmi2Terminated = false: restore an FMU state or \
+                 reset, and retry, e.g. with a shorter step)"
+            });
+        }
         inst.log.error(&msg);
         inst.fail();
         return fmi2Status::fmi2Error;

@@ -11,7 +11,9 @@
 //!
 //! # A complete minimal FMU
 //!
-//! The decay x' = -k x, solved exactly per step, with one parameter and one output:
+//! The decay x' = -k x, solved exactly per step, with one parameter and one output. Its law
+//! holds down to x = 0.01 only: a step that would go below ends the simulation (a
+//! [`StepOutcome::Terminate`]: fmi2Discard with fmi2Terminated = true, the reason logged).
 //!
 //! ```
 //! use fmi2::{Log, Model, StepOutcome, Values};
@@ -21,6 +23,8 @@
 //! // value references: the variables' indices in the table
 //! const K: usize = 0;
 //! const X: usize = 1;
+//! /// Below this the decay law no longer holds: the model's validity domain is x >= X_MIN.
+//! const X_MIN: f64 = 0.01;
 //!
 //! fn description() -> ModelDescription {
 //!     let mut b = Builder::new("Decay", "decay", "x' = -k x, x(0) = 1");
@@ -63,8 +67,15 @@
 //!         Ok(())
 //!     }
 //!
-//!     fn do_step(&mut self, values: &mut Values, _t: f64, h: f64, _log: &mut dyn Log) -> StepOutcome {
-//!         self.x *= (-values.real[K] * h).exp();
+//!     fn do_step(&mut self, values: &mut Values, t: f64, h: f64, _log: &mut dyn Log) -> StepOutcome {
+//!         let x = self.x * (-values.real[K] * h).exp();
+//!         if x < X_MIN {
+//!             // outside the domain, and a shorter step only gets there later: state kept,
+//!             // fmi2Discard with fmi2Terminated = true (a plain `Discard` is for a step that a
+//!             // shorter one would avoid: fmi2Terminated = false)
+//!             return StepOutcome::Terminate(format!("x = {x:.4} at t = {:.4} is below {X_MIN}, where the decay law ends", t + h));
+//!         }
+//!         self.x = x;
 //!         values.real[X] = self.x;
 //!         StepOutcome::Ok
 //!     }
@@ -89,6 +100,23 @@
 //!     assert_eq!(fmu.step(0.0, 0.1), fmi2OK);
 //!     let x = fmu.get_real(&[X as u32]).unwrap()[0];
 //!     assert!((x - (-0.2f64).exp()).abs() < 1e-15);
+//!
+//!     // stepping on until x leaves the domain (x = e^{-2t} < 0.01 after t = 2.30 s)
+//!     use fmi2::ffi::fmi2Status::fmi2Discard;
+//!     let mut t = 0.1;
+//!     while fmu.step(t, 0.1) == fmi2OK {
+//!         t += 0.1;
+//!     }
+//!     assert!((t - 2.3).abs() < 1e-9); // the step from 2.3 to 2.4 is the one refused
+//!     assert_eq!(fmu.terminated(), Ok(true)); // fmi2GetBooleanStatus(fmi2Terminated)
+//!     assert_eq!(fmu.last_successful_time(), Ok(t));
+//!     assert!(fmu.logs().iter().any(|r| r.status == fmi2Discard
+//!         && r.message.contains("the simulation cannot continue")
+//!         && r.message.contains("where the decay law ends")));
+//!     assert!(fmu.get_real(&[X as u32]).unwrap()[0] >= X_MIN); // the values of t = 2.3
+//!     assert_eq!(fmu.reset(), fmi2OK); // fmi2Reset clears fmi2Terminated
+//!     fmu.init(0.0);
+//!     assert_eq!(fmu.terminated(), Ok(false));
 //! }
 //! ```
 //!

@@ -60,9 +60,27 @@ pub enum StepOutcome {
     Ok,
     /// Step done, with a warning already logged.
     Warning,
-    /// The step could not be completed (e.g. a non-finite state): the layer
-    /// returns fmi2Discard and remembers the last successful time.
+    /// The step could not be completed, but the model can go on from its last
+    /// communication point: another step would be taken (typically a shorter one,
+    /// e.g. "h spans too many periods; use shorter steps"). The model must leave its
+    /// state as it was before the step. The layer logs the reason (logStatusDiscard),
+    /// returns fmi2Discard and goes to StepFailed with
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)` = the last communication point and
+    /// `fmi2GetBooleanStatus(fmi2Terminated)` = false: a master may restore an FMU
+    /// state (or reset) and retry.
     Discard(String),
+    /// The step could not be completed and the model cannot go on, whatever step a
+    /// master tries (e.g. the state left the model's validity domain, or became
+    /// non-finite, on a trajectory a shorter step would only reach later). The model
+    /// must leave its state as it was at the last communication point. As
+    /// [`StepOutcome::Discard`] (fmi2Discard, state StepFailed, the reason logged with
+    /// logStatusDiscard, fmi2LastSuccessfulTime = the last communication point), but
+    /// `fmi2GetBooleanStatus(fmi2Terminated)` = true and the log says the simulation
+    /// cannot continue: a master ends the run there (fmpy's `simulate_fmu` stops and
+    /// returns the results up to fmi2LastSuccessfulTime). Values stay readable;
+    /// fmi2Terminate, fmi2Reset (which clears fmi2Terminated), the FMU-state functions
+    /// and fmi2FreeInstance stay allowed, as after any discard.
+    Terminate(String),
     /// The instance is unusable until reset: fmi2Error.
     Error(String),
 }

@@ -231,6 +231,22 @@ impl<M: Model> Driver<M> {
             s => Err(s),
         }
     }
+    /// `fmi2GetBooleanStatus(fmi2Terminated)`: the value, or the status if not fmi2OK.
+    pub fn terminated(&self) -> Result<bool, fmi2Status> {
+        let mut v: fmi2Boolean = 0;
+        match unsafe { api::get_boolean_status::<M>(self.c, fmi2StatusKind::fmi2Terminated as i32, &mut v) } {
+            fmi2Status::fmi2OK => Ok(v != 0),
+            s => Err(s),
+        }
+    }
+    /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`: the value, or the status if not fmi2OK.
+    pub fn last_successful_time(&self) -> Result<f64, fmi2Status> {
+        let mut v = f64::NAN;
+        match unsafe { api::get_real_status::<M>(self.c, fmi2StatusKind::fmi2LastSuccessfulTime as i32, &mut v) } {
+            fmi2Status::fmi2OK => Ok(v),
+            s => Err(s),
+        }
+    }
     /// fmi2GetFMUstate into a new snapshot.
     pub fn get_state(&self) -> Result<fmi2FMUstate, fmi2Status> {
         let mut s: fmi2FMUstate = std::ptr::null_mut();

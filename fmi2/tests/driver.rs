@@ -1,7 +1,9 @@
 //! The layer's paths a well-behaved Dahlquist model does not reach, through
 //! [`fmi2::testing::Driver`] and a small misbehaving model: a step with a
 //! warning, a model error, a NaN output caught by the layer, a failing
-//! `calculate`, a panic in `Model::new` at fmi2Instantiate.
+//! `calculate`, a panic in `Model::new` at fmi2Instantiate, and the two kinds of
+//! discard (`Discard`: fmi2Terminated = false; `Terminate`: true) with what the state
+//! machine allows after each.
 use fmi2::ffi::fmi2Status::*;
 use fmi2::testing::Driver;
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
@@ -13,7 +15,7 @@ struct Odd {
     n: i32,
 }
 
-const MODE: u32 = 0; // 0 ok, 1 warning, 2 error, 3 NaN output, 4 calculate fails
+const MODE: u32 = 0; // 0 ok, 1 warning, 2 error, 3 NaN output, 4 calculate fails, 5 discard, 6 terminate
 const Y: u32 = 1;
 const PANIC_NEW: u32 = 2;
 
@@ -54,6 +56,14 @@ impl Model for Odd {
             3 => {
                 values.real[Y as usize] = f64::NAN;
                 StepOutcome::Ok
+            }
+            5 => {
+                self.n -= 1; // state kept
+                StepOutcome::Discard("too long a step, take a shorter one".into())
+            }
+            6 => {
+                self.n -= 1; // state kept
+                StepOutcome::Terminate("the model left its validity domain".into())
             }
             _ => {
                 values.real[Y as usize] = self.n as f64;
@@ -101,6 +111,9 @@ fn a_nan_output_is_never_passed_on_as_ok() {
         fmi2::api::get_real_status::<Odd>(d.c, fmi2::ffi::fmi2StatusKind::fmi2LastSuccessfulTime as i32, &mut t)
     };
     assert_eq!((st, t), (fmi2OK, 0.0));
+    // the layer cannot tell whether a shorter step would avoid it: it ends the simulation
+    assert_eq!(d.terminated(), Ok(true));
+    assert!(d.logged("the simulation cannot continue"));
 }
 
 #[test]
@@ -167,4 +180,134 @@ fn a_panic_at_instantiate_gives_null_with_a_log_line() {
     let logs = Driver::<Broken>::new(false).err().expect("NULL");
     assert!(logs.iter().any(|r| r.status == fmi2Error
         && r.message.contains("fmi2Instantiate: internal error (panic: Broken::new always panics)")));
+}
+
+/// An instance that stepped once (y = 1 at t = 0.5) and then had its step from 0.5 by 0.25
+/// ended by the model with `mode` (5 discard, 6 terminate).
+fn discarded(mode: i32) -> Driver<Odd> {
+    let d = Driver::<Odd>::new(false).unwrap();
+    d.init(0.0);
+    assert_eq!(d.step(0.0, 0.5), fmi2OK);
+    assert_eq!(d.set_integer(&[MODE], &[mode]), fmi2OK);
+    assert_eq!(d.step(0.5, 0.25), fmi2Discard);
+    d
+}
+
+#[test]
+fn terminate_is_a_discard_with_fmi2_terminated_and_its_reason_logged() {
+    let d = discarded(6);
+    // logged with loggingOn = false (logStatusDiscard is on whatever loggingOn says)
+    let msgs: Vec<_> = d.logs().into_iter().filter(|r| r.status == fmi2Discard).collect();
+    assert_eq!(msgs.len(), 1, "{msgs:#?}");
+    assert_eq!(msgs[0].category, "logStatusDiscard");
+    assert_eq!(
+        msgs[0].message,
+        "fmi2DoStep: step from t = 0.5 by h = 0.25 discarded and the simulation cannot continue \
+         (fmi2Terminated = true, last successful time 0.5): the model left its validity domain"
+    );
+    assert_eq!(d.terminated(), Ok(true));
+    assert_eq!(d.last_successful_time(), Ok(0.5));
+    // the values of the last good point
+    assert_eq!(d.get_real(&[Y]).unwrap(), [1.0]);
+}
+
+#[test]
+fn a_plain_discard_keeps_fmi2_terminated_false() {
+    let d = discarded(5);
+    assert_eq!(d.terminated(), Ok(false));
+    assert_eq!(d.last_successful_time(), Ok(0.5));
+    assert!(d.logged("fmi2DoStep: step from t = 0.5 by h = 0.25 discarded: too long a step, take a shorter one"));
+    assert!(!d.logged("cannot continue"));
+    // a master that goes on anyway is told what happened
+    assert_eq!(d.set_integer(&[MODE], &[0]), fmi2Error);
+    assert!(d.logged("fmi2SetInteger: not allowed in state StepFailed"));
+    assert!(d.logged("fmi2Terminated = false: restore an FMU state or reset"));
+}
+
+#[test]
+fn after_terminate_the_reads_status_fmu_state_terminate_and_free_are_allowed() {
+    let d = discarded(6);
+    assert_eq!(d.get_real(&[Y]).unwrap(), [1.0]);
+    assert_eq!(d.get_integer(&[MODE]).unwrap(), [6]);
+    assert_eq!(d.get_boolean(&[PANIC_NEW]).unwrap(), [false]);
+    assert_eq!(d.terminated(), Ok(true));
+    assert_eq!(d.last_successful_time(), Ok(0.5));
+    // the FMU-state functions: a state taken now keeps fmi2Terminated
+    let s = d.get_state().unwrap();
+    let bytes = d.serialize(s).unwrap();
+    let s2 = d.deserialize(&bytes).unwrap();
+    assert_eq!(d.set_state(s2), fmi2OK);
+    assert_eq!(d.terminated(), Ok(true));
+    assert_eq!(d.free_state(s), fmi2OK);
+    assert_eq!(d.free_state(s2), fmi2OK);
+    // fmi2Terminate, then the reads and status queries still work
+    assert_eq!(d.terminate(), fmi2OK);
+    assert_eq!(d.get_real(&[Y]).unwrap(), [1.0]);
+    assert_eq!(d.terminated(), Ok(true));
+    assert_eq!(d.last_successful_time(), Ok(0.5));
+    assert_eq!(d.step(0.75, 0.25), fmi2Error);
+    assert!(d.logged("fmi2DoStep: not allowed in state Terminated"));
+}
+
+#[test]
+fn free_instance_is_allowed_right_after_terminate() {
+    let d = discarded(6);
+    unsafe { fmi2::api::free_instance::<Odd>(d.c) };
+    assert!(!d.logged("fmi2FreeInstance: not allowed"), "{:#?}", d.logs());
+    std::mem::forget(d); // freed above: the driver's Drop must not free it again
+}
+
+#[test]
+fn after_terminate_stepping_and_setting_are_refused_with_the_reason_named() {
+    for call in ["step", "set", "exit"] {
+        let d = discarded(6);
+        let st = match call {
+            "step" => d.step(0.5, 0.25),
+            "set" => d.set_integer(&[MODE], &[0]),
+            _ => d.exit(),
+        };
+        assert_eq!(st, fmi2Error, "{call}");
+        let refusal = d.logs().into_iter().find(|r| r.status == fmi2Error).expect("a refusal is logged");
+        assert!(refusal.message.contains("not allowed in state StepFailed"), "{call}: {}", refusal.message);
+        assert!(
+            refusal.message.contains("discarded with fmi2Terminated = true: the simulation cannot continue"),
+            "{call}: {}",
+            refusal.message
+        );
+    }
+}
+
+#[test]
+fn reset_after_terminate_clears_fmi2_terminated_and_runs_again() {
+    let d = discarded(6);
+    assert_eq!(d.reset(), fmi2OK);
+    // mode is back at its start value 0
+    d.init(0.0);
+    assert_eq!(d.terminated(), Ok(false));
+    assert_eq!(d.last_successful_time(), Ok(0.0));
+    assert_eq!(d.step(0.0, 0.5), fmi2OK);
+    assert_eq!(d.get_real(&[Y]).unwrap(), [1.0]);
+    // and after fmi2Terminate too
+    let d = discarded(6);
+    assert_eq!(d.terminate(), fmi2OK);
+    assert_eq!(d.reset(), fmi2OK);
+    d.init(0.0);
+    assert_eq!(d.terminated(), Ok(false));
+}
+
+#[test]
+fn restoring_a_state_from_before_the_terminate_goes_on() {
+    let d = Driver::<Odd>::new(false).unwrap();
+    d.init(0.0);
+    assert_eq!(d.step(0.0, 0.5), fmi2OK);
+    let before = d.get_state().unwrap();
+    assert_eq!(d.set_integer(&[MODE], &[6]), fmi2OK);
+    assert_eq!(d.step(0.5, 0.25), fmi2Discard);
+    assert_eq!(d.terminated(), Ok(true));
+    assert_eq!(d.set_state(before), fmi2OK);
+    assert_eq!(d.terminated(), Ok(false));
+    assert_eq!(d.get_integer(&[MODE]).unwrap(), [0]);
+    assert_eq!(d.step(0.5, 0.25), fmi2OK);
+    assert_eq!(d.get_real(&[Y]).unwrap(), [2.0]);
+    assert_eq!(d.free_state(before), fmi2OK);
 }
