@@ -6,7 +6,7 @@ pub mod description;
 use description as table;
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
 use model_description::ModelDescription;
-use rdmv_plant::{Case, Initial, Integrator, Plant, PlantParams, OUTPUTS, PLANT_PARAMS};
+use rdmv_plant::{Case, Initial, Integrator, Plant, PlantErrorKind, PlantParams, OUTPUTS, PLANT_PARAMS};
 use std::sync::OnceLock;
 
 /// Value references, resolved once by name from the table.
@@ -60,7 +60,7 @@ fn build(values: &Values) -> Result<Plant, String> {
         return Err(format!("seed = {seed} must be >= 0"));
     }
     let initial = Initial::from_params(&params);
-    Plant::new(params, case, seed as u64, &initial).map_err(|e| e.0)
+    Plant::new(params, case, seed as u64, &initial).map_err(|e| e.message)
 }
 
 fn write_outputs(plant: &Plant, values: &mut Values) {
@@ -86,14 +86,14 @@ impl Model for PlantFmu {
         // initial unknowns: the outputs at the initial state the parameters define, at the
         // start time (the current outputs of eq. 76 depend on it), as exit_initialization gives
         let mut plant = build(values)?;
-        plant.start_at(values.real[vrs().time]).map_err(|e| e.0)?;
+        plant.start_at(values.real[vrs().time]).map_err(|e| e.message)?;
         write_outputs(&plant, values);
         Ok(())
     }
 
     fn exit_initialization(&mut self, values: &mut Values, start_time: f64, log: &mut dyn Log) -> Result<(), String> {
         let mut plant = build(values)?;
-        plant.start_at(start_time).map_err(|e| e.0)?;
+        plant.start_at(start_time).map_err(|e| e.message)?;
         write_outputs(&plant, values);
         log.log(
             Severity::Ok,
@@ -118,7 +118,13 @@ impl Model for PlantFmu {
             }
             Err(e) => {
                 log.log(Severity::Discard, "logPhysics", &format!("step refused, state kept: {e}"));
-                StepOutcome::Discard(e.0)
+                match e.kind {
+                    // the trajectory left the model (link beyond max_link_angle, MRT buried,
+                    // non-finite state): no step gets past it, the simulation ends here
+                    PlantErrorKind::OutOfDomain => StepOutcome::Terminate(e.message),
+                    // this step is refused (too long, ...): another one can go on
+                    PlantErrorKind::StepRefused | PlantErrorKind::Invalid => StepOutcome::Discard(e.message),
+                }
             }
         }
     }

@@ -1,6 +1,8 @@
 //! What the plant FMU refuses and how: invalid parameters at fmi2ExitInitializationMode
 //! (fmi2Error, a logged message naming the parameter), failed physics steps as fmi2Discard
-//! (logged, outputs kept finite, the last successful time answered).
+//! (logged, outputs kept finite, the last successful time answered): with fmi2Terminated = true
+//! where the plant left its validity domain (no step gets past it), false where only the step
+//! was refused (a shorter one goes on).
 mod common;
 use common::*;
 use fmi2::ffi::fmi2Status;
@@ -85,8 +87,19 @@ fn drive_to_failure(d: &Fmu, tau2: [f64; 3], tau3: [f64; 4], max_steps: usize) -
     panic!("no failure within {max_steps} steps");
 }
 
-fn check_discard(d: &Fmu, st: fmi2Status, before: &[f64], t: f64, reason: &str) {
+fn check_discard(d: &Fmu, st: fmi2Status, before: &[f64], t: f64, reason: &str, terminated: bool) {
     assert_eq!(st, fmi2Status::fmi2Discard, "{:#?}", d.logs());
+    assert_eq!(d.terminated(), Ok(terminated), "fmi2Terminated after a discard for {reason:?}");
+    if terminated {
+        let logs = d.logs();
+        assert!(
+            logs.iter().any(|r| r.status == fmi2Status::fmi2Discard
+                && r.category == "logStatusDiscard"
+                && r.message.contains("the simulation cannot continue")
+                && r.message.contains(reason)),
+            "no \"cannot continue\" line naming {reason:?}: {logs:#?}"
+        );
+    }
     let logs = d.logs();
     assert!(
         logs.iter().any(|r| r.status == fmi2Status::fmi2Discard && r.message.contains(reason)),
@@ -109,7 +122,7 @@ fn a_link_pushed_beyond_max_link_angle_is_a_discard_with_finite_outputs() {
     let (st, before, t) = drive_to_failure(&d, a, b, 2000);
     println!("discard at t = {t:.2} s: {:?}", d.logs().last().map(|r| r.message.clone()));
     assert!(t > 0.0);
-    check_discard(&d, st, &before, t, "max_link_angle");
+    check_discard(&d, st, &before, t, "max_link_angle", true);
 }
 
 #[test]
@@ -124,7 +137,36 @@ fn an_overflowing_input_is_a_discard_not_nan() {
     let before = outputs(&d);
     set_inputs(&d, [1e300, 0.0, 0.0], b);
     let st = d.step(0.5, 0.05);
-    check_discard(&d, st, &before, 0.5, "non-finite");
+    check_discard(&d, st, &before, 0.5, "non-finite", true);
+}
+
+#[test]
+fn a_too_long_step_is_a_discard_a_shorter_step_avoids() {
+    // 1e5 s = 2e6 periods T: refused ("use shorter steps"), fmi2Terminated stays false, and the
+    // importer goes on with shorter steps from a saved state
+    let d = Setup::new(Case::OcdRan, 1).fmu(0.0, false);
+    let (a, b) = equilibrium();
+    set_inputs(&d, a, b);
+    assert_eq!(d.step(0.0, 0.05), OK);
+    let s = d.get_state().unwrap();
+    let before = outputs(&d);
+    let st = d.step(0.05, 1e5);
+    check_discard(&d, st, &before, 0.05, "use shorter steps", false);
+    assert!(!d.logged("cannot continue"), "{:#?}", d.logs());
+    assert_eq!(d.set_state(s), OK, "{:#?}", d.logs());
+    assert_eq!(d.step(0.05, 0.05), OK, "{:#?}", d.logs());
+    d.free_state(s);
+}
+
+#[test]
+fn a_buried_mrt_terminates_the_simulation() {
+    // plastic soil (the default), the HROV lets go (FZ = 0): the MRT sinks past its height h
+    let d = Setup::new(Case::NoOcdRan, 1).fmu(0.0, false);
+    let (a, mut b) = equilibrium();
+    b[2] = 0.0;
+    let (st, before, t) = drive_to_failure(&d, a, b, 4000);
+    println!("discard at t = {t:.2} s: {:?}", d.logs().last().map(|r| r.message.clone()));
+    check_discard(&d, st, &before, t, "buried", true);
 }
 
 #[test]

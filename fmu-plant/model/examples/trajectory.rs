@@ -71,7 +71,7 @@ fn run() -> Result<ExitCode, String> {
     let rows = read_inputs(&inputs.ok_or("--inputs is required")?)?;
     let out = out.ok_or("--out is required")?;
     let first = rows.first().ok_or("no input rows")?;
-    let mut plant = Plant::new(params.clone(), case, seed, &Initial::from_params(&params)).map_err(|e| e.0)?;
+    let mut plant = Plant::new(params.clone(), case, seed, &Initial::from_params(&params)).map_err(|e| e.message)?;
     plant.start_at(first[0]).expect("start time on the grid");
     let mut f = std::io::BufWriter::new(std::fs::File::create(&out).map_err(|e| format!("{out}: {e}"))?);
     let header: Vec<&str> = OUTPUTS.iter().map(|o| o.name).collect();

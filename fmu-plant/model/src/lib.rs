@@ -12,4 +12,4 @@ pub mod single_rov;
 pub use disturbance::Case;
 pub use outputs::{OutputVar, Outputs, OUTPUTS};
 pub use params::{Integrator, Param, PlantParams, PLANT_PARAMS};
-pub use plant::{default_trim, Initial, Plant, PlantError, NX};
+pub use plant::{default_trim, Initial, Plant, PlantError, PlantErrorKind, NX};

@@ -34,13 +34,56 @@ pub mod ix {
     pub const Q: usize = 16;
 }
 
-/// An error of the plant (bad input, bad parameter, non-finite or singular state).
+/// What kind of error a [`PlantError`] is: whether the caller can go on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum PlantErrorKind {
+    /// Invalid parameters or initial conditions: the plant is not built (or not moved).
+    Invalid,
+    /// The step as asked is refused, the plant is unchanged and can go on with another step:
+    /// h not finite and positive, h spanning more than [`MAX_PERIODS_PER_STEP`] periods or
+    /// ending beyond [`MAX_PERIOD_INDEX`] periods (a shorter step is taken), a non-finite input
+    /// (another input is).
+    StepRefused,
+    /// The trajectory left the model's validity domain: the two-force member beyond
+    /// `max_link_angle`, the MRT buried (sinkage > h), or a non-finite state. The plant stays at
+    /// its last valid state, but it cannot go on: its trajectory under the held inputs does not
+    /// depend on the caller's step (fixed internal substeps, noise on the period grid), so a
+    /// shorter step reaches the same boundary at the same time. Also what [`Plant::set_state`]
+    /// answers for a state outside the domain.
+    OutOfDomain,
+}
+
+/// An error of the plant: its kind and the message saying what and why.
 #[derive(Debug, Clone, PartialEq)]
-pub struct PlantError(pub String);
+pub struct PlantError {
+    /// Whether the caller can go on (see [`PlantErrorKind`]).
+    pub kind: PlantErrorKind,
+    /// What happened, with the values involved.
+    pub message: String,
+}
+
+impl PlantError {
+    fn new(kind: PlantErrorKind, message: String) -> Self {
+        PlantError { kind, message }
+    }
+    fn invalid(message: String) -> Self {
+        Self::new(PlantErrorKind::Invalid, message)
+    }
+    fn refused(message: String) -> Self {
+        Self::new(PlantErrorKind::StepRefused, message)
+    }
+    fn out_of_domain(message: String) -> Self {
+        Self::new(PlantErrorKind::OutOfDomain, message)
+    }
+    /// Whether the plant cannot go on from here ([`PlantErrorKind::OutOfDomain`]).
+    pub fn is_out_of_domain(&self) -> bool {
+        self.kind == PlantErrorKind::OutOfDomain
+    }
+}
 
 impl std::fmt::Display for PlantError {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
+        f.write_str(&self.message)
     }
 }
 impl std::error::Error for PlantError {}
@@ -53,12 +96,12 @@ pub const MAX_PERIODS_PER_STEP: f64 = 1e6;
 /// overflowed u64 at 1e300 s, restarting the period loop from t = 0), so such times are refused.
 pub const MAX_PERIOD_INDEX: f64 = (1u64 << 50) as f64;
 
-/// Refuses a time the plant's period grid cannot represent.
-fn check_time(t: f64, t_period: f64, what: &str) -> Result<(), PlantError> {
+/// Refuses a time the plant's period grid cannot represent (an error of `kind`).
+fn check_time(t: f64, t_period: f64, what: &str, kind: PlantErrorKind) -> Result<(), PlantError> {
     if (t / t_period).abs() <= MAX_PERIOD_INDEX {
         Ok(())
     } else {
-        Err(PlantError(format!("{what} = {t} s is beyond {MAX_PERIOD_INDEX:e} disturbance periods T = {t_period} s")))
+        Err(PlantError::new(kind, format!("{what} = {t} s is beyond {MAX_PERIOD_INDEX:e} disturbance periods T = {t_period} s")))
     }
 }
 
@@ -205,12 +248,13 @@ pub struct Plant {
 impl Plant {
     /// A plant at `initial` (t = 0), with the noise of period 0 drawn.
     pub fn new(params: PlantParams, case: Case, seed: u64, initial: &Initial) -> Result<Self, PlantError> {
-        params.validate().map_err(PlantError)?;
+        params.validate().map_err(PlantError::invalid)?;
         let x = initial.state(&params);
         let mut noise = NoiseSource::new(seed);
         let (noise2, noise3) = noise.draw(&params, case);
         let plant = Plant { params, case, seed, noise, x, t: 0.0, k: 0, noise2, noise3 };
-        plant.check()?;
+        // an initial state outside the domain is an invalid initial condition
+        plant.check().map_err(|e| PlantError::invalid(e.message))?;
         Ok(plant)
     }
 
@@ -218,7 +262,7 @@ impl Plant {
     /// eq. 76 depends on absolute time, and the noise periods stay on the grid k*T.
     /// Refuses a time the period grid cannot represent (see [`MAX_PERIOD_INDEX`]).
     pub fn start_at(&mut self, t0: f64) -> Result<(), PlantError> {
-        check_time(t0, self.params.t_period, "start time")?;
+        check_time(t0, self.params.t_period, "start time", PlantErrorKind::Invalid)?;
         self.t = t0;
         // a start on the period grid begins a period, whatever the rounding of t0 / T
         // (the same 1e-9 tolerance `advance` uses for period boundaries)
@@ -264,12 +308,12 @@ impl Plant {
 
     fn check(&self) -> Result<(), PlantError> {
         if !self.x.iter().all(|v| v.is_finite()) {
-            return Err(PlantError(format!("plant state became non-finite at t = {}", self.t)));
+            return Err(PlantError::out_of_domain(format!("plant state became non-finite at t = {}", self.t)));
         }
         let lim = self.params.max_link_angle;
         let (phi, theta) = (self.x[ix::PHI], self.x[ix::THETA]);
         if phi.abs() > lim || theta.abs() > lim {
-            return Err(PlantError(format!(
+            return Err(PlantError::out_of_domain(format!(
                 "two-force member angle (phi = {phi:.4}, theta = {theta:.4} rad) beyond max_link_angle = {lim} at t = {:.4}",
                 self.t
             )));
@@ -277,32 +321,34 @@ impl Plant {
         // eq. 2's geometry alone (the forces of `aux` are not needed for it)
         let sinkage = kinematics::sinkage(phi, theta, self.x[ix::Z], self.params.l1, self.params.h);
         if sinkage > self.params.h {
-            return Err(PlantError(format!(
+            return Err(PlantError::out_of_domain(format!(
                 "MRT sinkage {sinkage:.4} m beyond its height h = {} m at t = {:.4}: the MRT is buried (outside the model)",
                 self.params.h, self.t
             )));
         }
         if !self.state_is_finite() {
-            return Err(PlantError(format!("plant outputs became non-finite at t = {}", self.t)));
+            return Err(PlantError::out_of_domain(format!("plant outputs became non-finite at t = {}", self.t)));
         }
         Ok(())
     }
 
     /// Advance by h > 0 with constant inputs tau2 = (FX2, FY2, TN2), tau3 = (FX3, FY3, FZ, TN3).
-    /// On error the plant is left unchanged.
+    /// On error the plant is left unchanged; the error's kind says whether another step can go
+    /// on ([`PlantErrorKind::StepRefused`]) or the trajectory left the domain
+    /// ([`PlantErrorKind::OutOfDomain`]).
     pub fn step(&mut self, tau2: [f64; 3], tau3: [f64; 4], h: f64) -> Result<(), PlantError> {
         if !(h.is_finite() && h > 0.0) {
-            return Err(PlantError(format!("step size h = {h} must be finite and > 0")));
+            return Err(PlantError::refused(format!("step size h = {h} must be finite and > 0")));
         }
         let tp = self.params.t_period;
         if h / tp > MAX_PERIODS_PER_STEP {
-            return Err(PlantError(format!(
+            return Err(PlantError::refused(format!(
                 "step h = {h} s spans more than {MAX_PERIODS_PER_STEP:e} disturbance periods T = {tp} s; use shorter steps"
             )));
         }
-        check_time(self.t + h, tp, "step end")?;
+        check_time(self.t + h, tp, "step end", PlantErrorKind::StepRefused)?;
         if !tau2.iter().chain(tau3.iter()).all(|v| v.is_finite()) {
-            return Err(PlantError(format!("non-finite input tau2 = {tau2:?}, tau3 = {tau3:?}")));
+            return Err(PlantError::refused(format!("non-finite input tau2 = {tau2:?}, tau3 = {tau3:?}")));
         }
         let mut next = self.clone();
         next.advance(tau2, tau3, h);

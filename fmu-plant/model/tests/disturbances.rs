@@ -252,9 +252,14 @@ fn any_step_size_lands_on_the_same_period_grid() {
 /// Steps of 0.05 s with zero input until the plant refuses one (at most `steps`): the refusal,
 /// with the plant checked to be exactly as before the refused step.
 fn first_error_with_zero_input(pl: &mut Plant, steps: usize) -> Option<rdmv_plant::PlantError> {
+    first_error_with_zero_input_h(pl, 0.05, steps)
+}
+
+/// As [`first_error_with_zero_input`], with steps of `h`.
+fn first_error_with_zero_input_h(pl: &mut Plant, h: f64, steps: usize) -> Option<rdmv_plant::PlantError> {
     for _ in 0..steps {
         let before = pl.clone();
-        if let Err(e) = pl.step([0.0; 3], [0.0; 4], 0.05) {
+        if let Err(e) = pl.step([0.0; 3], [0.0; 4], h) {
             assert_eq!(pl.state(), before.state());
             assert_eq!(pl.time(), before.time());
             return Some(e);
@@ -273,7 +278,13 @@ fn a_falling_link_is_a_clear_error_and_leaves_the_plant_unchanged() {
     let mut pl = plant(&p, Case::Ocd, 1, &initial(&p, 0.0, 0.0, rdmv_plant::soil::static_sinkage(&p)));
     let e = first_error_with_zero_input(&mut pl, 20000).expect("the link should fall over within 1000 s");
     println!("error at t = {:.2} s: {e}", pl.time());
-    assert!(e.0.contains("max_link_angle"));
+    assert!(e.message.contains("max_link_angle"));
+    assert_eq!(e.kind, rdmv_plant::PlantErrorKind::OutOfDomain);
+    // a shorter step does not get past it: the trajectory does not depend on the step
+    let before = pl.clone();
+    let e2 = first_error_with_zero_input_h(&mut pl, 0.01, 100).expect("a shorter step meets the same boundary");
+    assert_eq!(e2.kind, rdmv_plant::PlantErrorKind::OutOfDomain);
+    assert!(pl.time() - before.time() < 0.05, "{} vs {}", pl.time(), before.time());
     assert!(pl.state_is_finite());
 }
 
@@ -287,7 +298,8 @@ fn a_buried_mrt_is_a_clear_error_and_leaves_the_plant_unchanged() {
     let mut pl = plant(&p, Case::NoOcdRan, 1, &initial(&p, 0.0, 0.0, 0.04));
     let e = first_error_with_zero_input(&mut pl, 2000).expect("the MRT should pass h within 100 s");
     println!("error at t = {:.2} s: {e}", pl.time());
-    assert!(e.0.contains("buried"), "{e}");
+    assert!(e.message.contains("buried"), "{e}");
+    assert_eq!(e.kind, rdmv_plant::PlantErrorKind::OutOfDomain);
     assert!(pl.outputs().mrt_sinkage <= p.h);
     assert!(pl.state_is_finite());
 }

@@ -92,7 +92,8 @@ fn validate_refuses_bad_parameters() {
         assert!(p.set(name, *v), "{name} is a parameter");
         let e = p.validate().expect_err(name);
         println!("{name} = {v}: {e}");
-        assert!(Plant::new(p, Case::NoOcdRan, 0, &Initial::from_params(&PlantParams::default())).is_err());
+        let e = Plant::new(p, Case::NoOcdRan, 0, &Initial::from_params(&PlantParams::default())).expect_err(name);
+        assert_eq!(e.kind, rdmv_plant::PlantErrorKind::Invalid, "{name}");
     }
     assert!(Case::from_code(4).is_err() && Case::from_code(-1).is_err());
     assert!(Integrator::from_code(2).is_err());
@@ -101,11 +102,17 @@ fn validate_refuses_bad_parameters() {
     let p = params();
     let mut pl = plant(&p, Case::NoOcdRan, 0, &Initial::from_params(&p));
     let x = *pl.state();
-    assert!(pl.step([0.0; 3], [0.0; 4], 0.0).is_err());
-    assert!(pl.step([0.0; 3], [0.0; 4], f64::NAN).is_err());
-    assert!(pl.step([f64::NAN, 0.0, 0.0], [0.0; 4], 0.05).is_err());
-    assert!(pl.step([0.0; 3], [0.0, f64::INFINITY, 0.0, 0.0], 0.05).is_err());
+    // ... and are refusals of that step, not the end of the plant (another step can go on)
+    let refused = rdmv_plant::PlantErrorKind::StepRefused;
+    assert_eq!(pl.step([0.0; 3], [0.0; 4], 0.0).unwrap_err().kind, refused);
+    assert_eq!(pl.step([0.0; 3], [0.0; 4], f64::NAN).unwrap_err().kind, refused);
+    assert_eq!(pl.step([f64::NAN, 0.0, 0.0], [0.0; 4], 0.05).unwrap_err().kind, refused);
+    assert_eq!(pl.step([0.0; 3], [0.0, f64::INFINITY, 0.0, 0.0], 0.05).unwrap_err().kind, refused);
+    let e = pl.step([0.0; 3], [0.0; 4], 1e300).unwrap_err();
+    assert_eq!(e.kind, refused);
+    assert!(e.message.contains("use shorter steps"), "{e}");
     assert_eq!(pl.state(), &x);
+    assert!(pl.step([0.0; 3], [0.0; 4], 0.05).is_ok());
 }
 
 #[test]

@@ -111,6 +111,7 @@ impl Model for SingleRovFmu {
         };
         let tp = plant.p.t_period;
         let periods = (h / tp).round();
+        // a refused step (too long, off the period grid): another step goes on
         let refuse = |why: String, log: &mut dyn Log| {
             log.log(Severity::Discard, "logPhysics", &format!("step refused, state kept: {why}"));
             StepOutcome::Discard(why)
@@ -127,7 +128,11 @@ impl Model for SingleRovFmu {
             next.step(&tau);
         }
         if !next.is_finite() {
-            return refuse(format!("the state became non-finite with tau = {tau:?}"), log);
+            // the period-grid trajectory does not depend on h: a shorter step only gets there
+            // later, so the simulation cannot continue (fmi2Terminated = true)
+            let why = format!("the state became non-finite with tau = {tau:?}");
+            log.log(Severity::Discard, "logPhysics", &format!("step refused, state kept: {why}"));
+            return StepOutcome::Terminate(why);
         }
         *plant = next;
         write_outputs(plant, values);
