@@ -230,6 +230,32 @@ fn axpy(x: &[f64; NX], h: f64, k: &[f64; NX]) -> [f64; NX] {
     std::array::from_fn(|i| x[i] + h * k[i])
 }
 
+/// Why the state `x` at time `t` is outside the model's validity domain, if it is: non-finite,
+/// the two-force member beyond `max_link_angle`, the MRT buried (sinkage > h). Cheap (no forces):
+/// checked after every substep, so a step reports the first boundary its trajectory crosses, at
+/// the substep it crosses it, whatever the communication step.
+fn domain_error(p: &PlantParams, x: &[f64; NX], t: f64) -> Option<PlantError> {
+    if !x.iter().all(|v| v.is_finite()) {
+        return Some(PlantError::out_of_domain(format!("plant state became non-finite at t = {t}")));
+    }
+    let lim = p.max_link_angle;
+    let (phi, theta) = (x[ix::PHI], x[ix::THETA]);
+    if phi.abs() > lim || theta.abs() > lim {
+        return Some(PlantError::out_of_domain(format!(
+            "two-force member angle (phi = {phi:.4}, theta = {theta:.4} rad) beyond max_link_angle = {lim} at t = {t:.4}"
+        )));
+    }
+    // eq. 2's geometry alone (the forces of `aux` are not needed for it)
+    let sinkage = kinematics::sinkage(phi, theta, x[ix::Z], p.l1, p.h);
+    if sinkage > p.h {
+        return Some(PlantError::out_of_domain(format!(
+            "MRT sinkage {sinkage:.4} m beyond its height h = {} m at t = {t:.4}: the MRT is buried (outside the model)",
+            p.h
+        )));
+    }
+    None
+}
+
 /// The RDMV plant.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Plant {
@@ -307,24 +333,8 @@ impl Plant {
     }
 
     fn check(&self) -> Result<(), PlantError> {
-        if !self.x.iter().all(|v| v.is_finite()) {
-            return Err(PlantError::out_of_domain(format!("plant state became non-finite at t = {}", self.t)));
-        }
-        let lim = self.params.max_link_angle;
-        let (phi, theta) = (self.x[ix::PHI], self.x[ix::THETA]);
-        if phi.abs() > lim || theta.abs() > lim {
-            return Err(PlantError::out_of_domain(format!(
-                "two-force member angle (phi = {phi:.4}, theta = {theta:.4} rad) beyond max_link_angle = {lim} at t = {:.4}",
-                self.t
-            )));
-        }
-        // eq. 2's geometry alone (the forces of `aux` are not needed for it)
-        let sinkage = kinematics::sinkage(phi, theta, self.x[ix::Z], self.params.l1, self.params.h);
-        if sinkage > self.params.h {
-            return Err(PlantError::out_of_domain(format!(
-                "MRT sinkage {sinkage:.4} m beyond its height h = {} m at t = {:.4}: the MRT is buried (outside the model)",
-                self.params.h, self.t
-            )));
+        if let Some(e) = domain_error(&self.params, &self.x, self.t) {
+            return Err(e);
         }
         if !self.state_is_finite() {
             return Err(PlantError::out_of_domain(format!("plant outputs became non-finite at t = {}", self.t)));
@@ -351,13 +361,14 @@ impl Plant {
             return Err(PlantError::refused(format!("non-finite input tau2 = {tau2:?}, tau3 = {tau3:?}")));
         }
         let mut next = self.clone();
-        next.advance(tau2, tau3, h);
+        next.advance(tau2, tau3, h)?;
         next.check()?;
         *self = next;
         Ok(())
     }
 
-    fn advance(&mut self, tau2: [f64; 3], tau3: [f64; 4], h: f64) {
+    /// Integrates over [t, t + h]; stops at the first substep outside the domain.
+    fn advance(&mut self, tau2: [f64; 3], tau3: [f64; 4], h: f64) -> Result<(), PlantError> {
         let tp = self.params.t_period;
         let tol = 1e-9 * tp;
         let mut t_end = self.t + h;
@@ -368,7 +379,7 @@ impl Plant {
             }
             let seg_end = t_end.min(boundary);
             if seg_end > self.t {
-                self.integrate(tau2, tau3, seg_end);
+                self.integrate(tau2, tau3, seg_end)?;
             }
             if seg_end >= boundary {
                 // start of period k + 1: draw its noise
@@ -383,10 +394,12 @@ impl Plant {
                 break;
             }
         }
+        Ok(())
     }
 
-    /// Integrate from self.t to t1 (inside one period) in equal substeps <= `substep`.
-    fn integrate(&mut self, tau2: [f64; 3], tau3: [f64; 4], t1: f64) {
+    /// Integrate from self.t to t1 (inside one period) in equal substeps <= `substep`; an error
+    /// at the first substep whose state is outside the domain ([`domain_error`]).
+    fn integrate(&mut self, tau2: [f64; 3], tau3: [f64; 4], t1: f64) -> Result<(), PlantError> {
         let p = &self.params;
         let span = t1 - self.t;
         let n = ((span / p.substep) - 1e-9).ceil().max(1.0) as u64;
@@ -413,8 +426,12 @@ impl Plant {
                     std::array::from_fn(|j| self.x[j] + hs / 6.0 * (k1[j] + 2.0 * k2[j] + 2.0 * k3[j] + k4[j]))
                 }
             };
+            if let Some(e) = domain_error(p, &self.x, t + hs) {
+                return Err(e);
+            }
         }
         self.t = t1;
+        Ok(())
     }
 
     /// Derived quantities at the current state.
