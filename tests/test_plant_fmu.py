@@ -2,6 +2,8 @@
 disturbance case and matches the plant crate run directly (the example
 `fmu-plant/model/examples/trajectory.rs`, fed the inputs the FMU was given); bad parameters
 fail at initialization with a logged message, not a crash; the cases differ as they should.
+Issue 13: leaving the validity domain is a discard with fmi2Terminated = true (fmpy stops with
+the reason logged), a too-long step one with false; the default experiment runs in each case.
 """
 from __future__ import annotations
 
@@ -210,12 +212,11 @@ def test_bad_parameters_fail_at_initialization_with_a_logged_message(plant_fmu, 
     assert np.all(np.isfinite(res["mrt.x"]))
 
 
-def test_a_step_that_breaks_the_link_is_a_discard_not_a_crash(plant_fmu, tmp_path):
-    # 1 kN of HROV surge thrust drags the two-force member beyond max_link_angle within a second
+def _slave(plant_fmu, tmp_path, log):
+    """An FMU2Slave of the plant, initialized at t = 0, logging into `log`; (slave, vrs, outputs)."""
     md = read_model_description(str(plant_fmu))
     vr = {v.name: v.valueReference for v in md.modelVariables}
     outs = [v.valueReference for v in md.modelVariables if v.causality == "output"]
-    log = Recorder()
     cb = fmi2CallbackFunctions()
     cb.logger = fmi2CallbackLoggerTYPE(log)
     cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
@@ -224,9 +225,18 @@ def test_a_step_that_breaks_the_link_is_a_discard_not_a_crash(plant_fmu, tmp_pat
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=extract(str(plant_fmu), str(tmp_path / "x")),
                     modelIdentifier=md.coSimulation.modelIdentifier, instanceName="plant")
     fmu.instantiate(callbacks=cb)
+    fmu._rdmv_callbacks = cb  # keep the ctypes callbacks alive as long as the slave
     fmu.setupExperiment(startTime=0.0)
     fmu.enterInitializationMode()
     fmu.exitInitializationMode()
+    return fmu, vr, outs
+
+
+def test_a_step_that_breaks_the_link_is_a_discard_that_terminates(plant_fmu, tmp_path):
+    # 1 kN of HROV surge thrust drags the two-force member beyond max_link_angle within a second:
+    # the plant left its domain, no step gets past it, so fmi2Terminated = true (issue 13)
+    log = Recorder()
+    fmu, vr, outs = _slave(plant_fmu, tmp_path, log)
     fmu.setReal([vr[n] for n in INPUTS], [17.77, 0.0, 0.0, 1000.0, 0.0, 82.44, 0.0])
     t, last = 0.0, None
     with pytest.raises(FMICallException) as err:
@@ -236,14 +246,89 @@ def test_a_step_that_breaks_the_link_is_a_discard_not_a_crash(plant_fmu, tmp_pat
             t += H
     assert err.value.status == FMI2_DISCARD
     assert 0.0 < t < 10.0
-    assert any(s == FMI2_DISCARD and "max_link_angle" in m for s, _, m in log.records), log.records
+    discards = [m for s, c, m in log.records if s == FMI2_DISCARD and c == "logStatusDiscard"]
+    assert any("max_link_angle" in m and "the simulation cannot continue" in m for m in discards), log.records
     assert math.isclose(fmu.getRealStatus(fmi2LastSuccessfulTime), t, abs_tol=1e-9)
-    assert fmu.getBooleanStatus(fmi2Terminated) is False
+    assert fmu.getBooleanStatus(fmi2Terminated) is True
     after = fmu.getReal(outs)
     assert all(math.isfinite(x) for x in after) and after == last, "the discarded step changed the outputs"
     fmu.terminate()
     fmu.freeInstance()
-    print(f"discard at t = {t:.2f} s: {[m for s, _, m in log.records if s == FMI2_DISCARD][-1]}")
+    print(f"discard at t = {t:.2f} s: {discards[-1]}")
+
+
+def test_a_too_long_step_is_a_discard_that_does_not_terminate(plant_fmu, tmp_path):
+    # a step over 2e6 periods T is refused ("use shorter steps"): a shorter step goes on, so
+    # fmi2Terminated = false; fmi2Reset brings the instance back
+    log = Recorder()
+    fmu, vr, outs = _slave(plant_fmu, tmp_path, log)
+    fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=H)
+    last = fmu.getReal(outs)
+    with pytest.raises(FMICallException) as err:
+        fmu.doStep(currentCommunicationPoint=H, communicationStepSize=1e5)
+    assert err.value.status == FMI2_DISCARD
+    discards = [m for s, _, m in log.records if s == FMI2_DISCARD]
+    assert any("use shorter steps" in m for m in discards), log.records
+    assert not any("cannot continue" in m for m in discards), discards
+    assert fmu.getBooleanStatus(fmi2Terminated) is False
+    assert math.isclose(fmu.getRealStatus(fmi2LastSuccessfulTime), H, abs_tol=1e-12)
+    assert fmu.getReal(outs) == last
+    fmu.reset()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=H)
+    fmu.terminate()
+    fmu.freeInstance()
+    print(f"discard, not terminated: {discards[-1]}")
+
+
+@pytest.mark.parametrize("interval", [H, None], ids=["h=T", "fmpy-default"])
+def test_simulate_fmu_out_of_the_domain_ends_with_the_reason_not_an_illegal_call(plant_fmu, interval):
+    # fmpy's simulate_fmu asks fmi2Terminated after a discard: true, it stops at the last
+    # successful time and returns the results so far; the log names max_link_angle (checked at
+    # every substep, so with fmpy's default 0.2 s steps too). Before issue 13 it went on and
+    # failed with "fmi2DoStep failed with status 3" after "not allowed in state StepFailed".
+    log = Recorder()
+    kw = {} if interval is None else {"output_interval": interval}
+    res = simulate_fmu(str(plant_fmu), stop_time=STOP, logger=log, **kw,
+                       start_values={"tau3.FX": 1000.0}, output=["link.phi", "link.theta"])
+    t_end = float(res["time"][-1])
+    assert 0.0 < t_end < STOP, t_end
+    msgs = [m for _, _, m in log.records]
+    reason = [m for s, _, m in log.records if s == FMI2_DISCARD and "cannot continue" in m]
+    assert reason and "max_link_angle" in reason[0], log.records
+    assert not any("not allowed in state" in m for m in msgs), msgs
+    assert np.all(np.isfinite(res["link.phi"])) and np.max(np.abs(res["link.phi"])) <= 1.3
+    print(f"simulate_fmu stopped at t = {t_end:.2f} s: {reason[0]}")
+
+
+@pytest.mark.parametrize("integrator", [0, 1], ids=["euler", "rk4"])
+@pytest.mark.parametrize("case", list(CASES))
+def test_the_default_experiment_runs_to_its_end_or_terminates_cleanly(plant_fmu, case, integrator):
+    # the plant on its own (issue 13): its default experiment (150 s), the inputs at their start
+    # values (the trim of the default initial state without current), in each case. Measured:
+    # every case runs to the end (the current slows the open-loop vehicle and swings the link
+    # to |phi| < 0.9 rad, inside max_link_angle = 1.3 rad; MODEL.md, "Validity domain"); a case
+    # that left the domain would have to end with fmi2Terminated and its reason in the log.
+    log = Recorder()
+    md = read_model_description(str(plant_fmu))
+    stop = float(md.defaultExperiment.stopTime)
+    res = simulate_fmu(str(plant_fmu), start_values={"case": CASES[case], "integrator": integrator}, logger=log,
+                       output=CONTRACT)
+    t_end = float(res["time"][-1])
+    msgs = [m for _, _, m in log.records]
+    assert not any("not allowed in state" in m for m in msgs), msgs
+    assert not log.errors(), log.errors()
+    for n in CONTRACT:
+        assert np.all(np.isfinite(res[n])), n
+    if math.isclose(t_end, stop):
+        print(f"{case}, integrator {integrator}: ran to its end, t = {t_end:g} s, "
+              f"max |phi| {np.max(np.abs(res['link.phi'])):.3f} rad, max sinkage {np.max(res['mrt.sinkage']):.4f} m")
+    else:
+        reason = [m for s, _, m in log.records if s == FMI2_DISCARD and "the simulation cannot continue" in m]
+        assert t_end < stop and reason, (t_end, log.records)
+        print(f"{case}, integrator {integrator}: terminated at t = {t_end:.2f} s: {reason[0]}")
 
 
 def _run(plant_fmu, outputs, case, seed, stop=30.0):
