@@ -71,6 +71,10 @@ struct Saved {
     last_ok: f64,
     hostile: bool,
     crafted: bool,
+    /// fmi2Terminated: false until a discard; after one, what its log line said ("the
+    /// simulation cannot continue": true), or `None` where the discard category was off (the
+    /// first status query then tells).
+    terminated: Option<bool>,
 }
 
 /// What the test knows about the instance.
@@ -389,6 +393,12 @@ impl Seq {
             DISCARD => {
                 self.sh.s.state = State::StepFailed;
                 self.sh.s.last_ok = t;
+                self.sh.s.terminated = if self.sh.discard_on || self.sh.log_all {
+                    let recs = self.inst.recs_since(before);
+                    Some(recs.iter().any(|r| r.status == DISCARD && r.message.contains("the simulation cannot continue")))
+                } else {
+                    None
+                };
             }
             _ => {}
         }
@@ -447,7 +457,7 @@ impl Seq {
                 let legal = sm::RESET.contains(state);
                 self.check(&format!("Reset in {state:?}"), st, if legal { Exp::Accept } else { Exp::Refuse }, before)?;
                 if st <= WARNING {
-                    self.sh.s = Saved { state: State::Instantiated, time: 0.0, last_ok: 0.0, hostile: false, crafted: false };
+                    self.sh.s = Saved { state: State::Instantiated, time: 0.0, last_ok: 0.0, hostile: false, crafted: false, terminated: Some(false) };
                 }
             }
         }
@@ -714,8 +724,14 @@ impl Seq {
         if st == OK && which == 1 {
             ensure!(r == self.sh.s.last_ok, "LastSuccessfulTime {r} != {}", self.sh.s.last_ok);
         }
-        if st == OK && which == 3 {
-            ensure!(b == 0, "Terminated = {b}");
+        if st == OK && which == 3 && kind == 3 {
+            match self.sh.s.terminated {
+                Some(t) => ensure!(b == t as c_int, "Terminated = {b}, expected {t}"),
+                None => {
+                    ensure!(b == 0 || b == 1, "Terminated = {b}");
+                    self.sh.s.terminated = Some(b == 1);
+                }
+            }
         }
         Ok(())
     }
@@ -794,7 +810,7 @@ impl Seq {
         let before = self.inst.log_len();
         let st = unsafe { (self.inst.api.reset)(self.inst.c) };
         self.check("Reset (from Error)", st, Exp::Accept, before)?;
-        self.sh.s = Saved { state: State::Instantiated, time: 0.0, last_ok: 0.0, hostile: false, crafted: false };
+        self.sh.s = Saved { state: State::Instantiated, time: 0.0, last_ok: 0.0, hostile: false, crafted: false, terminated: Some(false) };
         Ok(())
     }
 
@@ -919,7 +935,7 @@ pub fn run_sequence(seed: u64) -> Result<Stats, String> {
         kind,
         inst,
         sh: Shadow {
-            s: Saved { state: State::Instantiated, time: 0.0, last_ok: 0.0, hostile: false, crafted: false },
+            s: Saved { state: State::Instantiated, time: 0.0, last_ok: 0.0, hostile: false, crafted: false, terminated: Some(false) },
             err_on: true,
             discard_on: true,
             log_all: logging_on,
