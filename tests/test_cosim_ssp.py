@@ -107,19 +107,17 @@ def test_fmpy_simulate_ssp_runs_the_paper_scenario(ssp, capsys):
     # the SSD's bindings applied (input_delay = 1: fmpy's master is a Jacobi master)
     r = simulate_ssp(str(path), stop_time=150.0, step_size=0.05, parameter_set=bound_parameters(path))
     t = r["time"]
-    m = metrics.metrics(t, r["plant.mrt.x"], r["plant.mrt.y"], r["plant.mrt.sinkage"],
-                        r["plant.hrov.x"], r["plant.hrov.y"])
+    m = fmpy_metrics(r)  # each row's values against the reference at the step's end (README)
     with capsys.disabled():
         print(f"\n{path.name} under fmpy simulate_ssp (Jacobi, connectors start at 0, the FMUs' "
-              f"default case and seed): " + "  ".join(f"{k} {v:.4f}" for k, v in m.items()))
+              f"default case and seed; rows at the step's end time): " + "  ".join(f"{k} {v:.4f}" for k, v in m.items()))
     assert abs(len(t) - 3000) <= 1  # fmpy accumulates time += step
     for name in r.dtype.names:
         assert np.all(np.isfinite(r[name])), name
     if "lmpc" in path.name and "single_rov" not in path.name:
         # issue 11's Jacobi targets (also test_fmpy_lmpc_meets_issue11_jacobi_targets)
-        ms = fmpy_metrics(r)
-        assert ms["path_avg"] <= 0.01 and ms["path_max"] <= 0.03, ms
-        assert ms["sinkage_avg"] <= 0.01 and ms["sinkage_max"] <= 0.02, ms
-        assert ms["sync_avg"] <= 0.01 and ms["sync_max"] <= 0.03, ms
+        assert m["path_avg"] <= 0.01 and m["path_max"] <= 0.03, m
+        assert m["sinkage_avg"] <= 0.01 and m["sinkage_max"] <= 0.02, m
+        assert m["sync_avg"] <= 0.01 and m["sync_max"] <= 0.03, m
     if "lmpc" in path.name:  # the paper's controller stays on the path under fmpy's Jacobi master
         assert m["path_max"] < 1.0 and m["sinkage_max"] < 0.04, m
