@@ -282,9 +282,8 @@ def run_libcosim(fmus, *, ssp: bool, case: str = "OcdRan") -> Run:
                 a, b = lv[s][name], lv[d][name]
                 assert a.causality == Cz.OUTPUT.value and b.causality == Cz.INPUT.value, name
                 assert ex.connect_real_variables(s, a.reference, d, b.reference) == 0, name
-        params = {p: case_params(pvars, case), c: {} if ssp else {"input_delay": 1}}
-        if ssp and case != "OcdRan":
-            params[p] = {"case": CASES.index(case)}
+        # from the SSP nothing is set: its bindings give input_delay, the FMUs' defaults the rest
+        params = {p: {}, c: {}} if ssp else {p: case_params(pvars, case), c: {"input_delay": 1}}
         for i, ps in params.items():
             for name, value in ps.items():
                 if name not in lv[i]:
@@ -472,8 +471,10 @@ def test_b_libcosim_from_the_ssp_equals_the_jacobi_runner(has_libcosim, fmus, ja
     if not fmus["ssp"].is_file():
         pytest.skip(f"no {fmus['ssp']}: build-fmu has not written the SSP files")
     run = cached("libcosim-ssp-OcdRan", lambda: run_libcosim(fmus, ssp=True))
-    # the SSD's ParameterBindings (controller.input_delay = 1) applied by libcosim itself
-    assert run.seen["input_delay"] == 1, run.seen
+    # the SSD's ParameterBindings (controller.input_delay = 1) applied by libcosim itself; the
+    # plant's defaults are the scenario's (seed 1, case OcdRan)
+    assert run.seen["input_delay"] == 1 and run.seen["seed"] == SEED, run.seen
+    assert int(model(fmus["plant"])[0]["case"].start) == CASES.index("OcdRan")
     compare(run, jacobi)
     check_log(run, fmus)
 
