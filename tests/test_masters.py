@@ -128,18 +128,12 @@ def wiring(plant_vars, ctrl_vars):
 
 
 def case_params(plant_vars, case):
-    """The plant parameters of a case as a master sets them: `case` is an Integer (codes
-    NoOcdRan=0, Ocd=1, OcdRan=2, OcdRanGs=3). While the FMU still declares it an Enumeration
-    (which the FMI Library ignores), OcdRan is its default and nothing is set; another case
-    is asked for anyway (test (d)) and the master shows what it does with it."""
-    code = CASES.index(case)
+    """The plant parameters of a case as a master sets them: `case` is an Integer parameter
+    (NoOcdRan=0, Ocd=1, OcdRan=2, OcdRanGs=3); it was an Enumeration, which the FMI Library
+    (libcosim) drops and ecos does not list, so no master could set it."""
     v = plant_vars["case"]
-    params = {"seed": SEED}
-    if v.type == "Enumeration" and case == "OcdRan":
-        assert int(v.start) == code, f"the plant's default case is {v.start}, not OcdRan"
-    else:
-        params["case"] = code
-    return params
+    assert v.type == "Integer", f"the plant's case is an {v.type}: masters on the FMI Library cannot set it"
+    return {"seed": SEED, "case": CASES.index(case)}
 
 
 # --- capturing what a master prints ----------------------------------------------------------
@@ -187,7 +181,6 @@ def records(lines):
 # under libcosim, not about our FMUs. Nothing else at warning level or above may appear.
 FMIL_START_REQUIRED = "[FMI Library: FMI2XML] Start attribute is required for this causality, variability and initial combination"
 FMIL_DETECTED = re.compile(r"^\[FMI Library: FMI2XML\] \[Line:(\d+)\] Detected during parsing:$")
-FMIL_ENUM = re.compile(r"^FMI 2\.0 Enumeration variable type not supported, variable with name (\S+) will be ignored$")
 
 
 def variable_at(xml_lines, line):
@@ -203,14 +196,11 @@ def variable_at(xml_lines, line):
 
 
 def unexplained(recs, fmu_paths):
-    """The warning/error lines (and stray raw lines) that the allow-list does not explain:
-    - the FMI Library's 'Start attribute is required' error (its issue 21), for the
-      `time` variable (causality independent, which may have no start): the info line before it
-      names the modelDescription.xml line, checked to be `time`'s;
-    - 'FMI 2.0 Enumeration variable type not supported' for a variable that the FMU does declare
-      as an Enumeration (the FMI Library drops them; none once `case`/`integrator` are Integers)."""
+    """The warning/error lines (and stray raw lines) that the allow-list does not explain. Its
+    one entry: the FMI Library's 'Start attribute is required' error (its issue 21) about the
+    `time` variable (causality independent, which has no start by the standard): the info line
+    before it names the modelDescription.xml line, checked to be inside `time`'s element."""
     xmls = [model(p)[1] for p in fmu_paths]
-    enums = {n for p in fmu_paths for n, v in model(p)[0].items() if v.type == "Enumeration"}
     bad, detected_time_line = [], False
     for level, msg in recs:
         m = FMIL_DETECTED.match(msg)
@@ -224,9 +214,6 @@ def unexplained(recs, fmu_paths):
             continue
         if msg == FMIL_START_REQUIRED and detected_time_line:
             detected_time_line = False
-            continue
-        m = FMIL_ENUM.match(msg)
-        if m and m.group(1) in enums:
             continue
         bad.append((level, msg))
     return bad
@@ -274,7 +261,7 @@ def run_libcosim(fmus, *, ssp: bool, case: str = "OcdRan") -> Run:
             ex = ce.CosimExecution.from_step_size(step_size=STEP_NS)
             p = ex.add_local_slave(CosimLocalSlave(fmu_path=str(fmus["plant"]), instance_name="plant"))
             c = ex.add_local_slave(CosimLocalSlave(fmu_path=str(fmus["controller"]), instance_name="controller"))
-        # libcosim's own view of the variables: the FMI Library's (it drops Enumerations)
+        # libcosim's own view of the variables: the FMI Library's (it would drop Enumerations)
         lv = {i: {v.name.decode(): v for v in ex.slave_variables(i)} for i in (p, c)}
         if not ssp:
             for src, dst, name in wiring(pvars, cvars):
@@ -288,8 +275,7 @@ def run_libcosim(fmus, *, ssp: bool, case: str = "OcdRan") -> Run:
             for name, value in ps.items():
                 if name not in lv[i]:
                     pytest.fail(f"libcosim cannot set {name}: the FMI Library does not list it "
-                                f"(declared {model(fmus['plant' if i == p else 'controller'])[0][name].type}; "
-                                "it ignores Enumeration variables)")
+                                f"(declared {model(fmus['plant' if i == p else 'controller'])[0][name].type})")
                 v = lv[i][name]
                 setter, conv = {Ty.REAL.value: (ex.real_initial_value, float),
                                 Ty.INTEGER.value: (ex.integer_initial_value, int),
@@ -347,8 +333,7 @@ def run_ecos(fmus, *, case: str = "OcdRan") -> Run:
                 seen = {"seed": sim.get_integer("plant::seed")}
                 seen["input_delay"] = (sim.get_real if cvars["input_delay"].type == "Real"
                                        else sim.get_integer)("controller::input_delay")
-                with contextlib.suppress(Exception):
-                    seen["case"] = sim.get_integer("plant::case")
+                seen["case"] = sim.get_integer("plant::case")
                 sim.terminate()
     rec = dict(zip(PLANT_REC + CTRL_REC, data.T))
     return Run(f"ecos by name {case}", t, rec, out, seen)
@@ -440,22 +425,20 @@ def test_wiring_by_name_is_the_runners(fmus):
 
 
 def test_allow_list_flags_what_it_does_not_explain(fmus):
-    """The allow-list lets through only the FMI Library's two known messages, and only where
-    they apply: an FMU's own warning, the start-attribute error about another variable, an
-    Enumeration warning about a variable that is no Enumeration, a stray line all fail."""
+    """The allow-list lets through only the FMI Library's known message about `time`: an FMU's
+    own warning, the start-attribute error about another variable or without its line, the
+    Enumeration warning the FMUs no longer cause, a stray line all fail."""
     paths = [fmus["plant"], fmus["controller"]]
     xml = model(fmus["plant"])[1]
     time_line = next(i for i, x in enumerate(xml, 1) if 'name="time"' in x) + 1  # its <Real/>
     other_line = next(i for i, x in enumerate(xml, 1) if 'name="seed"' in x) + 1
     detected = "[FMI Library: FMI2XML] [Line:{}] Detected during parsing:"
     ok = [("info", detected.format(time_line)), ("error", FMIL_START_REQUIRED), ("info", "anything")]
-    ok += [("warning", f"FMI 2.0 Enumeration variable type not supported, variable with name {n} will be ignored")
-           for n, v in model(fmus["plant"])[0].items() if v.type == "Enumeration"]
     assert unexplained(ok, paths) == []
     for bad in ([("warning", "[FMI status=warning, category=logStatusWarning] plant: something")],
                 [("info", detected.format(other_line)), ("error", FMIL_START_REQUIRED)],
                 [("error", FMIL_START_REQUIRED)],
-                [("warning", "FMI 2.0 Enumeration variable type not supported, variable with name seed will be ignored")],
+                [("warning", "FMI 2.0 Enumeration variable type not supported, variable with name case will be ignored")],
                 [("raw", "printed without a log prefix")]):
         assert unexplained(bad, paths), bad
 
