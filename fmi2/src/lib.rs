@@ -7,7 +7,9 @@
 //! ([`access`]), logging through the importer's callback ([`logging`]), FMU state
 //! get/set/serialize ([`snapshot`]) and panic containment ([`instance`]). All state lives in
 //! the instance (no globals: many instances, in many threads). The layer knows no particular
-//! model.
+//! model. A discrete controller implements [`SampledModel`] instead (take a sample at an
+//! instant, write the outputs to hold) and exports [`Sampled`]`<its type>`: the adapter owns
+//! the sample clock, the hold and the timing warnings ([`sampled`]).
 //!
 //! # A complete minimal FMU
 //!
@@ -137,6 +139,7 @@ pub mod ffi;
 pub mod instance;
 pub mod logging;
 pub mod model;
+pub mod sampled;
 pub mod snapshot;
 pub mod state;
 pub mod testing;
@@ -147,3 +150,4 @@ pub use logging::{
     LOG_STATUS_WARNING, REQUIRED_CATEGORIES,
 };
 pub use model::*;
+pub use sampled::{Sampled, SampledModel};

@@ -1,17 +1,14 @@
 //! Glue of the controller FMUs: `rdmv_control::Controller` behind the shared FMI layer.
 //!
 //! One generic model, [`ControllerFmu`], serves both FMUs; each cdylib crate names its
-//! variant and description with [`export_controller!`]. Timing: the controller samples at
-//! `t0 + k*T_n`. A `fmi2DoStep(t, h)` whose communication point `t` reaches the next sample
-//! instant computes a new input from the inputs set at `t` (the plant's outputs at `t`) and
-//! holds it until the next sample. On the grid the controller's clock is the exact instant
-//! `t0 + k*T_n` (not the accumulated communication point). Communication points off the grid
-//! take each sample at the first point at or after its instant (late, warned once); a step
-//! longer than `T_n` skips the instants it cannot see (warned once).
+//! variant and description with [`export_controller!`]. Timing is the layer's sample-and-hold
+//! adapter [`fmi2::Sampled`] (every controller FMU uses it): the controller samples at
+//! `t0 + k*T_n` from the inputs set at that communication point (the plant's outputs at `t`)
+//! and holds its outputs until the next sample; late and skipped samples are warned once.
 pub mod description;
 
 use description as table;
-use fmi2::{Log, Model, Severity, StepOutcome, Values};
+use fmi2::{Log, SampledModel, Severity, StepOutcome, Values};
 use rdmv_model::CONTROL_INPUTS as INPUTS;
 use model_description::ModelDescription;
 use rdmv_control::{ControlParams, Controller, Measured, Output, Variant, CONTROL_PARAMS, MEASURED_NAMES};
@@ -80,23 +77,6 @@ fn vrs() -> &'static Vrs {
     })
 }
 
-/// The controller FMU's model.
-#[derive(Clone, serde::Serialize, serde::Deserialize)]
-#[serde(bound = "")]
-pub struct ControllerFmu<S: Spec> {
-    ctrl: Option<Controller>,
-    /// Start time of the experiment (sample k is at t0 + k*T_n).
-    t0: f64,
-    /// Index of the next sample.
-    k_next: u64,
-    samples: i32,
-    skip_warned: bool,
-    /// Whether a sample taken after its instant (communication points off the grid) was warned.
-    late_warned: bool,
-    #[serde(skip)]
-    _spec: PhantomData<S>,
-}
-
 /// Controller and model parameters from the FMU's parameter values (by table name).
 fn build<S: Spec>(values: &Values) -> Result<Controller, String> {
     let md = S::description();
@@ -150,22 +130,31 @@ fn write_output(out: &Output, z_ref: f64, samples: i32, values: &mut Values) {
     }
 }
 
-impl<S: Spec> Model for ControllerFmu<S> {
+/// The sampled controller of a variant: [`rdmv_control::Controller`] once initialized; the
+/// adapter [`fmi2::Sampled`] owns the clock, the hold and the timing warnings.
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
+#[serde(bound = "")]
+pub struct RdmvController<S: Spec> {
+    ctrl: Controller,
+    #[serde(skip)]
+    _spec: PhantomData<S>,
+}
+
+/// The controller FMU's model: the variant's controller behind the sample-and-hold adapter.
+pub type ControllerFmu<S> = fmi2::Sampled<RdmvController<S>>;
+
+impl<S: Spec> SampledModel for RdmvController<S> {
     fn description() -> &'static ModelDescription {
         S::description()
     }
 
-    fn new(_values: &Values) -> Self {
-        ControllerFmu { ctrl: None, t0: 0.0, k_next: 0, samples: 0, skip_warned: false, late_warned: false, _spec: PhantomData }
-    }
-
-    fn calculate(&mut self, values: &mut Values, _log: &mut dyn Log) -> Result<(), String> {
+    fn preview(values: &mut Values, start_time: f64, _log: &mut dyn Log) -> Result<(), String> {
         let ctrl = build::<S>(values)?;
-        write_reference(&ctrl, self.t0, values);
+        write_reference(&ctrl, start_time, values);
         Ok(())
     }
 
-    fn exit_initialization(&mut self, values: &mut Values, start_time: f64, log: &mut dyn Log) -> Result<(), String> {
+    fn start(values: &mut Values, start_time: f64, log: &mut dyn Log) -> Result<Self, String> {
         let ctrl = build::<S>(values)?;
         write_reference(&ctrl, start_time, values);
         log.log(
@@ -173,74 +162,30 @@ impl<S: Spec> Model for ControllerFmu<S> {
             "logSolver",
             &format!("{:?} controller ready: sample period T_n = {} s, horizons N_l = {}, N_n = {}", S::VARIANT, ctrl.params().t_n, ctrl.params().n_l, ctrl.params().n_n),
         );
-        *self = ControllerFmu { ctrl: Some(ctrl), t0: start_time, k_next: 0, samples: 0, skip_warned: false, late_warned: false, _spec: PhantomData };
-        Ok(())
+        Ok(RdmvController { ctrl, _spec: PhantomData })
     }
 
-    fn do_step(&mut self, values: &mut Values, t: f64, h: f64, log: &mut dyn Log) -> StepOutcome {
-        let Some(ctrl) = self.ctrl.as_mut() else {
-            return StepOutcome::Error("controller not initialized".into());
-        };
-        let ts = ctrl.params().t_n;
-        let eps = 1e-9 * ts;
-        let sample_time = |k: u64| self.t0 + k as f64 * ts;
-        let mut outcome = StepOutcome::Ok;
-        if t + eps >= sample_time(self.k_next) {
-            let m = Measured::from_array(&vrs().measured.map(|vr| values.real[vr]));
-            // the controller's clock is the sample instant t0 + k*T_n when t is on it: a
-            // communication point accumulated from smaller steps (15 * 0.01 vs 3 * 0.05) differs
-            // from it in the last bits, which would change the reference and the inputs
-            let k = ((t - self.t0) / ts).round().max(0.0) as u64;
-            let on_grid = (t - sample_time(k)).abs() <= eps;
-            let tk = if on_grid { sample_time(k) } else { t };
-            if !on_grid && !self.late_warned {
-                log.log(
-                    Severity::Warning,
-                    WARN,
-                    &format!(
-                        "control sample of t0 + k*T_n = {} s taken late at the communication point t = {t} s: the communication points are not on the sample grid (T_n = {ts} s); samples are taken at the first point at or after their instant (warned once)",
-                        sample_time(self.k_next)
-                    ),
-                );
-                self.late_warned = true;
-                outcome = StepOutcome::Warning;
-            }
-            match ctrl.step(tk, &m) {
-                Ok(out) => {
-                    self.samples = self.samples.saturating_add(1);
-                    for w in &out.warnings {
-                        log.log(Severity::Warning, WARN, &format!("t = {t}: {w}"));
-                        outcome = StepOutcome::Warning;
-                    }
-                    if log.enabled(Severity::Ok, "logSolver") {
-                        log.log(Severity::Ok, "logSolver", &format!("t = {t}: statuses {:?}, solve times {:?} s", out.status, out.solve_time));
-                    }
-                    write_output(&out, ctrl.z_ref(), self.samples, values);
+    fn period(&self) -> f64 {
+        self.ctrl.params().t_n
+    }
+
+    fn sample(&mut self, tk: f64, t: f64, samples: i32, values: &mut Values, log: &mut dyn Log) -> StepOutcome {
+        let ctrl = &mut self.ctrl;
+        let m = Measured::from_array(&vrs().measured.map(|vr| values.real[vr]));
+        match ctrl.step(tk, &m) {
+            Ok(out) => {
+                let mut outcome = StepOutcome::Ok;
+                for w in &out.warnings {
+                    log.log(Severity::Warning, WARN, &format!("t = {t}: {w}"));
+                    outcome = StepOutcome::Warning;
                 }
-                Err(e) => return StepOutcome::Error(format!("control sample at t = {t} refused: {e}")),
+                if log.enabled(Severity::Ok, "logSolver") {
+                    log.log(Severity::Ok, "logSolver", &format!("t = {t}: statuses {:?}, solve times {:?} s", out.status, out.solve_time));
+                }
+                write_output(&out, ctrl.z_ref(), samples, values);
+                outcome
             }
-            self.k_next = (((t - self.t0) / ts + 1e-9).floor().max(0.0) as u64).saturating_add(1);
+            Err(e) => StepOutcome::Error(format!("control sample at t = {t} refused: {e}")),
         }
-        // of the sample instants in (t, t + h], the last is taken at t + h (late if it lies before);
-        // the others cannot see a measurement of their own: they are skipped
-        let t_end = t + h;
-        let k_end = ((t_end - self.t0) / ts + 1e-9).floor().max(0.0) as u64;
-        if k_end > self.k_next {
-            if !self.skip_warned {
-                log.log(
-                    Severity::Warning,
-                    WARN,
-                    &format!(
-                        "communication step h = {h} s is longer than the sample period T_n = {ts} s: {} control sample(s) skipped in [{}, {t_end}) s; the controller samples at most once per communication step (warned once)",
-                        k_end - self.k_next,
-                        sample_time(self.k_next)
-                    ),
-                );
-                self.skip_warned = true;
-                outcome = StepOutcome::Warning;
-            }
-            self.k_next = k_end;
-        }
-        outcome
     }
 }
