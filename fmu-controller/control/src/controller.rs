@@ -3,7 +3,7 @@
 
 use crate::dmpc::{kinematic_step, trov_virtual_law, virtual_speed, Chi, PlanarDmpc};
 use crate::kinky_inference::{measured_f, DistanceNpl, KiWindow, Learner, Npl, Sample};
-use crate::lmpc::{fallback_input, Lmpc, LmpcSpec};
+use crate::lmpc::{lmpc_input, Lmpc, LmpcSpec};
 use crate::measured::Measured;
 use crate::params::{ControlParams, Variant};
 use crate::qp::{status_usable, QpSolution};
@@ -561,23 +561,6 @@ fn accept<P>(ocp: Ocp, plan: P, sol: &QpSolution, finite: bool, out: &mut Output
     }
 }
 
-/// The LMPC's input (eqs. 55/58): the accepted plan's first input clamped to the bounds, the plan
-/// kept; or, with no plan, the fallback input from the previous plan, which is shifted by one.
-fn lmpc_input(kept: &mut Option<Vec<Vec<f64>>>, plan: Option<Vec<Vec<f64>>>, last: &[f64], lo: &[f64], hi: &[f64], du: &[f64]) -> Vec<f64> {
-    match plan {
-        Some(plan) => {
-            let u = clamp_input(&plan[0], last, lo, hi, du);
-            *kept = Some(plan);
-            u
-        }
-        None => {
-            let u = fallback_input(kept.as_deref(), last, lo, hi, du);
-            *kept = kept.take().map(shift_plan);
-            u
-        }
-    }
-}
-
 /// The DMPC's speed state (eq. 36) under the reading `mode` (dmpc.speed_state1/3): 0 the measured
 /// speed; 1 the last virtual law (the measured speed before the first sample); 2 the last virtual
 /// law held within `band * bound` (dmpc.speed_band DMPC increments, eq. 35) of the measured speed
@@ -591,29 +574,6 @@ fn speed_state(mode: u32, last: Option<[f64; 3]>, meas: [f64; 3], bound: &[f64; 
         }),
         _ => meas,
     }
-}
-
-/// The solver output clamped to the box and to the increment bound around the last input
-/// (interior-point solutions can sit a hair outside).
-fn clamp_input(u: &[f64], last: &[f64], lo: &[f64], hi: &[f64], du: &[f64]) -> Vec<f64> {
-    let lastc: Vec<f64> = last.iter().enumerate().map(|(j, v)| v.clamp(lo[j], hi[j])).collect();
-    u.iter()
-        .enumerate()
-        .map(|(j, &v)| {
-            let a = (lastc[j] - du[j]).max(lo[j]);
-            let b = (lastc[j] + du[j]).min(hi[j]);
-            v.clamp(a.min(b), b.max(a))
-        })
-        .collect()
-}
-
-fn shift_plan(mut plan: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
-    if plan.len() > 1 {
-        plan.remove(0);
-        let last = plan.last().cloned().unwrap_or_default();
-        plan.push(last);
-    }
-    plan
 }
 
 /// DMPC fallback: the previous increment plan shifted by one step (zero at the end), else zeros.

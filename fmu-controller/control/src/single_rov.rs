@@ -15,7 +15,7 @@
 //!   (Q_l1[3], P_l1[3], R_l1[3]) and the HROV's yaw-rate increment bound dnu3_max[3].
 
 use crate::kinky_inference::{measured_f, KiWindow, Npl, Sample};
-use crate::lmpc::{fallback_input, Lmpc, LmpcSpec};
+use crate::lmpc::{lmpc_input, Lmpc, LmpcSpec};
 use crate::params::{ControlParams, Variant};
 use crate::qp::status_usable;
 use nalgebra::{DMatrix, DVector};
@@ -58,6 +58,8 @@ pub struct SingleRovController {
     cache: Option<Box<Cache>>,
     ki: KiWindow,
     p: PlantParams,
+    /// The design parameters (Table 4's LMPC defaults, module doc), read once.
+    c: ControlParams,
     t_n: f64,
     x_prev: Option<[f64; 5]>,
     tau_last: [f64; 4],
@@ -85,6 +87,7 @@ impl Clone for SingleRovController {
             cache: None,
             ki: self.ki.clone(),
             p: self.p.clone(),
+            c: self.c.clone(),
             t_n: self.t_n,
             x_prev: self.x_prev,
             tau_last: self.tau_last,
@@ -100,8 +103,7 @@ fn dm<const A: usize, const B: usize>(m: &nalgebra::SMatrix<f64, A, B>) -> DMatr
 }
 
 impl Cache {
-    fn new(plant: &PlantParams) -> Self {
-        let c = ControlParams::defaults(Variant::Lmpc);
+    fn new(plant: &PlantParams, c: &ControlParams) -> Self {
         // planner state (psi, psi_r): the reference advances by the f entry T psi_r' (held over
         // the horizon = linear extrapolation of psi_r), tracked output psi - psi_r -> 0
         let planner = Lmpc::new(LmpcSpec {
@@ -140,7 +142,7 @@ impl Cache {
             sel[(i, r)] = 1.0;
         }
         sel[(3, 5)] = -1.0;
-        let lmpc = Lmpc::new(LmpcSpec::hrov(&c, a6, b6, sel));
+        let lmpc = Lmpc::new(LmpcSpec::hrov(c, a6, b6, sel));
         Cache { planner, lmpc, a5: dm(&a3), b5: dm(&b3) }
     }
 }
@@ -151,10 +153,11 @@ impl SingleRovController {
         Self {
             model,
             reference,
-            cache: Some(Box::new(Cache::new(&plant))),
+            cache: Some(Box::new(Cache::new(&plant, &c))),
             ki: KiWindow::new(c.n_ki3, c.l_n3, c.e_bar3),
             p: plant,
             t_n: c.t_n,
+            c,
             x_prev: None,
             tau_last: [0.0; 4],
             plan: None,
@@ -166,7 +169,7 @@ impl SingleRovController {
     /// One sample at time t with the measured state (u, v, r, w, z, psi): the input tau.
     pub fn step(&mut self, t: f64, x: &[f64; 6]) -> [f64; 4] {
         let mut cache = self.cache.take().unwrap_or_else(|| {
-            let mut c = Box::new(Cache::new(&self.p));
+            let mut c = Box::new(Cache::new(&self.p, &self.c));
             c.planner.set_warm_start(&self.qp_warm[0]);
             c.lmpc.set_warm_start(&self.qp_warm[1]);
             c
@@ -210,18 +213,14 @@ impl SingleRovController {
         let f6 = [f[0], f[1], f[2], f[3], f[4], 0.0];
         let y = [0.0, 0.0, r_bar, 0.0];
         let (plan, sol) = cache.lmpc.solve(&x6, &f6, &y, &self.tau_last);
-        let c = ControlParams::defaults(Variant::Lmpc);
-        let tau: Vec<f64> = if status_usable(sol.status) && plan[0].iter().all(|v| v.is_finite()) {
-            let u = plan[0].clone();
-            self.plan = Some(plan);
-            u.iter()
-                .enumerate()
-                .map(|(j, &v)| v.clamp((self.tau_last[j] - c.dtau3_max[j]).max(c.tau3_min[j]), (self.tau_last[j] + c.dtau3_max[j]).min(c.tau3_max[j])))
-                .collect()
-        } else {
+        // the RDMV LMPC's input rule (lmpc_input): the plan's first input within the bounds of
+        // eq. 57, or the fallback from the previous plan (shifted by one) when the QP failed
+        let usable = status_usable(sol.status) && plan[0].iter().all(|v| v.is_finite());
+        if !usable {
             self.fallbacks += 1;
-            fallback_input(self.plan.as_deref(), &self.tau_last, &c.tau3_min, &c.tau3_max, &c.dtau3_max)
-        };
+        }
+        let c = &self.c;
+        let tau = lmpc_input(&mut self.plan, usable.then_some(plan), &self.tau_last, &c.tau3_min, &c.tau3_max, &c.dtau3_max);
         self.x_prev = Some(x5);
         self.tau_last = [tau[0], tau[1], tau[2], tau[3]];
         self.tau_last
