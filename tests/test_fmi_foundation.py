@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import ctypes
 import math
+import re
 import threading
 import zipfile
 from pathlib import Path
@@ -408,3 +409,46 @@ def test_a_full_life_with_terminate_and_reset(fmu):
     s.terminate()
     free_slave(s)
     assert log.errors_since(0) == []
+
+
+def _just_outside(v):
+    """Values just outside a parameter's declared min/max (a hair for a Real, one for an Integer)."""
+    out = []
+    conv = float if v.type == "Real" else int
+    if v.min is not None:
+        m = conv(v.min)
+        out.append(m - (1e-9 * (1.0 + abs(m)) if v.type == "Real" else 1))
+    if v.max is not None:
+        m = conv(v.max)
+        out.append(m + (1e-9 * (1.0 + abs(m)) if v.type == "Real" else 1))
+    # an fmi2Integer is 32 bits: no value lies beyond its own range
+    return [x for x in out if v.type == "Real" or -2**31 <= x < 2**31]
+
+
+def test_every_parameter_is_refused_just_outside_its_declared_range(fmu):
+    """Each parameter with a declared min/max (issue 13): just below min and just above max the
+    setter refuses with fmi2Error and a log line quoting the value, and the instance recovers by
+    fmi2Reset; at min and at max themselves the setter accepts (an open end is refused at
+    initialization: the Rust tests walk those)."""
+    params = [v for v in fmu.by("parameter") if v.type in ("Real", "Integer") and (v.min is not None or v.max is not None)]
+    if not params:
+        pytest.skip("no parameter with a declared range")
+    log = Log()
+    s = fmu.instantiate(log, "ranges")
+    s.setupExperiment(startTime=fmu.t0)
+    setter = {"Real": s.setReal, "Integer": s.setInteger}
+    refused = 0
+    for v in params:
+        for x in _just_outside(v):
+            errs = expect_error(log, setter[v.type], [v.valueReference], [x], mention=f'"{v.name}"')
+            quoted = [re.search(r"= (\S+) for", r.message) for r in errs if "outside its declared range" in r.message]
+            assert any(q and float(q.group(1)) == x for q in quoted), (x, errs)
+            refused += 1
+            s.reset()
+            s.setupExperiment(startTime=fmu.t0)
+        for end in (v.min, v.max):
+            if end is not None:
+                setter[v.type]([v.valueReference], [float(end) if v.type == "Real" else int(end)])
+        setter[v.type]([v.valueReference], [float(v.start) if v.type == "Real" else int(v.start)])
+    free_slave(s)
+    print(f"{fmu.path.stem}: {len(params)} parameters with a range, {refused} values just outside refused")

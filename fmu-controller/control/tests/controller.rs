@@ -270,20 +270,9 @@ fn jacobi_all_zero_first_measurement_is_skipped() {
 /// integers, not 0/1), quoting the value given, and accepted at its default.
 #[test]
 fn every_parameter_is_refused_just_outside_its_domain() {
-    use rdmv_control::params::Domain;
     for p in CONTROL_PARAMS {
         let with = |x: f64| move |n: &str| if n == p.name { x } else { default_of(Variant::Lmpc, n).unwrap() };
-        let (lo, hi) = p.domain.bounds();
-        let mut bad = vec![f64::NAN, f64::INFINITY];
-        match p.domain {
-            Domain::Real { min_open, max_open, .. } => {
-                if let Some(m) = lo { bad.push(m - 1e-9 * (1.0 + m.abs())); if min_open { bad.push(m); } }
-                if let Some(m) = hi { bad.push(m + 1e-9 * (1.0 + m.abs())); if max_open { bad.push(m); } }
-            }
-            Domain::Integer { min, max } => bad.extend([min as f64 - 1.0, max as f64 + 1.0, min as f64 + 0.5]),
-            Domain::Boolean => bad.extend([-1.0, 0.5, 2.0]),
-        }
-        for x in bad {
+        for x in p.domain.just_outside() {
             let e = ControlParams::try_from_fn(with(x)).expect_err(&format!("{} = {x} accepted", p.name));
             assert!(e.contains(p.name) && e.contains(&format!("{x}")), "{}: {e}", p.name);
         }

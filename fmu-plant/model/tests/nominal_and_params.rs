@@ -185,19 +185,8 @@ fn steering_budget_at_the_paths_peak_curvature() {
 /// end itself, off the integers), quoting the value given; its default is accepted.
 #[test]
 fn every_parameter_is_refused_just_outside_its_domain() {
-    use rdmv_plant::Domain;
     for p in PLANT_PARAMS {
-        let (lo, hi) = p.domain.bounds();
-        let mut bad = vec![f64::NAN, f64::NEG_INFINITY];
-        match p.domain {
-            Domain::Real { min_open, max_open, .. } => {
-                if let Some(m) = lo { bad.push(m - 1e-9 * (1.0 + m.abs())); if min_open { bad.push(m); } }
-                if let Some(m) = hi { bad.push(m + 1e-9 * (1.0 + m.abs())); if max_open { bad.push(m); } }
-            }
-            Domain::Integer { min, max } => bad.extend([min as f64 - 1.0, max as f64 + 1.0, min as f64 + 0.5]),
-            Domain::Boolean => bad.extend([-1.0, 0.5, 2.0]),
-        }
-        for x in bad {
+        for x in p.domain.just_outside() {
             let mut q = PlantParams::default();
             assert!(q.set(p.name, x));
             let e = q.validate().expect_err(&format!("{} = {x} accepted", p.name));

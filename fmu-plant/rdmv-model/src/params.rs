@@ -124,6 +124,34 @@ impl Domain {
         }
     }
 
+    /// Values just outside the domain, each of which [`Domain::check`] refuses: NaN and the
+    /// infinities, a hair below `min` and above `max` (and the end itself where it is open),
+    /// the integers next to an Integer range and a half between, -1, 0.5 and 2 for a Boolean.
+    /// What a test of a table walks over.
+    pub fn just_outside(&self) -> Vec<f64> {
+        let mut v = vec![f64::NAN, f64::INFINITY, f64::NEG_INFINITY];
+        let hair = |m: f64| 1e-9 * (1.0 + m.abs());
+        match *self {
+            Domain::Real { min, max, min_open, max_open } => {
+                if min.is_finite() {
+                    v.push(min - hair(min));
+                    if min_open {
+                        v.push(min);
+                    }
+                }
+                if max.is_finite() {
+                    v.push(max + hair(max));
+                    if max_open {
+                        v.push(max);
+                    }
+                }
+            }
+            Domain::Integer { min, max } => v.extend([min as f64 - 1.0, max as f64 + 1.0, min as f64 + 0.5]),
+            Domain::Boolean => v.extend([-1.0, 0.5, 2.0]),
+        }
+        v
+    }
+
     /// `Ok` if `v` lies in the domain, else a message quoting the value given.
     pub fn check(&self, name: &str, v: f64) -> Result<(), String> {
         if self.contains(v) {
