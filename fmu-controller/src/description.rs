@@ -4,9 +4,10 @@
 //! Both tables are built by [`build`] from the controller crate's parameter table
 //! (`rdmv_control::param_table`: Table 4 for the LMPC, Table 6 where the MPC differs) and the
 //! plant crate's tables (inputs = the plant's outputs, outputs = the plant's inputs, and the
-//! nominal model's parameters `model.<name>` = `rdmv_plant::PLANT_PARAMS`). Only start values
+//! nominal model's parameters `model.<name>` = `rdmv_model::PLANT_PARAMS`; input start values from
+//! `rdmv_model::state::default_trim`). Only start values
 //! differ between the two: a master swaps them without rewiring.
-use fmu_plant::description::{builder, parameter_rows};
+use rdmv_description::{builder, parameter_rows};
 use rdmv_model::CONTROL_INPUTS as PLANT_INPUTS;
 use model_description::ModelDescription;
 use rdmv_control::{param_table, Variant, MEASURED_NAMES};
@@ -92,10 +93,10 @@ pub fn build(variant: Variant) -> ModelDescription {
     b.default_experiment(0.0, Some(150.0), 0.05);
     // inputs start at the default plant's initial outputs (a Jacobi master's first step, taken
     // before any exchange, then sees the plant as it starts)
-    let (initial, _, _) = rdmv_plant::default_trim();
-    for name in MEASURED_NAMES {
+    let (initial, _, _) = rdmv_model::state::default_trim();
+    for (name, start) in MEASURED_NAMES.into_iter().zip(initial.to_array()) {
         let o = PLANT_OUTPUTS.iter().find(|o| o.name == name).expect("a measured value is a plant output");
-        let start = initial.get(name).expect("a plant output") + 0.0;
+        let start = start + 0.0;
         b.input_real(name, start, o.unit, &format!("measured: {}; starts at the default plant's initial value", o.description));
     }
     for (name, unit, desc) in PLANT_INPUTS {

@@ -10,44 +10,10 @@
 //! controllers agree on); this module also holds what the other rdmv FMUs' tables share with it:
 //! the `Case` enumeration, the parameter rows and the project's identity ([`builder`]).
 use model_description::{Builder, Causality, ModelDescription, Type, Variability};
-use rdmv_plant::{Case, Domain, Integrator, Param, OUTPUTS, PLANT_PARAMS};
+use rdmv_plant::{Case, Integrator, OUTPUTS, PLANT_PARAMS};
 
-/// A [`Builder`] with the project's identity, for every rdmv FMU's table: author and version,
-/// generation tool and GUID namespace (the one the GUIDs have always been derived in).
-pub fn builder(model_name: &'static str, model_identifier: &'static str, description: &'static str) -> Builder {
-    let mut b = Builder::new(model_name, model_identifier, description);
-    b.author("rdmv-fmu")
-        .version(env!("CARGO_PKG_VERSION"))
-        .generator(concat!("rdmv-fmu model-description ", env!("CARGO_PKG_VERSION")), "urn:rdmv-fmu:modelDescription");
-    b
-}
-
-/// Appends documented parameter rows (the physics and control crates' tables: name, symbol,
-/// unit, default, domain, source) as fixed parameters named `<prefix><name>`, typed by their
-/// domain: a Real with its `min`/`max`, an Integer with its range, a Boolean (a row's
-/// description reads "1: ..." as true). `what` starts each description. Unit "1" or "-" means
-/// dimensionless (no unit).
-pub fn parameter_rows<'a>(b: &mut Builder, rows: impl IntoIterator<Item = &'a Param>, prefix: &str, what: &str) {
-    for p in rows {
-        let unit = if p.unit == "1" || p.unit == "-" { "" } else { p.unit };
-        let name = format!("{prefix}{}", p.name);
-        let description = format!("{what}{} [{}; {}]", p.description, p.symbol, p.source);
-        match p.domain {
-            Domain::Real { .. } => {
-                let vr = b.parameter_real(&name, p.default, unit, &description, Variability::Fixed);
-                let (lo, hi) = p.domain.bounds();
-                b.bounds(vr, lo, hi);
-            }
-            Domain::Integer { min, max } => {
-                let vr = b.parameter_integer(&name, p.default as i32, &description, Variability::Fixed);
-                b.range_integer(vr, min, max);
-            }
-            Domain::Boolean => {
-                b.parameter_boolean(&name, p.default != 0.0, &description, Variability::Fixed);
-            }
-        }
-    }
-}
+/// The project's identity and the parameter rows, shared by every rdmv FMU's table.
+pub use rdmv_description::{builder, parameter_rows};
 
 /// The control inputs (eq. 27): name, unit, description: the coupling contract, written once in
 /// rdmv-model.

@@ -1,12 +1,12 @@
 //! The variable table of `rdmv_single_rov_lmpc`, the single-ROV depth and yaw controller of
 //! Section 4.1 (Table 2): its inputs are the outputs of the plant `rdmv_single_rov`
 //! (`rdmv_model::coupling::single_rov::STATE_VARS`), its outputs the plant's inputs
-//! (`rdmv_single_rov::description::INPUTS`), coupled by names.
-use fmu_plant::description::{builder, parameter_rows};
+//! (`rdmv_model::coupling::single_rov::CONTROL_INPUTS`), coupled by names.
+use rdmv_description::{builder, parameter_rows};
 use model_description::{ModelDescription, Variability};
 use rdmv_model::coupling::single_rov::STATE_VARS;
 use rdmv_model::PLANT_PARAMS;
-use rdmv_single_rov::description::INPUTS;
+use rdmv_model::coupling::single_rov::CONTROL_INPUTS as INPUTS;
 
 /// The controller's Real diagnostics: name, unit, description (in the order the glue writes them).
 pub const DIAGNOSTICS: [(&str, &str, &str); 2] = [

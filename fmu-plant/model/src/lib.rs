@@ -3,7 +3,7 @@
 
 // the parameters, equations, nominal model and coupling signals are shared with the controllers:
 // written once in rdmv-model, re-exported here under the paths the plant has always had
-pub use rdmv_model::{coupling, hrov, kinematics, nominal, outputs, params, soil, trov};
+pub use rdmv_model::{coupling, hrov, kinematics, nominal, outputs, params, soil, state, trov};
 
 pub mod disturbance;
 pub mod plant;

@@ -195,3 +195,15 @@ fn every_parameter_is_refused_just_outside_its_domain() {
         p.domain.check(p.name, p.default).unwrap();
     }
 }
+
+/// The controllers' input start values (rdmv_model::state::default_trim, no plant) are the
+/// default plant's initial outputs, bit for bit, and its trim inputs the plant's.
+#[test]
+fn the_contracts_default_trim_is_the_plants() {
+    let (outputs, tau2, tau3) = rdmv_plant::default_trim();
+    let (measured, tau2_m, tau3_m) = rdmv_plant::state::default_trim();
+    for (n, v) in rdmv_plant::coupling::MEASURED_NAMES.iter().zip(measured.to_array()) {
+        assert_eq!(outputs.get(n).unwrap().to_bits(), v.to_bits(), "{n}");
+    }
+    assert_eq!((tau2, tau3), (tau2_m, tau3_m));
+}

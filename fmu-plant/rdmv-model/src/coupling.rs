@@ -116,6 +116,15 @@ pub mod single_rov {
         ("rov.z", "m", "depth coordinate z, upward (eq. 29: z' = w)"),
         ("rov.psi", "rad", "heading psi (psi' = r)"),
     ];
+
+    /// The single ROV's control inputs (the plant's inputs, the controller's outputs; eq. 27's
+    /// U3 of the HROV): name, unit, description.
+    pub const CONTROL_INPUTS: [(&str, &str, &str); 4] = [
+        ("tau.FX", "N", "surge thrust F_X (eq. 27's U3)"),
+        ("tau.FY", "N", "sway thrust F_Y"),
+        ("tau.FZ", "N", "heave thrust F_Z, upward"),
+        ("tau.TN", "N.m", "yaw moment T_N"),
+    ];
 }
 
 #[cfg(test)]

@@ -12,6 +12,7 @@ pub mod nominal;
 pub mod outputs;
 pub mod params;
 pub mod soil;
+pub mod state;
 pub mod trov;
 
 pub use coupling::{Measured, CONTROL_INPUTS, MEASURED_NAMES};

@@ -7,13 +7,9 @@ use model_description::{Causality, ModelDescription, Type, Variability};
 use rdmv_plant::single_rov::STATE_VARS;
 use rdmv_plant::PLANT_PARAMS;
 
-/// The plant's inputs, the controller's outputs (eq. 27's U3 of the HROV): name, unit, description.
-pub const INPUTS: [(&str, &str, &str); 4] = [
-    ("tau.FX", "N", "surge thrust F_X (eq. 27's U3)"),
-    ("tau.FY", "N", "sway thrust F_Y"),
-    ("tau.FZ", "N", "heave thrust F_Z, upward"),
-    ("tau.TN", "N.m", "yaw moment T_N"),
-];
+/// The plant's inputs, the controller's outputs: the coupling contract's, written once in
+/// rdmv-model.
+pub use rdmv_plant::coupling::single_rov::CONTROL_INPUTS as INPUTS;
 
 /// Start values of the initial heading and depth: on the references at t = 0 (psi_r(0) = atan 0.25).
 pub fn psi0_default() -> f64 {

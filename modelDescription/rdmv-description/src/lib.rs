@@ -1,0 +1,46 @@
+//! What every rdmv FMU's variable table shares, so that the FMU crates depend on this and the
+//! generic layer, not on each other: the project's identity ([`builder`]: author, version,
+//! generation tool, the GUID namespace the GUIDs have always been derived in) and the
+//! documented parameter rows of rdmv-model's tables as typed FMI parameters
+//! ([`parameter_rows`]: a row's [`Domain`] gives its type and `min`/`max`).
+#![warn(missing_docs)]
+use model_description::{Builder, Variability};
+use rdmv_model::{Domain, Param};
+
+/// A [`Builder`] with the project's identity, for every rdmv FMU's table: author and version,
+/// generation tool and GUID namespace (the one the GUIDs have always been derived in).
+pub fn builder(model_name: &'static str, model_identifier: &'static str, description: &'static str) -> Builder {
+    let mut b = Builder::new(model_name, model_identifier, description);
+    b.author("rdmv-fmu")
+        .version(env!("CARGO_PKG_VERSION"))
+        .generator(concat!("rdmv-fmu model-description ", env!("CARGO_PKG_VERSION")), "urn:rdmv-fmu:modelDescription");
+    b
+}
+
+/// Appends documented parameter rows (the physics and control crates' tables: name, symbol,
+/// unit, default, domain, source) as fixed parameters named `<prefix><name>`, typed by their
+/// domain: a Real with its `min`/`max`, an Integer with its range, a Boolean (a row's
+/// description reads "1: ..." as true). `what` starts each description. Unit "1" or "-" means
+/// dimensionless (no unit).
+pub fn parameter_rows<'a>(b: &mut Builder, rows: impl IntoIterator<Item = &'a Param>, prefix: &str, what: &str) {
+    for p in rows {
+        let unit = if p.unit == "1" || p.unit == "-" { "" } else { p.unit };
+        let name = format!("{prefix}{}", p.name);
+        let description = format!("{what}{} [{}; {}]", p.description, p.symbol, p.source);
+        match p.domain {
+            Domain::Real { .. } => {
+                let vr = b.parameter_real(&name, p.default, unit, &description, Variability::Fixed);
+                let (lo, hi) = p.domain.bounds();
+                b.bounds(vr, lo, hi);
+            }
+            Domain::Integer { min, max } => {
+                let vr = b.parameter_integer(&name, p.default as i32, &description, Variability::Fixed);
+                b.range_integer(vr, min, max);
+            }
+            Domain::Boolean => {
+                b.parameter_boolean(&name, p.default != 0.0, &description, Variability::Fixed);
+            }
+        }
+    }
+}
+
