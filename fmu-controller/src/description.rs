@@ -7,7 +7,7 @@
 //! nominal model's parameters `model.<name>` = `rdmv_model::PLANT_PARAMS`; input start values from
 //! `rdmv_model::state::default_trim`). Only start values
 //! differ between the two: a master swaps them without rewiring.
-use rdmv_description::{builder, parameter_rows};
+use rdmv_description::{builder, controller_outputs, parameter_rows};
 use rdmv_model::CONTROL_INPUTS as PLANT_INPUTS;
 use model_description::ModelDescription;
 use rdmv_control::{param_table, Variant, MEASURED_NAMES};
@@ -99,15 +99,7 @@ pub fn build(variant: Variant) -> ModelDescription {
         let start = start + 0.0;
         b.input_real(name, start, o.unit, &format!("measured: {}; starts at the default plant's initial value", o.description));
     }
-    for (name, unit, desc) in PLANT_INPUTS {
-        b.output_real(name, unit, desc);
-    }
-    for (name, unit, desc) in DIAGNOSTICS {
-        b.output_real(name, unit, desc);
-    }
-    for (name, desc) in INT_DIAGNOSTICS {
-        b.output_integer(name, desc);
-    }
+    controller_outputs(&mut b, &PLANT_INPUTS, DIAGNOSTICS, INT_DIAGNOSTICS);
     parameter_rows(&mut b, &param_table(variant), "", "");
     parameter_rows(&mut b, PLANT_PARAMS, "model.", "controller's model: ");
     b.build()

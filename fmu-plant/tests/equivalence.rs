@@ -204,21 +204,7 @@ fn a_start_time_other_than_zero_works() {
         side_by_side(&Setup::new(case, 2), 12.5, 0.05, 10.0);
     }
     // the current of eq. 76 depends on absolute time: a start at 12.5 s is not a shifted start at 0
-    let run = |case: Case, t0: f64, reals: Vec<(&'static str, f64)>| {
-        let mut s = Setup::new(case, 2);
-        s.reals = reals;
-        let d = s.fmu(t0, false);
-        assert_eq!(last_successful_time(&d), t0);
-        let (a, b) = equilibrium();
-        set_inputs(&d, a, b);
-        let mut t = t0;
-        for _ in 0..100 {
-            assert_eq!(d.step(t, 0.05), OK, "{:#?}", d.logs());
-            t += 0.05;
-        }
-        assert!((last_successful_time(&d) - (t0 + 5.0)).abs() < 1e-9);
-        outputs(&d)
-    };
+    let run = run_from;
     let shifted = max_rel(&run(Case::Ocd, 0.0, vec![]), &run(Case::Ocd, 12.5, vec![]));
     assert!(shifted > 1e-4, "current not time-dependent: {shifted:e}");
     // without current the plant is time-invariant: a start at t0 is the start at 0 shifted
@@ -231,10 +217,12 @@ fn a_start_time_other_than_zero_works() {
     assert!(dev < 1e-9, "OcdRan t0 = 12.5: {dev:e}");
 }
 
-fn noise_run_from(t0: f64) -> Vec<f64> {
-    let mut s = Setup::new(Case::OcdRan, 2);
-    s.reals = vec![("current_scale", 0.0)];
+/// 5 s from `t0` (seed 2) at the equilibrium inputs: the outputs at the end.
+fn run_from(case: Case, t0: f64, reals: Vec<(&'static str, f64)>) -> Vec<f64> {
+    let mut s = Setup::new(case, 2);
+    s.reals = reals;
     let d = s.fmu(t0, false);
+    assert_eq!(last_successful_time(&d), t0);
     let (a, b) = equilibrium();
     set_inputs(&d, a, b);
     let mut t = t0;
@@ -242,7 +230,12 @@ fn noise_run_from(t0: f64) -> Vec<f64> {
         assert_eq!(d.step(t, 0.05), OK, "{:#?}", d.logs());
         t += 0.05;
     }
+    assert!((last_successful_time(&d) - (t0 + 5.0)).abs() < 1e-9);
     outputs(&d)
+}
+
+fn noise_run_from(t0: f64) -> Vec<f64> {
+    run_from(Case::OcdRan, t0, vec![("current_scale", 0.0)])
 }
 
 #[test]

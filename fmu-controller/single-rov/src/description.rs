@@ -2,7 +2,7 @@
 //! Section 4.1 (Table 2): its inputs are the outputs of the plant `rdmv_single_rov`
 //! (`rdmv_model::coupling::single_rov::STATE_VARS`), its outputs the plant's inputs
 //! (`rdmv_model::coupling::single_rov::CONTROL_INPUTS`), coupled by names.
-use rdmv_description::{builder, parameter_rows};
+use rdmv_description::{builder, controller_outputs, parameter_rows};
 use model_description::{ModelDescription, Variability};
 use rdmv_model::coupling::single_rov::STATE_VARS;
 use rdmv_model::PLANT_PARAMS;
@@ -33,15 +33,7 @@ pub fn description() -> ModelDescription {
     for (name, unit, desc) in STATE_VARS {
         b.input_real(name, 0.0, unit, &format!("measured: {desc}"));
     }
-    for (name, unit, desc) in INPUTS {
-        b.output_real(name, unit, desc);
-    }
-    for (name, unit, desc) in DIAGNOSTICS {
-        b.output_real(name, unit, desc);
-    }
-    for (name, desc) in INT_DIAGNOSTICS {
-        b.output_integer(name, desc);
-    }
+    controller_outputs(&mut b, &INPUTS, &DIAGNOSTICS, &INT_DIAGNOSTICS);
     b.parameter_integer_items(
         "variant",
         0,
