@@ -136,3 +136,20 @@ def test_batch_on_a_distributed_cluster_unchanged(fake_dir):
                            progress=False)
     assert [r["path_avg"] for r in remote] == [r["path_avg"] for r in local]
     assert all(r["error"] == "" for r in remote)
+
+
+def test_named_values_of_an_integer_choice_convert_by_name():
+    """An Integer choice parameter (the FMUs list its values as `code = Name (what)` in its
+    description, issue 13) takes its names, case-insensitively, and refuses other names and
+    codes with the list of its values."""
+    from types import SimpleNamespace
+    from rdmv_cosim.fmu import convert, integer_items
+    v = SimpleNamespace(name="integrator", type="Integer",
+                        description="Integration option: 0 = discrete (Euler substeps), 1 = rk4 (RK4 substeps)")
+    assert integer_items(v) == {"discrete": 0, "rk4": 1}
+    assert convert(v, "rk4") == 1 and convert(v, "RK4") == 1 and convert(v, "0") == 0 and convert(v, 1.0) == 1
+    for bad in ("rk5", 2, "1.5"):
+        with pytest.raises(CosimError, match="rk4"):
+            convert(v, bad)
+    plain = SimpleNamespace(name="seed", type="Integer", description="Seed of the noise stream")
+    assert integer_items(plain) == {} and convert(plain, "7") == 7

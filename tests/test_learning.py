@@ -81,16 +81,17 @@ def test_lacki_port_matches_the_definition():
 
 # ------------------------------------------------------------------ FMU runs
 
-def _missing():
+def _missing(*names):
+    """Whether one of the FMUs `names` is not built."""
     try:
-        for n in ("rdmv_plant", "rdmv_lmpc"):
+        for n in names:
             find_fmu(n)
         return False
     except CosimError:
         return True
 
 
-fmus = pytest.mark.skipif(_missing(), reason="rdmv_plant/rdmv_lmpc.fmu absent: "
+fmus = pytest.mark.skipif(_missing("rdmv_plant", "rdmv_lmpc"), reason="rdmv_plant/rdmv_lmpc.fmu absent: "
                           "build with `cargo run --release -p build-fmu`")
 
 
@@ -254,16 +255,7 @@ def test_table5_ki_cost_grows_with_the_samples(runs, tmp_path, ki_cost_tool):
 
 # ------------------------------------------------------------------ Table 2 (single ROV FMUs)
 
-def _single_rov_missing():
-    try:
-        for n in ("rdmv_single_rov", "rdmv_single_rov_lmpc"):
-            find_fmu(n)
-        return False
-    except CosimError:
-        return True
-
-
-single_rov_fmus = pytest.mark.skipif(_single_rov_missing(), reason="rdmv_single_rov(_lmpc).fmu absent: "
+single_rov_fmus = pytest.mark.skipif(_missing("rdmv_single_rov", "rdmv_single_rov_lmpc"), reason="rdmv_single_rov(_lmpc).fmu absent: "
                                      "build with `cargo run --release -p build-fmu`")
 
 

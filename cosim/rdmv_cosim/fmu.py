@@ -144,7 +144,12 @@ def convert(v, value):
                 for name, code in items.items():
                     if name.lower() == value.strip().lower():
                         return code
-            x = _to_int(value)
+            try:
+                x = _to_int(value)
+            except ValueError:
+                if items:
+                    raise ValueError(f"not one of {sorted(items.items(), key=lambda i: i[1])}") from None
+                raise
             if items and x not in items.values():
                 raise ValueError(f"not one of {sorted(items.items(), key=lambda i: i[1])}")
             return x
