@@ -149,16 +149,25 @@ fn mpc_fmu_closed_loop_is_the_crates_closed_loop_bit_for_bit() {
     check_against_direct::<Mpc>(Variant::Mpc);
 }
 
+/// A plant (case `case`, at t = 0) and an LMPC controller with the parameters `params`, both
+/// initialized at t = 0.
+fn initialized_pair(case: Case, params: &[(&str, f64)]) -> (PlantDrv, Ctl<Lmpc>) {
+    let p = PlantDrv::new(case, 0.0);
+    let c = Ctl::<Lmpc>::new(false);
+    assert_eq!(c.d.setup(0.0), OK);
+    for (name, v) in params {
+        assert_eq!(c.set_param(name, *v), OK, "{name} = {v}");
+    }
+    assert_eq!(c.d.enter(), OK);
+    assert_eq!(c.d.exit(), OK, "{:#?}", c.d.logs());
+    (p, c)
+}
+
 /// With each QP backend (`qp.backend`): the active set's warm start is in the FMU state.
 #[test]
 fn fmu_state_restore_mid_run_continues_bit_for_bit() {
     for backend in [0.0, 1.0] {
-    let p = PlantDrv::new(Case::OcdRan, 0.0);
-    let c = Ctl::<Lmpc>::new(false);
-    assert_eq!(c.d.setup(0.0), OK);
-    assert_eq!(c.set_param("qp.backend", backend), OK);
-    assert_eq!(c.d.enter(), OK);
-    assert_eq!(c.d.exit(), OK, "{:#?}", c.d.logs());
+    let (p, c) = initialized_pair(Case::OcdRan, &[("qp.backend", backend)]);
     let n = 60;
     for k in 0..n {
         gs_step(&p, &c, k as f64 * T_N, T_N);
@@ -193,13 +202,7 @@ fn fmu_state_restore_mid_run_continues_bit_for_bit() {
 #[test]
 fn forced_qp_failure_falls_back_to_bounded_inputs_with_warnings() {
     for backend in [0.0, 1.0] {
-    let p = PlantDrv::new(Case::NoOcdRan, 0.0);
-    let c = Ctl::<Lmpc>::new(false);
-    assert_eq!(c.d.setup(0.0), OK);
-    assert_eq!(c.set_param("qp.backend", backend), OK);
-    assert_eq!(c.set_param("qp.max_iter", 1.0), OK);
-    assert_eq!(c.d.enter(), OK);
-    assert_eq!(c.d.exit(), OK, "{:#?}", c.d.logs());
+    let (p, c) = initialized_pair(Case::NoOcdRan, &[("qp.backend", backend), ("qp.max_iter", 1.0)]);
     let cp = ControlParams::defaults(Variant::Lmpc);
     let (lo, hi): (Vec<f64>, Vec<f64>) =
         (cp.tau2_min.iter().chain(&cp.tau3_min).copied().collect(), cp.tau2_max.iter().chain(&cp.tau3_max).copied().collect());

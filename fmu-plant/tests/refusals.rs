@@ -57,6 +57,38 @@ fn refused(bad: &Bad, expect: &str) -> String {
     rec.message.clone()
 }
 
+/// An initialized plant FMU (seed 1) at the inputs that hold its initial state; and its
+/// HROV inputs (tau3), for a test to change.
+fn held(case: Case) -> (Fmu, [f64; 4]) {
+    let d = Setup::new(case, 1).fmu(0.0, false);
+    let (a, b) = equilibrium();
+    set_inputs(&d, a, b);
+    (d, b)
+}
+
+/// [`held`] (OcdRan) after one step of 0.05 s: the FMU, its HROV inputs, its state saved at
+/// t = 0.05 s and its outputs there.
+fn saved_after_one_step() -> (Fmu, [f64; 4], fmi2::ffi::fmi2FMUstate, Vec<f64>) {
+    let (d, b) = held(Case::OcdRan);
+    assert_eq!(d.step(0.0, 0.05), OK);
+    let s = d.get_state().unwrap();
+    let out = outputs(&d);
+    (d, b, s, out)
+}
+
+/// The plant (NoOcdRan, seed 1) at its equilibrium inputs but HROV input `j` (of tau3) set to
+/// `value`, stepped until it leaves its validity domain (within `max_steps`): a discard with
+/// fmi2Terminated = true and a reason naming `reason`. Returns the time of the last good step.
+fn driven_out_of_its_domain(j: usize, value: f64, max_steps: usize, reason: &str) -> f64 {
+    let d = Setup::new(Case::NoOcdRan, 1).fmu(0.0, false);
+    let (a, mut b) = equilibrium();
+    b[j] = value;
+    let (st, before, t) = drive_to_failure(&d, a, b, max_steps);
+    println!("discard at t = {t:.2} s: {:?}", d.logs().last().map(|r| r.message.clone()));
+    check_discard(&d, st, &before, t, reason, true);
+    t
+}
+
 #[test]
 fn invalid_parameters_are_refused_with_a_message_naming_them_and_quoting_the_value() {
     let cases = [
@@ -134,21 +166,14 @@ fn check_discard(d: &Fmu, st: fmi2Status, before: &[f64], t: f64, reason: &str, 
 #[test]
 fn a_link_pushed_beyond_max_link_angle_is_a_discard_with_finite_outputs() {
     // 1 kN of HROV surge thrust drags the two-force member over
-    let d = Setup::new(Case::NoOcdRan, 1).fmu(0.0, false);
-    let (a, mut b) = equilibrium();
-    b[0] = 1000.0;
-    let (st, before, t) = drive_to_failure(&d, a, b, 2000);
-    println!("discard at t = {t:.2} s: {:?}", d.logs().last().map(|r| r.message.clone()));
+    let t = driven_out_of_its_domain(0, 1000.0, 2000, "max_link_angle");
     assert!(t > 0.0);
-    check_discard(&d, st, &before, t, "max_link_angle", true);
 }
 
 #[test]
 fn an_overflowing_input_is_a_discard_not_nan() {
     // finite but absurd: the state overflows to inf/NaN within the step
-    let d = Setup::new(Case::OcdRan, 1).fmu(0.0, false);
-    let (a, b) = equilibrium();
-    set_inputs(&d, a, b);
+    let (d, b) = held(Case::OcdRan);
     for k in 0..10 {
         assert_eq!(d.step(k as f64 * 0.05, 0.05), OK);
     }
@@ -162,12 +187,7 @@ fn an_overflowing_input_is_a_discard_not_nan() {
 fn a_too_long_step_is_a_discard_a_shorter_step_avoids() {
     // 1e5 s = 2e6 periods T: refused ("use shorter steps"), fmi2Terminated stays false, and the
     // importer goes on with shorter steps from a saved state
-    let d = Setup::new(Case::OcdRan, 1).fmu(0.0, false);
-    let (a, b) = equilibrium();
-    set_inputs(&d, a, b);
-    assert_eq!(d.step(0.0, 0.05), OK);
-    let s = d.get_state().unwrap();
-    let before = outputs(&d);
+    let (d, _, s, before) = saved_after_one_step();
     let st = d.step(0.05, 1e5);
     check_discard(&d, st, &before, 0.05, "use shorter steps", false);
     assert!(!d.logged("cannot continue"), "{:#?}", d.logs());
@@ -179,28 +199,18 @@ fn a_too_long_step_is_a_discard_a_shorter_step_avoids() {
 #[test]
 fn a_buried_mrt_terminates_the_simulation() {
     // plastic soil (the default), the HROV lets go (FZ = 0): the MRT sinks past its height h
-    let d = Setup::new(Case::NoOcdRan, 1).fmu(0.0, false);
-    let (a, mut b) = equilibrium();
-    b[2] = 0.0;
-    let (st, before, t) = drive_to_failure(&d, a, b, 4000);
-    println!("discard at t = {t:.2} s: {:?}", d.logs().last().map(|r| r.message.clone()));
-    check_discard(&d, st, &before, t, "buried", true);
+    driven_out_of_its_domain(2, 0.0, 4000, "buried");
 }
 
 #[test]
 fn a_discarded_step_can_be_retried_from_a_saved_state() {
     // the importer's way out of fmi2Discard: restore an FMU state and continue
-    let d = Setup::new(Case::OcdRan, 1).fmu(0.0, false);
-    let (a, b) = equilibrium();
-    set_inputs(&d, a, b);
-    assert_eq!(d.step(0.0, 0.05), OK);
-    let s = d.get_state().unwrap();
-    let good = outputs(&d);
+    let (d, b, s, good) = saved_after_one_step();
     set_inputs(&d, [1e300, 0.0, 0.0], b);
     assert_eq!(d.step(0.05, 0.05), fmi2Status::fmi2Discard);
     assert_eq!(d.set_state(s), OK, "{:#?}", d.logs());
     assert_eq!(bits(&outputs(&d)), bits(&good));
-    set_inputs(&d, a, b);
+    set_inputs(&d, equilibrium().0, b);
     assert_eq!(d.step(0.05, 0.05), OK, "{:#?}", d.logs());
     d.free_state(s);
 }

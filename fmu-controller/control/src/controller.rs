@@ -445,36 +445,14 @@ impl Controller {
         out.nu2_bar = nu2_bar;
         out.nu3_bar = nu3_bar;
 
-        // ---- LMPC, OCP 55 (TROV)
-        let (plan2, sol2) = cache.lmpc2.solve(&x2, &f2, &nu2_bar, &tau2_last);
-        let (plan2, sol2) = if p.fhat_per_stage && self.variant == Variant::Lmpc && status_usable(sol2.status) && plan2.iter().flatten().all(|v| v.is_finite()) {
-            let l = &self.state.learner2;
-            let r = cache.lmpc2.refine_per_stage(&x2, &f2, &|s, o| l.predict(s, o), &nu2_bar, &tau2_last, plan2, sol2, p.sqp_max, p.sqp_tol);
-            out.resolves[0] = r.resolves;
-            out.f_hat2.copy_from_slice(&r.f0);
-            (r.plan, r.sol)
-        } else {
-            (plan2, sol2)
-        };
-        let finite = plan2[0].iter().all(|v| v.is_finite());
-        let plan2 = accept(Ocp::Lmpc2, plan2, &sol2, finite, &mut out, &mut warn, &mut self.state.fallbacks);
-        let tau2 = lmpc_input(&mut self.state.plan2, plan2, &tau2_last, &p.tau2_min, &p.tau2_max, &p.dtau2_max);
-        // ---- LMPC, OCP 58 (HROV)
-        let zr = self.z_ref();
-        let y3 = [nu3_bar[0], nu3_bar[1], nu3_bar[2], zr];
-        let (plan3, sol3l) = cache.lmpc3.solve(&x3, &f3, &y3, &tau3_last);
-        let (plan3, sol3l) = if p.fhat_per_stage && self.variant == Variant::Lmpc && status_usable(sol3l.status) && plan3.iter().flatten().all(|v| v.is_finite()) {
-            let l = &self.state.learner3;
-            let r = cache.lmpc3.refine_per_stage(&x3, &f3, &|s, o| l.predict(s, o), &y3, &tau3_last, plan3, sol3l, p.sqp_max, p.sqp_tol);
-            out.resolves[1] = r.resolves;
-            out.f_hat3.copy_from_slice(&r.f0);
-            (r.plan, r.sol)
-        } else {
-            (plan3, sol3l)
-        };
-        let finite = plan3[0].iter().all(|v| v.is_finite());
-        let plan3 = accept(Ocp::Lmpc3, plan3, &sol3l, finite, &mut out, &mut warn, &mut self.state.fallbacks);
-        let tau3 = lmpc_input(&mut self.state.plan3, plan3, &tau3_last, &p.tau3_min, &p.tau3_max, &p.dtau3_max);
+        // ---- LMPC, OCP 55 (TROV), then OCP 58 (HROV)
+        let per_stage = p.fhat_per_stage && self.variant == Variant::Lmpc;
+        let sqp = (p.sqp_max, p.sqp_tol);
+        let (tau2, refined2) = lmpc_sample(Ocp::Lmpc2, &mut cache.lmpc2, per_stage.then_some(&self.state.learner2), sqp, [&x2, &f2, &nu2_bar, &tau2_last], [&p.tau2_min, &p.tau2_max, &p.dtau2_max], &mut self.state.plan2, &mut out, &mut warn, &mut self.state.fallbacks);
+        if let Some((n, f0)) = refined2 { (out.resolves[0], out.f_hat2) = (n, f0.try_into().expect("f_hat2 has 4 rows")); }
+        let y3 = [nu3_bar[0], nu3_bar[1], nu3_bar[2], self.z_ref()];
+        let (tau3, refined3) = lmpc_sample(Ocp::Lmpc3, &mut cache.lmpc3, per_stage.then_some(&self.state.learner3), sqp, [&x3, &f3, &y3, &tau3_last], [&p.tau3_min, &p.tau3_max, &p.dtau3_max], &mut self.state.plan3, &mut out, &mut warn, &mut self.state.fallbacks);
+        if let Some((n, f0)) = refined3 { (out.resolves[1], out.f_hat3) = (n, f0.try_into().expect("f_hat3 has 5 rows")); }
 
         out.tau2.copy_from_slice(&tau2);
         out.tau3.copy_from_slice(&tau3);
@@ -542,6 +520,39 @@ impl Ocp {
             Ocp::Lmpc3 => (3, "OCP 58 (HROV)", "fallback input"),
         }
     }
+}
+
+/// One LMPC sample (OCP 55 of the TROV or 58 of the HROV): solve with f_hat held over the
+/// horizon (eq. 52) from `[x, f, y, u_last]`; with a `learner` (lmpc.fhat_per_stage, LMPC only)
+/// refine it per stage by sequential QPs (at most `sqp.0` re-solves, tolerance `sqp.1`); accept
+/// the plan or count the fallback ([`accept`]); the input within `[u_min, u_max, du_max]` of
+/// eqs. 54/57 ([`lmpc_input`]). Returns the input and, when refined, (re-solves, f_hat at stage 0).
+#[allow(clippy::too_many_arguments)]
+fn lmpc_sample(
+    ocp: Ocp,
+    lmpc: &mut Lmpc,
+    learner: Option<&Learner>,
+    sqp: (u32, f64),
+    [x, f, y, last]: [&[f64]; 4],
+    [lo, hi, du]: [&[f64]; 3],
+    kept: &mut Option<Vec<Vec<f64>>>,
+    out: &mut Output,
+    warn: &mut Vec<String>,
+    fallbacks: &mut u64,
+) -> (Vec<f64>, Option<(u32, Vec<f64>)>) {
+    let (plan, sol) = lmpc.solve(x, f, y, last);
+    let mut refined = None;
+    let (plan, sol) = match learner {
+        Some(l) if status_usable(sol.status) && plan.iter().flatten().all(|v| v.is_finite()) => {
+            let r = lmpc.refine_per_stage(x, f, &|s, o| l.predict(s, o), y, last, plan, sol, sqp.0, sqp.1);
+            refined = Some((r.resolves, r.f0));
+            (r.plan, r.sol)
+        }
+        _ => (plan, sol),
+    };
+    let finite = plan[0].iter().all(|v| v.is_finite());
+    let plan = accept(ocp, plan, &sol, finite, out, warn, fallbacks);
+    (lmpc_input(kept, plan, last, lo, hi, du), refined)
 }
 
 /// Solve or fall back: record one OCP's solve (time, status, iterations) in `out`, and give its

@@ -44,27 +44,25 @@ fn save_restore_at_any_step_continues_bit_for_bit() {
                 assert!(l.step() <= WARNING);
             }
             let (sp, sc, t) = (l.plant.serialize(), l.ctrl.serialize(), l.t);
+            // steps k.. of `l` equal the reference bit for bit
+            let run_on = |l: &mut Loop, what: &str| {
+                for i in k..STEPS {
+                    assert!(l.step() <= WARNING);
+                    assert_eq!(l.snapshot(true).iter().map(|x| x.to_bits()).collect::<Vec<_>>(), reference[i], "{kind:?}: {what} at step {k} differs at {i}");
+                }
+            };
             // run on, then restore in place and run again
-            for i in k..STEPS {
-                assert!(l.step() <= WARNING);
-                assert_eq!(l.snapshot(true).iter().map(|x| x.to_bits()).collect::<Vec<_>>(), reference[i]);
-            }
+            run_on(&mut l, "the run");
             assert_eq!(l.plant.restore(&sp), OK);
             assert_eq!(l.ctrl.restore(&sc), OK);
             l.t = t;
-            for i in k..STEPS {
-                assert!(l.step() <= WARNING);
-                assert_eq!(l.snapshot(true).iter().map(|x| x.to_bits()).collect::<Vec<_>>(), reference[i], "{kind:?}: restore at step {k} differs at {i}");
-            }
+            run_on(&mut l, "restore");
             // into fresh instances (another "process" of the importer)
             let mut f = Loop::new(kind, 99, false);
             assert_eq!(f.plant.restore(&sp), OK);
             assert_eq!(f.ctrl.restore(&sc), OK);
             f.t = t;
-            for i in k..STEPS {
-                assert!(f.step() <= WARNING);
-                assert_eq!(f.snapshot(true).iter().map(|x| x.to_bits()).collect::<Vec<_>>(), reference[i], "{kind:?}: fresh restore at step {k} differs at {i}");
-            }
+            run_on(&mut f, "fresh restore");
             checks += 3;
         }
     }
