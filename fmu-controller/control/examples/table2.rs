@@ -9,7 +9,7 @@
 mod common;
 
 use common::single_rov::run;
-use rdmv_control::single_rov::{Model, SingleRovRef};
+use rdmv_control::single_rov::{Learned, SingleRovRef};
 use rdmv_plant::disturbance::Case;
 
 fn main() {
@@ -29,9 +29,9 @@ fn main() {
     println!("{:<34}{:>10}{:>10}{:>12}{:>12}{:>10}", "method", "depth avg", "depth max", "yaw avg", "yaw max", "fallbacks");
     println!("{:<34}{:>10}{:>10}{:>12}{:>12}", "", "(m)", "(m)", "(deg)", "(deg)");
     let mut trace = Vec::new();
-    for (model, name) in [(Model::Ki, "LMPC (KI) ours"), (Model::Nominal, "nominal MPC (eq. 78) ours")] {
+    for (model, name) in [(Learned::Ki, "LMPC (KI) ours"), (Learned::Nominal, "nominal MPC (eq. 78) ours")] {
         for (i, &seed) in seeds.iter().enumerate() {
-            let tr = if i == 0 && model == Model::Ki { Some(&mut trace) } else { None };
+            let tr = if i == 0 && model == Learned::Ki { Some(&mut trace) } else { None };
             let r = run(model, case, seed, duration, reference, tr);
             println!("{:<34}{:>10.4}{:>10.4}{:>12.4}{:>12.4}{:>10}", format!("{name} seed {seed}"), r.depth_avg, r.depth_max, r.yaw_avg_deg, r.yaw_max_deg, r.fallbacks);
         }

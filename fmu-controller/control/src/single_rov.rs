@@ -26,7 +26,7 @@ use rdmv_model::params::PlantParams;
 
 /// The learned term: KI (LMPC), the nominal g (MPC of eq. 78) or nothing.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Model {
+pub enum Learned {
     Ki,
     Nominal,
 }
@@ -52,7 +52,7 @@ impl SingleRovRef {
 /// Serializable (the FMU's state): the QP objects are a cache rebuilt from the parameters.
 #[derive(Serialize, Deserialize)]
 pub struct SingleRovController {
-    pub model: Model,
+    pub model: Learned,
     pub reference: SingleRovRef,
     #[serde(skip)]
     cache: Option<Box<Cache>>,
@@ -148,7 +148,7 @@ impl Cache {
 }
 
 impl SingleRovController {
-    pub fn new(model: Model, plant: PlantParams, reference: SingleRovRef) -> Self {
+    pub fn new(model: Learned, plant: PlantParams, reference: SingleRovRef) -> Self {
         let c = ControlParams::defaults(Variant::Lmpc);
         Self {
             model,
@@ -192,7 +192,7 @@ impl SingleRovController {
         let r_bar = if status_usable(sol.status) { pl[0][0] } else { x[R] };
         let x5 = [x[U], x[V], x[R], x[W], x[Z]];
         let f = match self.model {
-            Model::Ki => {
+            Learned::Ki => {
                 if let Some(xp) = self.x_prev {
                     let ax = &cache.a5 * DVector::from_row_slice(&xp);
                     let bu = &cache.b5 * DVector::from_row_slice(&self.tau_last);
@@ -203,7 +203,7 @@ impl SingleRovController {
                 self.ki.predict(&[&x5[..], &self.tau_last[..]].concat(), &mut f);
                 f
             }
-            Model::Nominal => {
+            Learned::Nominal => {
                 let g = rdmv_model::nominal::single_rov_g(&self.p, x);
                 let m = hrov::mass(&self.p);
                 vec![self.t_n * g[0] / m[0], self.t_n * g[1] / m[1], self.t_n * g[2] / m[2], self.t_n * g[3] / m[3], 0.0]

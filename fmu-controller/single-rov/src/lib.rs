@@ -9,7 +9,7 @@ use description as table;
 use fmi2::{Log, SampledModel, Severity, StepOutcome, Values};
 use model_description::ModelDescription;
 use rdmv_model::coupling::single_rov::CONTROL_INPUTS as INPUTS;
-use rdmv_control::single_rov::{Model as Learned, SingleRovController, SingleRovRef};
+use rdmv_control::single_rov::{Learned, SingleRovController, SingleRovRef};
 use rdmv_control::{ControlParams, Variant};
 use rdmv_model::coupling::single_rov::STATE_VARS;
 use rdmv_model::{PlantParams, PLANT_PARAMS};

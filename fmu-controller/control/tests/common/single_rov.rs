@@ -1,7 +1,7 @@
 //! The single-ROV closed loop of Section 4.1 (Table 2): rdmv_plant's single ROV with
 //! rdmv_control's SingleRovController (shared by the single-ROV test and the `table2` example).
 
-use rdmv_control::single_rov::{Model, SingleRovController, SingleRovRef};
+use rdmv_control::single_rov::{Learned, SingleRovController, SingleRovRef};
 use rdmv_plant::single_rov::{SingleRovPlant, PSI, Z};
 use rdmv_plant::{Case, PlantParams};
 
@@ -16,7 +16,7 @@ pub struct Table2 {
 }
 
 /// Run the single-ROV scenario for `duration` s (starting on the references at rest).
-pub fn run(model: Model, case: Case, seed: u64, duration: f64, reference: SingleRovRef, mut trace: Option<&mut Vec<[f64; 9]>>) -> Table2 {
+pub fn run(model: Learned, case: Case, seed: u64, duration: f64, reference: SingleRovRef, mut trace: Option<&mut Vec<[f64; 9]>>) -> Table2 {
     let p = PlantParams::default();
     let x0 = [0.0, 0.0, 0.0, 0.0, reference.z(0.0), reference.psi(0.0)];
     let mut plant = SingleRovPlant::new(p.clone(), case, seed, x0);
