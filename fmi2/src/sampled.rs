@@ -67,13 +67,6 @@ pub struct Sampled<C: SampledModel> {
     clock: Clock,
 }
 
-impl<C: SampledModel> Sampled<C> {
-    /// The sampled model, once initialized.
-    pub fn model(&self) -> Option<&C> {
-        self.model.as_ref()
-    }
-}
-
 /// Category of the adapter's warnings: a status category, seen with `loggingOn = false` too.
 const WARN: &str = LOG_STATUS_WARNING;
 

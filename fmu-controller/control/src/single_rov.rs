@@ -60,7 +60,6 @@ pub struct SingleRovController {
     p: PlantParams,
     /// The design parameters (Table 4's LMPC defaults, module doc), read once.
     c: ControlParams,
-    t_n: f64,
     x_prev: Option<[f64; 5]>,
     tau_last: [f64; 4],
     plan: Option<Vec<Vec<f64>>>,
@@ -88,7 +87,6 @@ impl Clone for SingleRovController {
             ki: self.ki.clone(),
             p: self.p.clone(),
             c: self.c.clone(),
-            t_n: self.t_n,
             x_prev: self.x_prev,
             tau_last: self.tau_last,
             plan: self.plan.clone(),
@@ -156,7 +154,6 @@ impl SingleRovController {
             cache: Some(Box::new(Cache::new(&plant, &c))),
             ki: KiWindow::new(c.n_ki3, c.l_n3, c.e_bar3),
             p: plant,
-            t_n: c.t_n,
             c,
             x_prev: None,
             tau_last: [0.0; 4],
@@ -164,6 +161,11 @@ impl SingleRovController {
             fallbacks: 0,
             qp_warm: Default::default(),
         }
+    }
+
+    /// The sample period T_n (s) of the design parameters.
+    pub fn period(&self) -> f64 {
+        self.c.t_n
     }
 
     /// One sample at time t with the measured state (u, v, r, w, z, psi): the input tau.
@@ -186,7 +188,7 @@ impl SingleRovController {
     /// The sample of [`Self::step`] with the QP objects at hand.
     fn step_with(&mut self, cache: &mut Cache, t: f64, x: &[f64; 6]) -> [f64; 4] {
         // virtual yaw rate (eq. 45 form: the planner's first input, an increment on measured r)
-        let h = self.t_n;
+        let h = self.c.t_n;
         let dpsi_r = self.reference.psi(t + h) - self.reference.psi(t);
         let (pl, sol) = cache.planner.solve(&[x[PSI], self.reference.psi(t)], &[0.0, dpsi_r], &[0.0], &[x[R]]);
         let r_bar = if status_usable(sol.status) { pl[0][0] } else { x[R] };
@@ -206,7 +208,7 @@ impl SingleRovController {
             Learned::Nominal => {
                 let g = rdmv_model::nominal::single_rov_g(&self.p, x);
                 let m = hrov::mass(&self.p);
-                vec![self.t_n * g[0] / m[0], self.t_n * g[1] / m[1], self.t_n * g[2] / m[2], self.t_n * g[3] / m[3], 0.0]
+                vec![h * g[0] / m[0], h * g[1] / m[1], h * g[2] / m[2], h * g[3] / m[3], 0.0]
             }
         };
         let x6 = [x5[0], x5[1], x5[2], x5[3], x5[4], self.reference.z(t + h)];

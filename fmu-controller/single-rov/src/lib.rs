@@ -10,7 +10,6 @@ use fmi2::{Log, SampledModel, Severity, StepOutcome, Values};
 use model_description::ModelDescription;
 use rdmv_model::coupling::single_rov::CONTROL_INPUTS as INPUTS;
 use rdmv_control::single_rov::{Learned, SingleRovController, SingleRovRef};
-use rdmv_control::{ControlParams, Variant};
 use rdmv_model::coupling::single_rov::STATE_VARS;
 use rdmv_model::{PlantParams, PLANT_PARAMS};
 use std::sync::OnceLock;
@@ -54,11 +53,6 @@ pub struct SingleRovSampled {
 /// The controller FMU's model: the single-ROV controller behind the sample-and-hold adapter.
 pub type SingleRovLmpcFmu = fmi2::Sampled<SingleRovSampled>;
 
-/// The sample period T_n (Table 4; the controller's design uses the LMPC defaults).
-fn t_n() -> f64 {
-    ControlParams::defaults(Variant::Lmpc).t_n
-}
-
 fn build(values: &Values) -> Result<SingleRovController, String> {
     let v = vrs();
     let md = <SingleRovSampled as SampledModel>::description();
@@ -98,12 +92,12 @@ impl SampledModel for SingleRovSampled {
     fn start(values: &mut Values, start_time: f64, log: &mut dyn Log) -> Result<Self, String> {
         let ctrl = build(values)?;
         write_reference(&ctrl.reference, start_time, values);
-        log.log(Severity::Ok, "logSolver", &format!("single-ROV controller ready ({:?}): sample period T_n = {} s", ctrl.model, t_n()));
+        log.log(Severity::Ok, "logSolver", &format!("single-ROV controller ready ({:?}): sample period T_n = {} s", ctrl.model, ctrl.period()));
         Ok(SingleRovSampled { ctrl })
     }
 
     fn period(&self) -> f64 {
-        t_n()
+        self.ctrl.period()
     }
 
     fn sample(&mut self, tk: f64, t: f64, samples: i32, values: &mut Values, log: &mut dyn Log) -> StepOutcome {

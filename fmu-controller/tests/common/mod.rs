@@ -72,12 +72,7 @@ impl<C: Model> Ctl<C> {
     }
     /// Sets a parameter by its declared type (an Integer or Boolean from the number `v`).
     pub fn set_param(&self, name: &str, v: f64) -> fmi2Status {
-        let vr = Driver::<C>::vr(name);
-        match C::description().variable(name).expect("a variable").base_type() {
-            model_description::BaseType::Integer => self.d.set_integer(&[vr], &[v as i32]),
-            model_description::BaseType::Boolean => self.d.set_boolean(&[vr], &[v != 0.0]),
-            _ => self.d.set_real(&[vr], &[v]),
-        }
+        self.d.set_number(name, v)
     }
     pub fn int(&self, name: &str) -> i32 {
         self.d.get_integer(&[Driver::<C>::vr(name)]).expect("get integer")[0]

@@ -402,7 +402,7 @@ impl Plant {
         let x = &self.x;
         let a = self.aux();
         // the coupling signals: rdmv_model::state::measured, what the controllers are told
-        let m = state::measured(p, x);
+        let m = state::measured_with(p, x, &a);
         let (f2, f3) = self.true_f();
         let (he2, he3) = self.current();
         let tp = p.t_period;

@@ -103,7 +103,12 @@ pub fn aux(p: &PlantParams, x: &[f64; NX]) -> Aux {
 
 /// The coupling signals at state `x` (what the plant outputs and a controller measures).
 pub fn measured(p: &PlantParams, x: &[f64; NX]) -> Measured {
-    let a = aux(p, x);
+    measured_with(p, x, &aux(p, x))
+}
+
+/// [`measured`] with the state's closure `a = aux(p, x)` at hand (the plant's outputs compute
+/// it once for all of them).
+pub fn measured_with(p: &PlantParams, x: &[f64; NX], a: &Aux) -> Measured {
     let (dx3, dy3) = kinematics::hrov_offset(x[ix::PHI], x[ix::THETA], p.l1);
     Measured {
         mrt_x: x[ix::X1], mrt_y: x[ix::Y1], mrt_psi: x[ix::PSI1], mrt_u: a.u1, mrt_v: a.v1, mrt_r: a.w1,

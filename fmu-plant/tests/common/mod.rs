@@ -77,11 +77,7 @@ impl Setup {
         assert_eq!(d.set_integer(&ints, &vals), OK, "{:#?}", d.logs());
         for (n, v) in &self.reals {
             // by the parameter's declared type (`soil.closure` is an Integer)
-            let st = match <PlantFmu as fmi2::Model>::description().variable(n).expect("a parameter").base_type() {
-                model_description::BaseType::Integer => d.set_integer(&[vr(n)], &[*v as i32]),
-                _ => d.set_real(&[vr(n)], &[*v]),
-            };
-            assert_eq!(st, OK, "{n}: {:#?}", d.logs());
+            assert_eq!(d.set_number(n, *v), OK, "{n}: {:#?}", d.logs());
         }
     }
     /// An FMU instantiated, parameterized and initialized at t0.
