@@ -122,6 +122,21 @@ def integer_items(v) -> dict[str, int]:
     return {name: int(code) for code, name in _ITEM.findall(v.description)}
 
 
+def named_values(v) -> dict[str, int]:
+    """The named values of an Integer choice (`integer_items`) or an Enumeration (its
+    type's items); {} for any other variable."""
+    if v.type == "Enumeration":
+        items = v.declaredType.items if v.declaredType is not None else []
+        return {it.name: int(it.value) for it in items}
+    return integer_items(v)
+
+
+def value_of_name(items: dict[str, int], name: str):
+    """The value named `name` (case-insensitive) among `items`, or None."""
+    key = name.strip().lower()
+    return next((code for n, code in items.items() if n.lower() == key), None)
+
+
 def base_type(v) -> str:
     """The FMI base type a variable is accessed as (Enumeration -> Integer)."""
     return "Integer" if v.type == "Enumeration" else v.type
@@ -129,8 +144,8 @@ def base_type(v) -> str:
 
 def convert(v, value):
     """`value` (a Python value or the text of a command line) as the type of
-    variable `v`: float for Real, int for Integer and Enumeration (an item's
-    name accepted), bool for Boolean, str for String. Raises CosimError."""
+    variable `v`: float for Real, int for Integer and Enumeration (a named value's
+    name accepted, `named_values`), bool for Boolean, str for String. Raises CosimError."""
     t = v.type
     try:
         if t == "Real":
@@ -138,30 +153,20 @@ def convert(v, value):
             if not math.isfinite(x):
                 raise ValueError("not finite")
             return x
-        if t == "Integer":
-            items = integer_items(v)
-            if isinstance(value, str) and items:
-                for name, code in items.items():
-                    if name.lower() == value.strip().lower():
-                        return code
+        if t in ("Integer", "Enumeration"):
+            items = named_values(v)
+            code = value_of_name(items, value) if isinstance(value, str) else None
+            if code is not None:
+                return code
+            choices = f"not one of {sorted(items.items(), key=lambda i: i[1])}"
             try:
                 x = _to_int(value)
             except ValueError:
                 if items:
-                    raise ValueError(f"not one of {sorted(items.items(), key=lambda i: i[1])}") from None
+                    raise ValueError(choices) from None
                 raise
             if items and x not in items.values():
-                raise ValueError(f"not one of {sorted(items.items(), key=lambda i: i[1])}")
-            return x
-        if t == "Enumeration":
-            items = v.declaredType.items if v.declaredType is not None else []
-            if isinstance(value, str):
-                for it in items:
-                    if it.name == value or it.name.lower() == value.lower():
-                        return int(it.value)
-            x = _to_int(value)
-            if items and x not in [int(it.value) for it in items]:
-                raise ValueError(f"not one of {[(it.name, int(it.value)) for it in items]}")
+                raise ValueError(choices)
             return x
         if t == "Boolean":
             if isinstance(value, bool):

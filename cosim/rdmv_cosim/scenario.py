@@ -8,7 +8,7 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 from . import metrics as _m
-from .fmu import CosimError, Description, integer_items
+from .fmu import CosimError, Description, named_values, value_of_name
 from .master import Coupling
 from .result import Result
 
@@ -111,15 +111,8 @@ def case_value(desc: Description, case: str):
     `case`, an Enumeration item's value, or its index in CASES)."""
     if case not in CASES:
         raise CosimError(f"unknown case {case!r}: one of {', '.join(CASES)}")
-    v = desc.variable(CASE_PARAM)
-    if v.type == "Enumeration" and v.declaredType is not None:
-        for it in v.declaredType.items:
-            if it.name.lower() == case.lower():
-                return int(it.value)
-    for name, code in integer_items(v).items():
-        if name.lower() == case.lower():
-            return code
-    return CASES.index(case)
+    code = value_of_name(named_values(desc.variable(CASE_PARAM)), case)
+    return CASES.index(case) if code is None else code
 
 
 def resolve(sc: Scenario, coupling: Coupling) -> tuple[dict, dict, dict]:

@@ -25,6 +25,7 @@
 use crate::api;
 use crate::ffi::*;
 use crate::model::Model;
+use model_description::BaseType;
 use crate::snapshot;
 use std::ffi::{c_void, CStr, CString};
 use std::marker::PhantomData;
@@ -189,6 +190,19 @@ impl<M: Model> Driver<M> {
         assert_eq!(vrs.len(), vals.len());
         let v: Vec<i32> = vals.iter().map(|b| *b as i32).collect();
         unsafe { api::set_boolean::<M>(self.c, vrs.as_ptr(), vrs.len(), v.as_ptr()) }
+    }
+    /// Sets the variable `name` to the number `v` through the setter of its declared type
+    /// (`fmi2SetReal`, `fmi2SetInteger` with `v as i32`, `fmi2SetBoolean` with `v != 0`);
+    /// panics for an unknown name or a String.
+    pub fn set_number(&self, name: &str, v: f64) -> fmi2Status {
+        let var = M::description().variable(name).unwrap_or_else(|| panic!("no variable {name:?}"));
+        let vr = [var.value_reference];
+        match var.base_type() {
+            BaseType::Real => self.set_real(&vr, &[v]),
+            BaseType::Integer => self.set_integer(&vr, &[v as i32]),
+            BaseType::Boolean => self.set_boolean(&vr, &[v != 0.0]),
+            BaseType::String => panic!("{name:?} is a String"),
+        }
     }
     /// `fmi2SetString`.
     pub fn set_string(&self, vrs: &[u32], vals: &[&str]) -> fmi2Status {
