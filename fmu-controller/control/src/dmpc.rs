@@ -10,24 +10,45 @@ pub type Chi = [f64; 6];
 
 /// Eq. 37 with eq. 38 linearized at psi (Remark 1): A = [I, T J(psi); 0, I], B = [T J(psi); I].
 pub fn kinematic_ab(psi: f64, t: f64) -> (DMatrix<f64>, DMatrix<f64>) {
+    let (a, b) = kinematic_ab_fixed(psi, t);
+    (DMatrix::from_fn(6, 6, |i, j| a[i][j]), DMatrix::from_fn(6, 3, |i, j| b[i][j]))
+}
+
+/// `kinematic_ab` as fixed-size row-major arrays (no allocation): T J(psi) of eq. 38 is
+/// `j[i][k] * t`, the rest of A, B is 0 and 1.
+fn kinematic_ab_fixed(psi: f64, t: f64) -> ([[f64; 6]; 6], [[f64; 3]; 6]) {
     let (s, c) = psi.sin_cos();
     // eq. 38
-    let j = DMatrix::from_row_slice(3, 3, &[c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0]);
-    let mut a = DMatrix::identity(6, 6);
-    a.view_mut((0, 3), (3, 3)).copy_from(&(&j * t));
-    let mut b = DMatrix::zeros(6, 3);
-    b.view_mut((0, 0), (3, 3)).copy_from(&(&j * t));
-    b.view_mut((3, 0), (3, 3)).fill_with_identity();
+    let j = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]];
+    let mut a = [[0.0; 6]; 6];
+    let mut b = [[0.0; 3]; 6];
+    for i in 0..3 {
+        a[i][i] = 1.0;
+        a[i + 3][i + 3] = 1.0;
+        b[i + 3][i] = 1.0;
+        for k in 0..3 {
+            a[i][k + 3] = j[i][k] * t;
+            b[i][k] = j[i][k] * t;
+        }
+    }
     (a, b)
 }
 
-/// One step of eq. 36.
+/// One step of eq. 36: chi(k+1) = A chi(k) + B U(k), each product summed over the columns in
+/// order (as nalgebra's matrix-vector product, which this replaces without allocating).
 pub fn kinematic_step(chi: &Chi, du: &[f64; 3], psi_lin: f64, t: f64) -> Chi {
-    let (a, b) = kinematic_ab(psi_lin, t);
-    let x = DVector::from_row_slice(chi);
-    let u = DVector::from_row_slice(du);
-    let y = a * x + b * u;
-    core::array::from_fn(|i| y[i])
+    let (a, b) = kinematic_ab_fixed(psi_lin, t);
+    core::array::from_fn(|i| {
+        let mut ax = a[i][0] * chi[0];
+        for l in 1..6 {
+            ax = a[i][l] * chi[l] + ax;
+        }
+        let mut bu = b[i][0] * du[0];
+        for l in 1..3 {
+            bu = b[i][l] * du[l] + bu;
+        }
+        ax + bu
+    })
 }
 
 /// The tracked error e = (x, y, psi, u) - reference (eqs. 41, 42), with `ny` = 5 also the sway
@@ -56,6 +77,8 @@ pub struct PlanarDmpc {
     hb: DVector<f64>,
     max_iter: u32,
     tol: f64,
+    /// Buffers of the per-sample condensing (no allocation per sample).
+    work: Condensing,
 }
 
 impl PlanarDmpc {
@@ -73,7 +96,8 @@ impl PlanarDmpc {
         g.view_mut((nv, 0), (nv, nv)).copy_from(&(-DMatrix::<f64>::identity(nv, nv)));
         let hb = DVector::from_fn(2 * nv, |i, _| u_max[i % 3]);
         let qp = Qp::new(QpBackend::Clarabel, nv, &g, None, &DMatrix::identity(nv, nv), max_iter, tol);
-        let mut me = Self { n, t, q, p, r, u_max, qp, canonical_h: DMatrix::zeros(0, 0), pattern: DMatrix::zeros(0, 0), hb, max_iter, tol };
+        let work = Condensing::new(n, q.len());
+        let mut me = Self { n, t, q, p, r, u_max, qp, canonical_h: DMatrix::zeros(0, 0), pattern: DMatrix::zeros(0, 0), hb, max_iter, tol, work };
         me.canonical_h = me.hessian(0.0).0;
         // H's structural pattern over every heading (Remark 1: H depends on psi through J(psi));
         // the entries are trigonometric polynomials in psi, so their union of nonzeros over a few
@@ -120,6 +144,9 @@ impl PlanarDmpc {
         (0..self.n).flat_map(|i| if i + 1 == self.n { self.p.clone() } else { self.q.clone() }).collect()
     }
 
+    /// H of the condensed cost at the linearization heading psi (the generic `condense`; the
+    /// construction's canonical H and pattern, and the reference the per-sample path is tested
+    /// against).
     fn hessian(&self, psi: f64) -> (DMatrix<f64>, crate::condense::Condensed) {
         let (a, b) = kinematic_ab(psi, self.t);
         let cd = condense(&a, &b, &tracked_c(self.ny()), self.n);
@@ -130,8 +157,10 @@ impl PlanarDmpc {
         (h * 2.0, cd)
     }
 
-    /// The condensed cost 1/2 U'HU + q'U of eq. 41/42 at chi0 (linearized at its psi) for refs.
-    fn cost<R: AsRef<[f64]>>(&self, chi0: &Chi, refs: &[R]) -> (DMatrix<f64>, DVector<f64>) {
+    /// The condensed cost 1/2 U'HU + q'U of eq. 41/42 at chi0 (linearized at its psi) for refs,
+    /// through the generic `condense` (allocating; the reference of `Condensing::cost`).
+    #[cfg(test)]
+    fn cost_reference<R: AsRef<[f64]>>(&self, chi0: &Chi, refs: &[R]) -> (DMatrix<f64>, DVector<f64>) {
         let (h, cd) = self.hessian(chi0[2]);
         let w = self.weights();
         let ny = self.ny();
@@ -150,16 +179,173 @@ impl PlanarDmpc {
     /// and the raw solution.
     pub fn solve<R: AsRef<[f64]>>(&mut self, chi0: &Chi, refs: &[R]) -> (Vec<[f64; 3]>, QpSolution) {
         assert_eq!(refs.len(), self.n);
-        let (h, q) = self.cost(chi0, refs);
-        let sol = self.qp.solve(&h, &q, &self.hb);
+        self.work.cost(self.t, &self.q, &self.p, &self.r, chi0, refs);
+        let sol = self.qp.solve(&self.work.h, &self.work.qv, &self.hb);
         let plan = (0..self.n).map(|i| [sol.x[3 * i], sol.x[3 * i + 1], sol.x[3 * i + 2]]).collect();
         (plan, sol)
     }
 
     /// The QP data of the last call's shape, for tests: (H, q, G, h) at chi0/refs.
     pub fn qp_data<R: AsRef<[f64]>>(&self, chi0: &Chi, refs: &[R]) -> (DMatrix<f64>, DVector<f64>, DMatrix<f64>, DVector<f64>) {
-        let (h, q) = self.cost(chi0, refs);
-        (h, q, self.qp.g().clone(), self.hb.clone())
+        let mut w = Condensing::new(self.n, self.ny());
+        w.cost(self.t, &self.q, &self.p, &self.r, chi0, refs);
+        (w.h, w.qv, self.qp.g().clone(), self.hb.clone())
+    }
+}
+
+/// The per-sample condensing of OCP 43/44 (Remark 1: A, B of eq. 37 depend on the measured psi
+/// through J(psi), eq. 38, so H and q are rebuilt at every sample), without allocation and
+/// without the generic `condense`'s unused offset maps: with A = [I, T J; 0, I] and
+/// B = [T J; I], A^k = [I, P_k; 0, I] with P_k = P_(k-1) + T J, so the blocks of Phi (C A^i)
+/// and of Gamma (C A^k B) are rows of I, T J and P_k. They are computed with the floating-point
+/// operations of `condense`, in the same order (every product in them is by 0 or 1, hence
+/// exact), and H = 2 (Gamma' W Gamma + R) with the same dense product: H and q are bit for bit
+/// those of the generic path (tested), so the closed loop is unchanged.
+struct Condensing {
+    n: usize,
+    ny: usize,
+    /// Gamma ((ny N) x (3 N)), W Gamma, Gamma' and H (3N x 3N).
+    gamma: DMatrix<f64>,
+    wg: DMatrix<f64>,
+    gamma_t: DMatrix<f64>,
+    h: DMatrix<f64>,
+    /// Rows of Phi = C A^i, i = 1..N (ny rows each, 6 columns), and the blocks C A^k B,
+    /// k = 0..N-1, of Gamma (ny used rows each).
+    phi: Vec<[f64; 6]>,
+    cb: Vec<[[f64; 3]; 5]>,
+    /// The stacked weights W (diagonal) and the weighted free-response error W (Phi x0 - r).
+    w: Vec<f64>,
+    e0: Vec<f64>,
+    qv: DVector<f64>,
+}
+
+/// Row-major 6 x 6 product as the matrix product of `condense` computes A^k = A A^(k-1): each
+/// entry summed over l = 0..5 in order from +0 (every product is exact here, one factor being 0
+/// or 1, so the fused multiply-adds of that product equal these sums).
+fn mul6_exact(a: &[[f64; 6]; 6], p: &[[f64; 6]; 6]) -> [[f64; 6]; 6] {
+    core::array::from_fn(|i| {
+        core::array::from_fn(|j| {
+            let mut acc = 0.0;
+            for l in 0..6 {
+                acc += a[i][l] * p[l][j];
+            }
+            acc
+        })
+    })
+}
+
+impl Condensing {
+    fn new(n: usize, ny: usize) -> Self {
+        let (nr, nv) = (ny * n, 3 * n);
+        Self {
+            n,
+            ny,
+            gamma: DMatrix::zeros(nr, nv),
+            wg: DMatrix::zeros(nr, nv),
+            gamma_t: DMatrix::zeros(nv, nr),
+            h: DMatrix::zeros(nv, nv),
+            phi: vec![[0.0; 6]; nr],
+            cb: vec![[[0.0; 3]; 5]; n],
+            w: vec![0.0; nr],
+            e0: vec![0.0; nr],
+            qv: DVector::zeros(nv),
+        }
+    }
+
+    /// H and q (in `h`, `qv`) of eq. 41/42 at chi0, linearized at its psi, for refs; the weights
+    /// `q` (stages 1..N-1), `p` (stage N) and `r` as in `PlanarDmpc`.
+    fn cost<R: AsRef<[f64]>>(&mut self, t: f64, q: &[f64], p: &[f64], r: &[f64; 3], chi0: &Chi, refs: &[R]) {
+        let (n, ny) = (self.n, self.ny);
+        let (a, b) = kinematic_ab_fixed(chi0[2], t);
+        // C selects the first ny states: C A^k is A^k's first ny rows, and (C A^k) B is summed as
+        // a matrix-vector product per column (nalgebra's order: l = 0 first, then l = 1..5 added)
+        let cab = |ca: &[[f64; 6]; 6], out: &mut [[f64; 3]; 5]| {
+            for rr in 0..ny {
+                for m in 0..3 {
+                    let mut v = ca[rr][0] * b[0][m];
+                    for l in 1..6 {
+                        v = ca[rr][l] * b[l][m] + v;
+                    }
+                    out[rr][m] = v;
+                }
+            }
+        };
+        // C A^k by the same matrix-vector order: entry (rr, j) = sum_l C[rr, l] A^k[l, j], with
+        // C[rr, l] = 1 at l = rr and 0 elsewhere (kept: the signs of the zeros are nalgebra's)
+        let ca = |ak: &[[f64; 6]; 6]| -> [[f64; 6]; 6] {
+            let mut o = [[0.0; 6]; 6];
+            for rr in 0..ny {
+                for j in 0..6 {
+                    let c = |l: usize| if l == rr { 1.0 } else { 0.0 };
+                    let mut v = c(0) * ak[0][j];
+                    for l in 1..6 {
+                        v = c(l) * ak[l][j] + v;
+                    }
+                    o[rr][j] = v;
+                }
+            }
+            o
+        };
+        let mut ak = [[0.0; 6]; 6];
+        for (i, row) in ak.iter_mut().enumerate() {
+            row[i] = 1.0;
+        }
+        for k in 0..n {
+            // CB_k = (C A^k) B, then A^(k+1) and Phi's block k+1 = C A^(k+1)
+            let cak = ca(&ak);
+            cab(&cak, &mut self.cb[k]);
+            ak = mul6_exact(&a, &ak);
+            let cak1 = ca(&ak);
+            for rr in 0..ny {
+                self.phi[k * ny + rr] = cak1[rr];
+            }
+        }
+        let cbs = &self.cb;
+        // Gamma: block (i, j) = CB_(i-j) for j <= i (rows y(i+1)), zero above
+        for i in 0..n {
+            for j in 0..n {
+                for rr in 0..ny {
+                    for m in 0..3 {
+                        self.gamma[(i * ny + rr, 3 * j + m)] = if j <= i { cbs[i - j][rr][m] } else { 0.0 };
+                    }
+                }
+            }
+        }
+        for i in 0..n {
+            let wi = if i + 1 == n { p } else { q };
+            self.w[i * ny..(i + 1) * ny].copy_from_slice(&wi[..ny]);
+        }
+        // H = 2 (Gamma' W Gamma + R): W Gamma by rows, then the same dense product as `gtwg`
+        let nr = ny * n;
+        for c in 0..3 * n {
+            for rr in 0..nr {
+                self.wg[(rr, c)] = self.gamma[(rr, c)] * self.w[rr];
+            }
+        }
+        self.gamma.transpose_to(&mut self.gamma_t);
+        self.h.gemm(1.0, &self.gamma_t, &self.wg, 0.0);
+        for i in 0..3 * n {
+            self.h[(i, i)] += r[i % 3];
+        }
+        self.h.iter_mut().for_each(|v| *v *= 2.0);
+        // q = 2 Gamma' W (Phi x0 - r): matrix-vector products summed in nalgebra's order
+        for rr in 0..nr {
+            let ph = &self.phi[rr];
+            let mut v = ph[0] * chi0[0];
+            for l in 1..6 {
+                v = ph[l] * chi0[l] + v;
+            }
+            let e = v - refs[rr / ny].as_ref()[rr % ny];
+            self.e0[rr] = e * self.w[rr];
+        }
+        for c in 0..3 * n {
+            let col = self.gamma.column(c);
+            let mut v = col[0] * self.e0[0];
+            for rr in 1..nr {
+                v = col[rr] * self.e0[rr] + v;
+            }
+            self.qv[c] = v * 2.0;
+        }
     }
 }
 
@@ -176,4 +362,35 @@ pub fn trov_virtual_law(nu1_bar: &[f64; 3], delta: f64, l2: f64, u1_min: f64, de
     let ug = if u1.abs() < u1_min { if u1 < 0.0 { -u1_min } else { u1_min } } else { u1 };
     let delta_bar = (w1 / ug * l2).clamp(-delta_max, delta_max);
     [u1 * c + v1 * s, v1 * c - u1 * s, delta_bar]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The per-sample condensing gives the generic path's H and q bit for bit (4 and 5 tracked
+    /// outputs, headings around the circle, horizons 1..12), and `kinematic_step` nalgebra's
+    /// A chi + B U.
+    #[test]
+    fn per_sample_condensing_is_the_generic_one_bit_for_bit() {
+        for (ny, n) in [(4, 6), (5, 6), (4, 1), (5, 3), (4, 12)] {
+            let q: Vec<f64> = [44.0, 112.0, 1595.0, 305.0, 305.0][..ny].to_vec();
+            let p: Vec<f64> = [440.0, 1120.0, 159.0, 30.5, 7.0][..ny].to_vec();
+            let mut d = PlanarDmpc::with_outputs(n, 0.05, q, p, [25.0, 40.0, 9.0], [0.002, 0.002, 0.003], 100, 1e-9);
+            for k in 0..40 {
+                let psi = -3.3 + 0.17 * k as f64 + 1e-3 * (k * k) as f64;
+                let chi = [0.3 * k as f64, -1.7 + 0.01 * k as f64, psi, 1.0 + 1e-3 * k as f64, -0.02, 0.004 * k as f64 - 0.05];
+                let refs: Vec<[f64; 5]> = (1..=n).map(|i| [chi[0] + 0.05 * i as f64, chi[1] - 0.01 * i as f64, psi + 0.001 * i as f64, 1.01, 0.003]).collect();
+                let (h0, q0) = d.cost_reference(&chi, &refs);
+                d.work.cost(d.t, &d.q, &d.p, &d.r, &chi, &refs);
+                let bits = |m: &[f64]| m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(h0.as_slice()), bits(d.work.h.as_slice()), "H, ny {ny} n {n} psi {psi}");
+                assert_eq!(bits(q0.as_slice()), bits(d.work.qv.as_slice()), "q, ny {ny} n {n} psi {psi}");
+                let du = [1e-3, -2e-3, 5e-4];
+                let (a, b) = kinematic_ab(psi, 0.05);
+                let y = a * DVector::from_row_slice(&chi) + b * DVector::from_row_slice(&du);
+                assert_eq!(bits(y.as_slice()), bits(&kinematic_step(&chi, &du, psi, 0.05)), "kinematic_step");
+            }
+        }
+    }
 }
