@@ -67,6 +67,9 @@ pub struct ActiveSetQp {
     h_last: Vec<f64>,
     linv_t: Vec<f64>,
     factor_ok: bool,
+    /// Working storage of the factorization: L (row-major) and one column of L^-1.
+    l: Vec<f64>,
+    col: Vec<f64>,
     // working storage (column-major n x n)
     j: Vec<f64>,
     r: Vec<f64>,
@@ -116,6 +119,8 @@ impl ActiveSetQp {
             h_last: Vec::new(),
             linv_t: vec![0.0; n * n],
             factor_ok: false,
+            l: vec![0.0; n * n],
+            col: vec![0.0; n],
             j: vec![0.0; n * n],
             r: vec![0.0; n * n],
             active: Vec::with_capacity(n),
@@ -154,49 +159,62 @@ impl ActiveSetQp {
     /// positive definite or not finite.
     fn factorize(&mut self, h: &DMatrix<f64>) -> bool {
         let n = self.n;
-        let sym = |k: usize| 0.5 * (h[(k / n, k % n)] + h[(k % n, k / n)]);
-        if self.factor_ok && (0..n * n).all(|k| sym(k).to_bits() == self.h_last[k].to_bits()) {
-            return true;
+        // column-major: h[(i, j)] = hs[i + j n]; the symmetrized H is kept row-major, at i n + j
+        let hs = h.as_slice();
+        if self.factor_ok && self.h_last.len() == n * n {
+            let same = (0..n).all(|i| {
+                let row = &self.h_last[i * n..(i + 1) * n];
+                (0..n).all(|j| (0.5 * (hs[i + j * n] + hs[j + i * n])).to_bits() == row[j].to_bits())
+            });
+            if same {
+                return true;
+            }
         }
         self.factor_ok = false;
         self.h_last.clear();
-        self.h_last.extend((0..n * n).map(sym));
-        // L lower, column-major: l[i + j n]
-        let mut l = vec![0.0; n * n];
+        for i in 0..n {
+            self.h_last.extend((0..n).map(|j| 0.5 * (hs[i + j * n] + hs[j + i * n])));
+        }
+        // L lower, kept row-major (l[i n + k] = L[i, k]) so that the inner sums over k are
+        // contiguous; the sums are those of the column-major formulation, in the same order
+        let l = &mut self.l;
         let dmax = (0..n).fold(0.0f64, |a, i| a.max(self.h_last[i * n + i].abs()));
         for jc in 0..n {
             let mut dj = self.h_last[jc * n + jc];
-            for k in 0..jc {
-                dj -= l[jc + k * n] * l[jc + k * n];
+            let lj = &l[jc * n..jc * n + jc];
+            for &v in lj {
+                dj -= v * v;
             }
             // strictly positive definite, with a margin for rounding (relative to H's diagonal)
             if !(dj.is_finite() && dj > 1e-14 * dmax.max(f64::MIN_POSITIVE)) {
                 return false;
             }
             let ljj = dj.sqrt();
-            l[jc + jc * n] = ljj;
+            l[jc * n + jc] = ljj;
             for i in jc + 1..n {
                 let mut v = self.h_last[i * n + jc];
-                for k in 0..jc {
-                    v -= l[i + k * n] * l[jc + k * n];
+                let (lo, hi) = l.split_at(i * n);
+                let (lj, li) = (&lo[jc * n..jc * n + jc], &hi[..jc]);
+                for (a, b) in li.iter().zip(lj) {
+                    v -= a * b;
                 }
-                l[i + jc * n] = v / ljj;
+                l[i * n + jc] = v / ljj;
             }
         }
         // L^-1 (lower) column by column by forward substitution, stored transposed: J0 = L^-T
         // is upper triangular, J0[i, c] = (L^-1)[c, i]
         self.linv_t.iter_mut().for_each(|v| *v = 0.0);
-        let mut col = vec![0.0; n];
+        let col = &mut self.col;
         for c in 0..n {
             // solve L y = e_c; y_i = 0 for i < c
             col.iter_mut().for_each(|v| *v = 0.0);
-            col[c] = 1.0 / l[c + c * n];
+            col[c] = 1.0 / l[c * n + c];
             for i in c + 1..n {
                 let mut v = 0.0;
-                for k in c..i {
-                    v -= l[i + k * n] * col[k];
+                for (a, b) in l[i * n + c..i * n + i].iter().zip(&col[c..i]) {
+                    v -= a * b;
                 }
-                col[i] = v / l[i + i * n];
+                col[i] = v / l[i * n + i];
             }
             // (L^-1)[i, c] = col[i] -> J0[c, i]
             for i in c..n {

@@ -301,12 +301,16 @@ impl Condensing {
             }
         }
         let cbs = &self.cb;
-        // Gamma: block (i, j) = CB_(i-j) for j <= i (rows y(i+1)), zero above
-        for i in 0..n {
-            for j in 0..n {
-                for rr in 0..ny {
-                    for m in 0..3 {
-                        self.gamma[(i * ny + rr, 3 * j + m)] = if j <= i { cbs[i - j][rr][m] } else { 0.0 };
+        // Gamma: block (i, j) = CB_(i-j) for j <= i (rows y(i+1)); the blocks above stay the
+        // zeros of `new`. Column-major: Gamma[(r, c)] = g[r + c nr]
+        let nr = ny * n;
+        let g = self.gamma.as_mut_slice();
+        for j in 0..n {
+            for m in 0..3 {
+                let col = &mut g[(3 * j + m) * nr..(3 * j + m + 1) * nr];
+                for i in j..n {
+                    for rr in 0..ny {
+                        col[i * ny + rr] = cbs[i - j][rr][m];
                     }
                 }
             }
@@ -315,11 +319,16 @@ impl Condensing {
             let wi = if i + 1 == n { p } else { q };
             self.w[i * ny..(i + 1) * ny].copy_from_slice(&wi[..ny]);
         }
-        // H = 2 (Gamma' W Gamma + R): W Gamma by rows, then the same dense product as `gtwg`
-        let nr = ny * n;
-        for c in 0..3 * n {
-            for rr in 0..nr {
-                self.wg[(rr, c)] = self.gamma[(rr, c)] * self.w[rr];
+        // H = 2 (Gamma' W Gamma + R): W Gamma by rows (its zero blocks stay zero: the product
+        // below sums from +0, where the sign of a zero term cannot show), then the same dense
+        // product as `gtwg`
+        let (g, wg) = (self.gamma.as_slice(), self.wg.as_mut_slice());
+        for j in 0..n {
+            for c in 3 * j * nr..3 * (j + 1) * nr {
+                let rr = c % nr;
+                if rr >= j * ny {
+                    wg[c] = g[c] * self.w[rr];
+                }
             }
         }
         self.gamma.transpose_to(&mut self.gamma_t);
@@ -338,11 +347,12 @@ impl Condensing {
             let e = v - refs[rr / ny].as_ref()[rr % ny];
             self.e0[rr] = e * self.w[rr];
         }
+        let g = self.gamma.as_slice();
         for c in 0..3 * n {
-            let col = self.gamma.column(c);
+            let col = &g[c * nr..(c + 1) * nr];
             let mut v = col[0] * self.e0[0];
-            for rr in 1..nr {
-                v = col[rr] * self.e0[rr] + v;
+            for (a, e) in col[1..].iter().zip(&self.e0[1..]) {
+                v = a * e + v;
             }
             self.qv[c] = v * 2.0;
         }
