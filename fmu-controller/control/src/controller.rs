@@ -173,6 +173,22 @@ fn to_dm<const R: usize, const C: usize>(m: &nalgebra::SMatrix<f64, R, C>) -> DM
     DMatrix::from_fn(R, C, |i, j| m[(i, j)])
 }
 
+/// m x, summed as nalgebra's matrix-vector product sums it (column 0 first, the others added
+/// in order), without the two temporary vectors of that product.
+fn mat_vec(m: &DMatrix<f64>, x: &[f64]) -> Vec<f64> {
+    let (r, c) = m.shape();
+    let s = m.as_slice();
+    (0..r)
+        .map(|i| {
+            let mut v = s[i] * x[0];
+            for (l, xl) in x.iter().enumerate().take(c).skip(1) {
+                v = s[i + l * r] * xl + v;
+            }
+            v
+        })
+        .collect()
+}
+
 fn select(rows: &[usize], nx: usize) -> DMatrix<f64> {
     let mut c = DMatrix::zeros(rows.len(), nx);
     for (i, &r) in rows.iter().enumerate() {
@@ -329,21 +345,23 @@ impl Controller {
                 let applied2 = if delayed { self.state.tau2_last.map(|_| self.state.tau2_last2.unwrap_or([0.0; 3])) } else { self.state.tau2_last };
                 let applied3 = if delayed { self.state.tau3_last.map(|_| self.state.tau3_last2.unwrap_or([0.0; 4])) } else { self.state.tau3_last };
                 if let (Some(x2p), Some(t2p)) = (self.state.x2_prev, applied2) {
-                    let (ax, bu) = (&cache.lmpc2.spec.a * nalgebra::DVector::from_row_slice(&x2p), &cache.lmpc2.spec.b * nalgebra::DVector::from_row_slice(&t2p));
-                    let f = measured_f(&x2, ax.as_slice(), bu.as_slice());
+                    let (ax, bu) = (mat_vec(&cache.lmpc2.spec.a, &x2p), mat_vec(&cache.lmpc2.spec.b, &t2p));
+                    let f = measured_f(&x2, &ax, &bu);
                     out.f_tilde2.copy_from_slice(&f);
                     self.state.learner2.record(Sample { s: [&x2p[..], &t2p[..]].concat(), f });
                 }
                 if let (Some(x3p), Some(t3p)) = (self.state.x3_prev, applied3) {
-                    let (ax, bu) = (&cache.lmpc3.spec.a * nalgebra::DVector::from_row_slice(&x3p), &cache.lmpc3.spec.b * nalgebra::DVector::from_row_slice(&t3p));
-                    let f = measured_f(&x3, ax.as_slice(), bu.as_slice());
+                    let (ax, bu) = (mat_vec(&cache.lmpc3.spec.a, &x3p), mat_vec(&cache.lmpc3.spec.b, &t3p));
+                    let f = measured_f(&x3, &ax, &bu);
                     out.f_tilde3.copy_from_slice(&f);
                     self.state.learner3.record(Sample { s: [&x3p[..], &t3p[..]].concat(), f });
                 }
                 // query at s(k) = (X(k), U(k-1)): U(k) is the decision, the last input stands in
                 // (with a one-sample delay U(k-1) is also the input applied over [k, k+1])
-                self.state.learner2.predict(&[&x2[..], &tau2_last[..]].concat(), &mut f2);
-                self.state.learner3.predict(&[&x3[..], &tau3_last[..]].concat(), &mut f3);
+                let s2: [f64; 7] = core::array::from_fn(|i| if i < 4 { x2[i] } else { tau2_last[i - 4] });
+                let s3: [f64; 9] = core::array::from_fn(|i| if i < 5 { x3[i] } else { tau3_last[i - 5] });
+                self.state.learner2.predict(&s2, &mut f2);
+                self.state.learner3.predict(&s3, &mut f3);
             }
             Variant::Mpc => {
                 let g2 = rdmv_model::nominal::trov_f_nominal(&self.plant, m, p.t_n);

@@ -24,6 +24,11 @@ pub fn measured_f(x_now: &[f64], ax_prev: &[f64], bu_prev: &[f64]) -> Vec<f64> {
 
 /// Eq. 49 (upper) and eq. 50 (lower) bound functions of output j; eq. 48 is their midpoint.
 pub fn ki_bounds(samples: &[&Sample], s: &[f64], j: usize, l: f64, e_bar: f64) -> (f64, f64) {
+    ki_bounds_iter(samples.iter().copied(), s, j, l, e_bar)
+}
+
+/// `ki_bounds` over any sequence of samples (the window's own iterator: no list is built).
+fn ki_bounds_iter<'a>(samples: impl Iterator<Item = &'a Sample>, s: &[f64], j: usize, l: f64, e_bar: f64) -> (f64, f64) {
     let mut up = f64::INFINITY;
     let mut lo = f64::NEG_INFINITY;
     for smp in samples {
@@ -36,11 +41,17 @@ pub fn ki_bounds(samples: &[&Sample], s: &[f64], j: usize, l: f64, e_bar: f64) -
 
 /// Eq. 48: f_hat_j = (upper_j + lower_j)/2 for every output j; zero with no samples.
 pub fn ki_predict(samples: &[&Sample], s: &[f64], l: f64, e_bar: f64, out: &mut [f64]) {
+    ki_predict_iter(samples.iter().copied(), s, l, e_bar, out);
+}
+
+/// `ki_predict` over any (cloneable) sequence of samples, without allocation.
+fn ki_predict_iter<'a, I: Iterator<Item = &'a Sample> + Clone>(samples: I, s: &[f64], l: f64, e_bar: f64, out: &mut [f64]) {
+    let empty = samples.clone().next().is_none();
     for (j, o) in out.iter_mut().enumerate() {
-        *o = if samples.is_empty() {
+        *o = if empty {
             0.0
         } else {
-            let (u, lw) = ki_bounds(samples, s, j, l, e_bar);
+            let (u, lw) = ki_bounds_iter(samples.clone(), s, j, l, e_bar);
             0.5 * (u + lw)
         };
     }
@@ -122,8 +133,7 @@ impl Npl for KiWindow {
         }
     }
     fn predict(&self, s: &[f64], out: &mut [f64]) {
-        let v: Vec<&Sample> = self.window.iter().collect();
-        ki_predict(&v, s, self.l, self.e_bar, out);
+        ki_predict_iter(self.window.iter(), s, self.l, self.e_bar, out);
     }
     fn len(&self) -> usize {
         self.window.len()
@@ -167,8 +177,7 @@ impl Npl for DistanceNpl {
         }
     }
     fn predict(&self, s: &[f64], out: &mut [f64]) {
-        let v: Vec<&Sample> = self.data.iter().collect();
-        ki_predict(&v, s, self.l, self.e_bar, out);
+        ki_predict_iter(self.data.iter(), s, self.l, self.e_bar, out);
     }
     fn len(&self) -> usize {
         self.data.len()

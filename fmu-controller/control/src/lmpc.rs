@@ -87,6 +87,25 @@ pub struct Lmpc {
     pen_rows: Vec<(usize, usize)>,
     g: DMatrix<f64>,
     qp: Qp,
+    /// Buffers of the per-sample linear terms (no allocation per sample).
+    work: LinearWork,
+}
+
+/// The per-sample vectors of `Lmpc::linear_terms_into`: the output offset of f_hat, the weighted
+/// free-response error, the projected previous input, q and h.
+#[derive(Clone, Debug)]
+struct LinearWork {
+    off: Vec<f64>,
+    e0: Vec<f64>,
+    up: Vec<f64>,
+    q: DVector<f64>,
+    hb: DVector<f64>,
+}
+
+impl Default for LinearWork {
+    fn default() -> Self {
+        Self { off: Vec::new(), e0: Vec::new(), up: Vec::new(), q: DVector::zeros(0), hb: DVector::zeros(0) }
+    }
 }
 
 impl Lmpc {
@@ -149,7 +168,7 @@ impl Lmpc {
         // H is constant: its own nonzeros are the pattern (with the diagonal A, B of eqs. 28-29
         // the input channels decouple, H is block diagonal per channel after permutation)
         let qp = Qp::new(spec.backend, nv, &g, Some(&h), &h, spec.max_iter, spec.tol);
-        Self { spec, r_eff, cd, h, d_pen, pen_rows, g, qp }
+        Self { spec, r_eff, cd, h, d_pen, pen_rows, g, qp, work: LinearWork::default() }
     }
 
     pub fn nu(&self) -> usize {
@@ -178,33 +197,94 @@ impl Lmpc {
     }
 
     fn linear_terms(&self, x0: &[f64], f_hat: &[f64], y_ref: &[f64], u_prev: &[f64]) -> (DVector<f64>, DVector<f64>) {
-        let f = DVector::from_row_slice(f_hat);
-        self.linear_terms_offset(x0, &self.cd.psi * f, y_ref, u_prev)
+        let mut w = LinearWork::default();
+        self.held_offset(f_hat, &mut w.off);
+        self.linear_terms_into(x0, y_ref, u_prev, &mut w);
+        (w.q, w.hb)
+    }
+
+    /// The stacked output offset Psi f of f_hat held over the horizon (eq. 52), summed as
+    /// nalgebra's matrix-vector product (column 0 first, then the others added in order).
+    fn held_offset(&self, f_hat: &[f64], off: &mut Vec<f64>) {
+        let psi = self.cd.psi.as_slice();
+        let nr = self.cd.psi.nrows();
+        off.clear();
+        off.extend((0..nr).map(|r| {
+            let mut v = psi[r] * f_hat[0];
+            for (l, f) in f_hat.iter().enumerate().take(self.cd.psi.ncols()).skip(1) {
+                v = psi[r + l * nr] * f + v;
+            }
+            v
+        }));
     }
 
     /// As `linear_terms`, with the stacked output offset of f_hat (Psi f held, or Psi_stage F).
     fn linear_terms_offset(&self, x0: &[f64], offset: DVector<f64>, y_ref: &[f64], u_prev: &[f64]) -> (DVector<f64>, DVector<f64>) {
+        let mut w = LinearWork { off: offset.as_slice().to_vec(), ..LinearWork::default() };
+        self.linear_terms_into(x0, y_ref, u_prev, &mut w);
+        (w.q, w.hb)
+    }
+
+    /// q and h (in `w.q`, `w.hb`) of OCP 55/58 at X(0) = x0 with the output offset `w.off`, the
+    /// output reference y_ref and the previous input: the cost's linear term
+    /// q = 2 Gamma' W (Phi x0 + offset - y_ref) - 2 D' R dU(-1) (cost 53/56) and the rows of
+    /// constraint 54/57. The matrix-vector products are summed in nalgebra's order (column 0
+    /// first, the others added in order), as before they were written out, without allocating.
+    fn linear_terms_into(&self, x0: &[f64], y_ref: &[f64], u_prev: &[f64], w: &mut LinearWork) {
         let (n, nu) = (self.spec.n, self.nu());
         let nv = n * nu;
         let ny = self.spec.c.nrows();
-        let up = self.project_prev(u_prev);
-        let x0 = DVector::from_row_slice(x0);
-        let yr = DVector::from_fn(n * ny, |k, _| y_ref[k % ny]);
-        let mut e0 = &self.cd.phi * x0 + offset - yr;
-        for (k, v) in e0.iter_mut().enumerate() {
-            let i = k / ny;
-            *v *= if i + 1 == n { self.spec.p[k % ny] } else { self.spec.q[k % ny] };
+        let nx = self.cd.phi.ncols();
+        w.up.clear();
+        w.up.extend(u_prev.iter().enumerate().map(|(j, u)| u.clamp(self.spec.u_min[j], self.spec.u_max[j])));
+        let up = &w.up;
+        let nr = n * ny;
+        let phi = self.cd.phi.as_slice();
+        w.e0.clear();
+        w.e0.extend((0..nr).map(|r| {
+            let mut v = phi[r] * x0[0];
+            for (l, x) in x0.iter().enumerate().take(nx).skip(1) {
+                v = phi[r + l * nr] * x + v;
+            }
+            let e = v + w.off[r] - y_ref[r % ny];
+            e * if r / ny + 1 == n { self.spec.p[r % ny] } else { self.spec.q[r % ny] }
+        }));
+        if w.q.len() != nv {
+            w.q = DVector::zeros(nv);
         }
-        let mut q = self.cd.gamma.transpose() * e0 * 2.0;
+        let g = self.cd.gamma.as_slice();
+        for c in 0..nv {
+            let col = &g[c * nr..(c + 1) * nr];
+            let mut v = col[0] * w.e0[0];
+            for (a, e) in col[1..].iter().zip(&w.e0[1..]) {
+                v = a * e + v;
+            }
+            w.q[c] = v * 2.0;
+        }
         if !self.pen_rows.is_empty() {
             // dU(0) = U(0) - U(-1): its rows carry the previous input
-            let rd0 = DVector::from_iterator(self.pen_rows.len(), self.pen_rows.iter().map(|&(i, j)| if i == 0 { self.r_eff[j] * up[j] } else { 0.0 }));
-            q -= self.d_pen.transpose() * rd0 * 2.0;
+            let np = self.pen_rows.len();
+            let rd0 = |k: usize| {
+                let (i, j) = self.pen_rows[k];
+                if i == 0 { self.r_eff[j] * up[j] } else { 0.0 }
+            };
+            let d = self.d_pen.as_slice();
+            for c in 0..nv {
+                let col = &d[c * np..(c + 1) * np];
+                let mut v = col[0] * rd0(0);
+                for (k, a) in col.iter().enumerate().skip(1) {
+                    v = a * rd0(k) + v;
+                }
+                w.q[c] -= v * 2.0;
+            }
         }
         // rows as in `new`: box (U(0)'s intersected with |U(0) - U(-1)| <= dU_max), then the
         // increments i = 1..N-1
         let ninc = nv - nu;
-        let mut hb = DVector::zeros(2 * nv + 2 * ninc);
+        if w.hb.len() != 2 * nv + 2 * ninc {
+            w.hb = DVector::zeros(2 * nv + 2 * ninc);
+        }
+        let hb = &mut w.hb;
         for k in 0..nv {
             let j = k % nu;
             let (lo, hi, du) = (self.spec.u_min[j], self.spec.u_max[j], self.spec.du_max[j]);
@@ -218,13 +298,15 @@ impl Lmpc {
                 hb[2 * nv + ninc + k - nu] = du;
             }
         }
-        (q, hb)
     }
 
     /// Solve OCP 55/58; returns the input plan U(0..N) and the raw solution.
     pub fn solve(&mut self, x0: &[f64], f_hat: &[f64], y_ref: &[f64], u_prev: &[f64]) -> (Vec<Vec<f64>>, QpSolution) {
-        let (q, hb) = self.linear_terms(x0, f_hat, y_ref, u_prev);
-        let sol = self.qp.solve(&self.h, &q, &hb);
+        let mut w = std::mem::take(&mut self.work);
+        self.held_offset(f_hat, &mut w.off);
+        self.linear_terms_into(x0, y_ref, u_prev, &mut w);
+        let sol = self.qp.solve(&self.h, &w.q, &w.hb);
+        self.work = w;
         let nu = self.nu();
         let plan = (0..self.spec.n).map(|i| sol.x[i * nu..(i + 1) * nu].to_vec()).collect();
         (plan, sol)
@@ -384,4 +466,59 @@ pub(crate) fn shift_plan(mut plan: Vec<Vec<f64>>) -> Vec<Vec<f64>> {
         plan.push(last);
     }
     plan
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::{ControlParams, Variant};
+
+    /// The allocating formulation the written-out linear terms replace (nalgebra products).
+    fn reference(l: &Lmpc, x0: &[f64], f_hat: &[f64], y_ref: &[f64], u_prev: &[f64]) -> DVector<f64> {
+        let (n, nu) = (l.spec.n, l.nu());
+        let ny = l.spec.c.nrows();
+        let up = l.project_prev(u_prev);
+        let offset = &l.cd.psi * DVector::from_row_slice(f_hat);
+        let yr = DVector::from_fn(n * ny, |k, _| y_ref[k % ny]);
+        let mut e0 = &l.cd.phi * DVector::from_row_slice(x0) + offset - yr;
+        for (k, v) in e0.iter_mut().enumerate() {
+            *v *= if k / ny + 1 == n { l.spec.p[k % ny] } else { l.spec.q[k % ny] };
+        }
+        let mut q = l.cd.gamma.transpose() * e0 * 2.0;
+        let rd0 = DVector::from_iterator(l.pen_rows.len(), l.pen_rows.iter().map(|&(i, j)| if i == 0 { l.r_eff[j] * up[j] } else { 0.0 }));
+        q -= l.d_pen.transpose() * rd0 * 2.0;
+        let _ = nu;
+        q
+    }
+
+    /// q of OCP 55/58 (both backends' H: the active set's extra hold rows) bit for bit that of
+    /// the nalgebra formulation.
+    #[test]
+    fn linear_terms_are_the_nalgebra_ones_bit_for_bit() {
+        let p = ControlParams::defaults(Variant::Lmpc);
+        let pp = rdmv_model::params::PlantParams::default();
+        for backend in crate::qp::QpBackend::ALL {
+            let p = p.clone().with_backend(backend);
+            let (a2, b2) = rdmv_model::nominal::trov_ab(&pp, p.t_n);
+            let (a3, b3) = rdmv_model::nominal::hrov_ab(&pp, p.t_n);
+            let dm = |m: &dyn Fn(usize, usize) -> f64, r, c| DMatrix::from_fn(r, c, |i, j| m(i, j));
+            let sel = |rows: &[usize], nx| DMatrix::from_fn(rows.len(), nx, |i, j| if rows[i] == j { 1.0 } else { 0.0 });
+            let l2 = Lmpc::new(LmpcSpec::trov(&p, dm(&|i, j| a2[(i, j)], 4, 4), dm(&|i, j| b2[(i, j)], 4, 3), sel(&[0, 1, 3], 4)));
+            let l3 = Lmpc::new(LmpcSpec::hrov(&p, dm(&|i, j| a3[(i, j)], 5, 5), dm(&|i, j| b3[(i, j)], 5, 4), sel(&[0, 1, 2, 4], 5)));
+            for k in 0..20 {
+                let s = k as f64;
+                let x2 = [1.0 + 0.01 * s, -0.02 * s, 0.003 - 1e-4 * s, 0.1 * (0.3 * s).sin()];
+                let f2 = [1e-3 * s, -2e-4, 3e-5 * s, -1e-3];
+                let (q2, _) = l2.linear_terms(&x2, &f2, &[1.0, 0.01, -0.05 + 0.01 * s], &[10.0 * s - 50.0, -3.0, 0.5 * s]);
+                assert_eq!(q2.as_slice(), reference(&l2, &x2, &f2, &[1.0, 0.01, -0.05 + 0.01 * s], &[10.0 * s - 50.0, -3.0, 0.5 * s]).as_slice());
+                let x3 = [1.0, 0.01 * s, -0.001, 0.002 * s, 3.0 - 0.01 * s];
+                let f3 = [1e-3, -2e-4 * s, 3e-5, -1e-3 * s, 2e-4];
+                let y3 = [1.0, 0.0, 0.01, 2.96];
+                let u3 = [5.0 * s, -2.0, 82.0 + s, 0.1];
+                let (q3, _) = l3.linear_terms(&x3, &f3, &y3, &u3);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(q3.as_slice()), bits(reference(&l3, &x3, &f3, &y3, &u3).as_slice()), "{backend:?} {k}");
+            }
+        }
+    }
 }
