@@ -70,6 +70,11 @@ pub struct ActiveSetQp {
     /// Working storage of the factorization: L (row-major) and one column of L^-1.
     l: Vec<f64>,
     col: Vec<f64>,
+    /// The H given to the last factorization, as given (column-major).
+    h_raw: Vec<f64>,
+    /// Per row, the violation accepted in this solve (`-tol (|g_i| + |h_i|)`); J' q.
+    thr: Vec<f64>,
+    jq: Vec<f64>,
     // working storage (column-major n x n)
     j: Vec<f64>,
     r: Vec<f64>,
@@ -121,6 +126,9 @@ impl ActiveSetQp {
             factor_ok: false,
             l: vec![0.0; n * n],
             col: vec![0.0; n],
+            h_raw: Vec::new(),
+            thr: Vec::with_capacity(m),
+            jq: vec![0.0; n],
             j: vec![0.0; n * n],
             r: vec![0.0; n * n],
             active: Vec::with_capacity(n),
@@ -161,6 +169,13 @@ impl ActiveSetQp {
         let n = self.n;
         // column-major: h[(i, j)] = hs[i + j n]; the symmetrized H is kept row-major, at i n + j
         let hs = h.as_slice();
+        // the very H of the last factorization (the LMPC's constant H): one contiguous compare
+        let raw_same = self.h_raw.len() == hs.len() && self.h_raw.iter().zip(hs).all(|(a, b)| a.to_bits() == b.to_bits());
+        if self.factor_ok && raw_same {
+            return true;
+        }
+        self.h_raw.clear();
+        self.h_raw.extend_from_slice(hs);
         if self.factor_ok && self.h_last.len() == n * n {
             let same = (0..n).all(|i| {
                 let row = &self.h_last[i * n..(i + 1) * n];
@@ -242,6 +257,7 @@ impl ActiveSetQp {
     }
 
     /// g_i' x.
+    #[inline(always)]
     fn row_dot(&self, i: usize, x: &[f64]) -> f64 {
         (self.rp[i]..self.rp[i + 1]).map(|k| self.vals[k] * x[self.cols[k]]).sum()
     }
@@ -268,11 +284,11 @@ impl ActiveSetQp {
             self.d[c - 1] = hyp;
             self.d[c] = 0.0;
             let (left, right) = self.j.split_at_mut(c * n);
-            let (cl, cr) = (&mut left[(c - 1) * n..], &mut right[..n]);
-            for k in 0..n {
-                let (p, r) = (cl[k], cr[k]);
-                cl[k] = cs * p + sn * r;
-                cr[k] = -sn * p + cs * r;
+            let (cl, cr) = (&mut left[(c - 1) * n..c * n], &mut right[..n]);
+            for (pl, rl) in cl.iter_mut().zip(cr.iter_mut()) {
+                let (p, r) = (*pl, *rl);
+                *pl = cs * p + sn * r;
+                *rl = -sn * p + cs * r;
             }
         }
         for k in 0..=q {
@@ -311,10 +327,10 @@ impl ActiveSetQp {
             }
             let (left, right) = self.j.split_at_mut((c + 1) * n);
             let (cl, cr) = (&mut left[c * n..], &mut right[..n]);
-            for row in 0..n {
-                let (p, r) = (cl[row], cr[row]);
-                cl[row] = cs * p + sn * r;
-                cr[row] = -sn * p + cs * r;
+            for (pl, rl) in cl.iter_mut().zip(cr.iter_mut()) {
+                let (p, r) = (*pl, *rl);
+                *pl = cs * p + sn * r;
+                *rl = -sn * p + cs * r;
             }
         }
         let i = self.active.remove(k);
@@ -334,10 +350,34 @@ impl ActiveSetQp {
             }
             v[i] = t / self.r[i + i * n];
         }
+        // J' q: one sum per column, in k order (as `Iterator::sum`, from its initial value);
+        // four columns at a time, so that the four (independent) chains overlap
+        let init: f64 = core::iter::empty::<f64>().sum();
+        let jq = &mut self.jq;
+        let mut c = 0;
+        while c + 4 <= n {
+            let cols = &self.j[c * n..(c + 4) * n];
+            let (c0, rest) = cols.split_at(n);
+            let (c1, rest) = rest.split_at(n);
+            let (c2, c3) = rest.split_at(n);
+            let (mut s0, mut s1, mut s2, mut s3) = (init, init, init, init);
+            for k in 0..n {
+                let qk = q[k];
+                s0 += c0[k] * qk;
+                s1 += c1[k] * qk;
+                s2 += c2[k] * qk;
+                s3 += c3[k] * qk;
+            }
+            jq[c..c + 4].copy_from_slice(&[s0, s1, s2, s3]);
+            c += 4;
+        }
+        for c in c..n {
+            jq[c] = self.j[c * n..(c + 1) * n].iter().zip(q).map(|(a, b)| a * b).sum();
+        }
         self.x.iter_mut().for_each(|x| *x = 0.0);
         for c in 0..n {
             let col = &self.j[c * n..(c + 1) * n];
-            let jq: f64 = col.iter().zip(q).map(|(a, b)| a * b).sum();
+            let jq = self.jq[c];
             let w = if c < na {
                 self.z[c] = v[c] + jq; // u's right-hand side, kept in z for the back substitution
                 v[c]
@@ -381,6 +421,9 @@ impl ActiveSetQp {
             return out(self, NUMERICAL_ERROR, 0, t0);
         }
         let (q, hb) = (q.as_slice(), hb.as_slice());
+        // the accepted violation of each row, -tol (|g_i| + |h_i|), for this solve's h
+        self.thr.clear();
+        self.thr.extend(self.row_norm.iter().zip(hb).map(|(r, h)| -self.tol * (r + h.abs())));
         self.j.copy_from_slice(&self.linv_t);
         self.r.iter_mut().for_each(|v| *v = 0.0);
         for &i in &self.active {
@@ -423,10 +466,11 @@ impl ActiveSetQp {
             for i in 0..m {
                 let si = hb[i] - self.row_dot(i, &self.x);
                 self.s[i] = si;
+                // skip: in the working set, or a zero row (its threshold is NaN there)
                 if self.in_active[i] || self.row_norm[i] == 0.0 {
                     continue;
                 }
-                if si < -self.tol * (self.row_norm[i] + hb[i].abs()) && si / self.row_norm[i] < worst {
+                if si < self.thr[i] && si / self.row_norm[i] < worst {
                     worst = si / self.row_norm[i];
                     p = i;
                 }

@@ -324,10 +324,10 @@ impl Condensing {
         // product as `gtwg`
         let (g, wg) = (self.gamma.as_slice(), self.wg.as_mut_slice());
         for j in 0..n {
-            for c in 3 * j * nr..3 * (j + 1) * nr {
-                let rr = c % nr;
-                if rr >= j * ny {
-                    wg[c] = g[c] * self.w[rr];
+            for c in 3 * j..3 * (j + 1) {
+                let (gc, wc) = (&g[c * nr..(c + 1) * nr], &mut wg[c * nr..(c + 1) * nr]);
+                for ((o, a), w) in wc.iter_mut().zip(gc).zip(&self.w).skip(j * ny) {
+                    *o = a * w;
                 }
             }
         }

@@ -98,13 +98,14 @@ struct LinearWork {
     off: Vec<f64>,
     e0: Vec<f64>,
     up: Vec<f64>,
+    rd0: Vec<f64>,
     q: DVector<f64>,
     hb: DVector<f64>,
 }
 
 impl Default for LinearWork {
     fn default() -> Self {
-        Self { off: Vec::new(), e0: Vec::new(), up: Vec::new(), q: DVector::zeros(0), hb: DVector::zeros(0) }
+        Self { off: Vec::new(), e0: Vec::new(), up: Vec::new(), rd0: Vec::new(), q: DVector::zeros(0), hb: DVector::zeros(0) }
     }
 }
 
@@ -241,14 +242,18 @@ impl Lmpc {
         let nr = n * ny;
         let phi = self.cd.phi.as_slice();
         w.e0.clear();
-        w.e0.extend((0..nr).map(|r| {
-            let mut v = phi[r] * x0[0];
-            for (l, x) in x0.iter().enumerate().take(nx).skip(1) {
-                v = phi[r + l * nr] * x + v;
+        for i in 0..n {
+            let wt = if i + 1 == n { &self.spec.p } else { &self.spec.q };
+            for (o, (y, wo)) in (0..ny).zip(y_ref.iter().zip(wt)) {
+                let r = i * ny + o;
+                let mut v = phi[r] * x0[0];
+                for (l, x) in x0.iter().enumerate().take(nx).skip(1) {
+                    v = phi[r + l * nr] * x + v;
+                }
+                let e = v + w.off[r] - y;
+                w.e0.push(e * wo);
             }
-            let e = v + w.off[r] - y_ref[r % ny];
-            e * if r / ny + 1 == n { self.spec.p[r % ny] } else { self.spec.q[r % ny] }
-        }));
+        }
         if w.q.len() != nv {
             w.q = DVector::zeros(nv);
         }
@@ -264,16 +269,14 @@ impl Lmpc {
         if !self.pen_rows.is_empty() {
             // dU(0) = U(0) - U(-1): its rows carry the previous input
             let np = self.pen_rows.len();
-            let rd0 = |k: usize| {
-                let (i, j) = self.pen_rows[k];
-                if i == 0 { self.r_eff[j] * up[j] } else { 0.0 }
-            };
+            w.rd0.clear();
+            w.rd0.extend(self.pen_rows.iter().map(|&(i, j)| if i == 0 { self.r_eff[j] * up[j] } else { 0.0 }));
             let d = self.d_pen.as_slice();
             for c in 0..nv {
                 let col = &d[c * np..(c + 1) * np];
-                let mut v = col[0] * rd0(0);
-                for (k, a) in col.iter().enumerate().skip(1) {
-                    v = a * rd0(k) + v;
+                let mut v = col[0] * w.rd0[0];
+                for (a, r) in col[1..].iter().zip(&w.rd0[1..]) {
+                    v = a * r + v;
                 }
                 w.q[c] -= v * 2.0;
             }
