@@ -54,10 +54,55 @@ pub fn gtwg(g: &DMatrix<f64>, w: &[f64]) -> DMatrix<f64> {
     g.transpose() * wg
 }
 
+/// out[c] = sum_r m[r, c] x[r] (M' x) for a column-major M with `nr` rows, each sum in
+/// nalgebra's matrix-vector order (`M.transpose() * x`: the r = 0 product first, then each next
+/// product added to the sum, r = 1, 2, ...), without the transpose; four columns at a time, so
+/// that their independent sums overlap.
+pub fn tr_mul_vec(m: &[f64], nr: usize, x: &[f64], out: &mut [f64]) {
+    let nc = out.len();
+    assert!(m.len() >= nr * nc && x.len() >= nr && nr > 0);
+    let mut c = 0;
+    while c + 4 <= nc {
+        let (c0, c1, c2, c3) = (&m[c * nr..(c + 1) * nr], &m[(c + 1) * nr..(c + 2) * nr], &m[(c + 2) * nr..(c + 3) * nr], &m[(c + 3) * nr..(c + 4) * nr]);
+        let (mut s0, mut s1, mut s2, mut s3) = (c0[0] * x[0], c1[0] * x[0], c2[0] * x[0], c3[0] * x[0]);
+        for r in 1..nr {
+            let xr = x[r];
+            s0 = c0[r] * xr + s0;
+            s1 = c1[r] * xr + s1;
+            s2 = c2[r] * xr + s2;
+            s3 = c3[r] * xr + s3;
+        }
+        out[c..c + 4].copy_from_slice(&[s0, s1, s2, s3]);
+        c += 4;
+    }
+    for (c, o) in out.iter_mut().enumerate().skip(c) {
+        let col = &m[c * nr..(c + 1) * nr];
+        let mut v = col[0] * x[0];
+        for (a, xr) in col[1..].iter().zip(&x[1..nr]) {
+            v = a * xr + v;
+        }
+        *o = v;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use nalgebra::DVector;
+
+    /// `tr_mul_vec` is nalgebra's `M.transpose() * x` bit for bit.
+    #[test]
+    fn tr_mul_vec_is_nalgebra_bit_for_bit() {
+        for (nr, nc) in [(1, 1), (5, 3), (24, 18), (28, 28), (7, 9)] {
+            let m = DMatrix::from_fn(nr, nc, |i, j| ((i * 31 + j * 17) as f64).sin() * 1e3f64.powf(((i + j) % 5) as f64 - 2.0));
+            let x = DVector::from_fn(nr, |i, _| ((i * 7) as f64).cos() - 0.3);
+            let want = m.transpose() * &x;
+            let mut got = vec![0.0; nc];
+            tr_mul_vec(m.as_slice(), nr, x.as_slice(), &mut got);
+            let bits = |v: &[f64]| v.iter().map(|a| a.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(want.as_slice()), bits(&got), "{nr} x {nc}");
+        }
+    }
 
     /// The per-stage offset map equals the held one for a constant offset, and a stage-varying
     /// offset gives the outputs of the step-by-step recursion (eq. 52 per stage).

@@ -347,15 +347,8 @@ impl Condensing {
             let e = v - refs[rr / ny].as_ref()[rr % ny];
             self.e0[rr] = e * self.w[rr];
         }
-        let g = self.gamma.as_slice();
-        for c in 0..3 * n {
-            let col = &g[c * nr..(c + 1) * nr];
-            let mut v = col[0] * self.e0[0];
-            for (a, e) in col[1..].iter().zip(&self.e0[1..]) {
-                v = a * e + v;
-            }
-            self.qv[c] = v * 2.0;
-        }
+        crate::condense::tr_mul_vec(self.gamma.as_slice(), nr, &self.e0, self.qv.as_mut_slice());
+        self.qv.iter_mut().for_each(|v| *v *= 2.0);
     }
 }
 

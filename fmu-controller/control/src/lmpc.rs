@@ -99,13 +99,14 @@ struct LinearWork {
     e0: Vec<f64>,
     up: Vec<f64>,
     rd0: Vec<f64>,
+    dr: Vec<f64>,
     q: DVector<f64>,
     hb: DVector<f64>,
 }
 
 impl Default for LinearWork {
     fn default() -> Self {
-        Self { off: Vec::new(), e0: Vec::new(), up: Vec::new(), rd0: Vec::new(), q: DVector::zeros(0), hb: DVector::zeros(0) }
+        Self { off: Vec::new(), e0: Vec::new(), up: Vec::new(), rd0: Vec::new(), dr: Vec::new(), q: DVector::zeros(0), hb: DVector::zeros(0) }
     }
 }
 
@@ -257,28 +258,17 @@ impl Lmpc {
         if w.q.len() != nv {
             w.q = DVector::zeros(nv);
         }
-        let g = self.cd.gamma.as_slice();
-        for c in 0..nv {
-            let col = &g[c * nr..(c + 1) * nr];
-            let mut v = col[0] * w.e0[0];
-            for (a, e) in col[1..].iter().zip(&w.e0[1..]) {
-                v = a * e + v;
-            }
-            w.q[c] = v * 2.0;
-        }
+        crate::condense::tr_mul_vec(self.cd.gamma.as_slice(), nr, &w.e0, w.q.as_mut_slice());
+        w.q.iter_mut().for_each(|v| *v *= 2.0);
         if !self.pen_rows.is_empty() {
             // dU(0) = U(0) - U(-1): its rows carry the previous input
             let np = self.pen_rows.len();
             w.rd0.clear();
             w.rd0.extend(self.pen_rows.iter().map(|&(i, j)| if i == 0 { self.r_eff[j] * up[j] } else { 0.0 }));
-            let d = self.d_pen.as_slice();
-            for c in 0..nv {
-                let col = &d[c * np..(c + 1) * np];
-                let mut v = col[0] * w.rd0[0];
-                for (a, r) in col[1..].iter().zip(&w.rd0[1..]) {
-                    v = a * r + v;
-                }
-                w.q[c] -= v * 2.0;
+            w.dr.resize(nv, 0.0);
+            crate::condense::tr_mul_vec(self.d_pen.as_slice(), np, &w.rd0, &mut w.dr);
+            for (q, v) in w.q.iter_mut().zip(&w.dr) {
+                *q -= v * 2.0;
             }
         }
         // rows as in `new`: box (U(0)'s intersected with |U(0) - U(-1)| <= dU_max), then the
