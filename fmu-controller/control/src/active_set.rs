@@ -416,7 +416,7 @@ impl ActiveSetQp {
             self.warm.clear();
             return out(self, STATUS_SETUP_ERROR, 0, t0);
         }
-        if !q.iter().chain(hb.iter()).all(|v| v.is_finite()) || !self.factorize(h) {
+        if !q.as_slice().iter().chain(hb.as_slice()).all(|v| v.is_finite()) || !self.factorize(h) {
             self.warm.clear();
             return out(self, NUMERICAL_ERROR, 0, t0);
         }

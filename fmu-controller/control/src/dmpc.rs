@@ -326,17 +326,26 @@ impl Condensing {
         for j in 0..n {
             for c in 3 * j..3 * (j + 1) {
                 let (gc, wc) = (&g[c * nr..(c + 1) * nr], &mut wg[c * nr..(c + 1) * nr]);
-                for ((o, a), w) in wc.iter_mut().zip(gc).zip(&self.w).skip(j * ny) {
+                let lo = j * ny;
+                for ((o, a), w) in wc[lo..].iter_mut().zip(&gc[lo..]).zip(&self.w[lo..]) {
                     *o = a * w;
                 }
             }
         }
-        self.gamma.transpose_to(&mut self.gamma_t);
-        self.h.gemm(1.0, &self.gamma_t, &self.wg, 0.0);
-        for i in 0..3 * n {
-            self.h[(i, i)] += r[i % 3];
+        // Gamma' (3N x nr, column-major): Gamma'[(c, r)] = gt[c + r 3N] = g[r + c nr]
+        let nv = 3 * n;
+        let gt = self.gamma_t.as_mut_slice();
+        for (c, gc) in g.chunks_exact(nr).enumerate() {
+            for (rr, v) in gc.iter().enumerate() {
+                gt[c + rr * nv] = *v;
+            }
         }
-        self.h.iter_mut().for_each(|v| *v *= 2.0);
+        self.h.gemm(1.0, &self.gamma_t, &self.wg, 0.0);
+        let hs = self.h.as_mut_slice();
+        for i in 0..nv {
+            hs[i + i * nv] += r[i % 3];
+        }
+        hs.iter_mut().for_each(|v| *v *= 2.0);
         // q = 2 Gamma' W (Phi x0 - r): matrix-vector products summed in nalgebra's order
         for rr in 0..nr {
             let ph = &self.phi[rr];
@@ -348,7 +357,7 @@ impl Condensing {
             self.e0[rr] = e * self.w[rr];
         }
         crate::condense::tr_mul_vec(self.gamma.as_slice(), nr, &self.e0, self.qv.as_mut_slice());
-        self.qv.iter_mut().for_each(|v| *v *= 2.0);
+        self.qv.as_mut_slice().iter_mut().for_each(|v| *v *= 2.0);
     }
 }
 

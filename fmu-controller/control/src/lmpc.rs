@@ -259,7 +259,7 @@ impl Lmpc {
             w.q = DVector::zeros(nv);
         }
         crate::condense::tr_mul_vec(self.cd.gamma.as_slice(), nr, &w.e0, w.q.as_mut_slice());
-        w.q.iter_mut().for_each(|v| *v *= 2.0);
+        w.q.as_mut_slice().iter_mut().for_each(|v| *v *= 2.0);
         if !self.pen_rows.is_empty() {
             // dU(0) = U(0) - U(-1): its rows carry the previous input
             let np = self.pen_rows.len();
@@ -267,7 +267,7 @@ impl Lmpc {
             w.rd0.extend(self.pen_rows.iter().map(|&(i, j)| if i == 0 { self.r_eff[j] * up[j] } else { 0.0 }));
             w.dr.resize(nv, 0.0);
             crate::condense::tr_mul_vec(self.d_pen.as_slice(), np, &w.rd0, &mut w.dr);
-            for (q, v) in w.q.iter_mut().zip(&w.dr) {
+            for (q, v) in w.q.as_mut_slice().iter_mut().zip(&w.dr) {
                 *q -= v * 2.0;
             }
         }
