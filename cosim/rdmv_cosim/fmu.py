@@ -24,6 +24,7 @@ from fmpy.fmi2 import (
     fmi2CallbackFreeMemoryTYPE,
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
+    fmi2True,
 )
 from fmpy import calloc, free
 
@@ -219,6 +220,7 @@ class Instance:
         self._own_unzip = unzipdir is None
         self.unzipdir = extract(desc.path) if unzipdir is None else unzipdir
         self._broken = None  # status of the failed call (Error, Fatal) if any
+        self._do_step = None  # fmi2DoStep, bound at the first step (`raw`)
         self._initialized = False
         self.fmu = None
         try:
@@ -269,11 +271,30 @@ class Instance:
         try:
             return fn(*args)
         except FMICallException as e:
-            self._broken = e.status
-            at = "" if self.time is None else f" at t={self.time:.6g} s"
-            raise CosimError(
-                f"{self.role} FMU {self.desc.model_identifier}: {e.function} returned "
-                f"{_status_label(e.status)}{at} ({what})" + self._log_tail()) from e
+            self._fail(e, what)
+
+    def _fail(self, e: FMICallException, what: str):
+        self._broken = e.status
+        at = "" if self.time is None else f" at t={self.time:.6g} s"
+        raise CosimError(
+            f"{self.role} FMU {self.desc.model_identifier}: {e.function} returned "
+            f"{_status_label(e.status)}{at} ({what})" + self._log_tail()) from e
+
+    def raw(self, name: str):
+        """The FMI function `name` (e.g. "fmi2GetReal") of the loaded library as fmpy declared
+        it (argument and result types), to be called without fmpy's per-call wrapper (a Python
+        function call and a dictionary look-up per FMI call): the caller checks the returned
+        status with `check`. None when an fmpy call logger is set (then use `call` with fmpy's
+        function, which logs)."""
+        if getattr(self.fmu, "fmiCallLogger", None) is not None:
+            return None
+        return getattr(self.fmu.dll, name)
+
+    def check(self, name: str, status: int, what):
+        """A status above fmi2Warning from the raw call `name` becomes the CosimError `call`
+        gives (`what`: the text, or a function that makes it, formatted only on failure)."""
+        if status > 1:
+            self._fail(FMICallException(function=name, status=status), what() if callable(what) else what)
 
     def set(self, name: str, value):
         """Set variable `name` to `value`, converted by its declared type."""
@@ -298,7 +319,15 @@ class Instance:
 
     def do_step(self, t: float, h: float):
         self.time = t
-        self.call(f"doStep({t:.6g}, {h:.6g})", self.fmu.doStep, t, h)
+        if self._do_step is None:
+            self._do_step = self.raw("fmi2DoStep") or False
+        if self._do_step is False:
+            self.call(f"doStep({t:.6g}, {h:.6g})", self.fmu.doStep, t, h)
+        else:
+            # fmpy's doStep(t, h) is fmi2DoStep(c, t, h, fmi2True); called directly, the status
+            # checked here (the message made only on failure)
+            self.check("fmi2DoStep", self._do_step(self.fmu.component, t, h, fmi2True),
+                       lambda: f"doStep({t:.6g}, {h:.6g})")
         self.time = t + h
 
     # -- freeing -------------------------------------------------------------

@@ -59,10 +59,42 @@ def connections(plant: Description, ctrl: Description) -> list[Connection]:
     return conns
 
 
+class _Group:
+    """The variables of one base type of a `_Port`: positions in the port's list, value
+    references, the ctypes buffer and its numpy view, the FMI getter and setter (fmpy's, and
+    the raw library functions when no fmpy call logger is set: `Instance.raw`)."""
+
+    __slots__ = ("type", "idx", "vrs", "n", "buf", "view", "get", "put", "gname", "pname",
+                 "raw_get", "raw_put", "what")
+
+    @staticmethod
+    def _positions(idx):
+        """idx as a slice when it is a run of consecutive positions (a view, not a gather)."""
+        if len(idx) and list(idx) == list(range(idx[0], idx[0] + len(idx))):
+            return slice(int(idx[0]), int(idx[0]) + len(idx))
+        return idx
+
+    def __init__(self, inst: Instance, t: str, g: list[tuple[int, int]], ctype):
+        f = inst.fmu
+        self.type = t
+        self.idx = self._positions(np.array([i for i, _ in g], dtype=int))
+        self.n = len(g)
+        self.vrs = (ctypes.c_uint * self.n)(*[vr for _, vr in g])
+        self.buf = (ctype * self.n)()
+        self.view = np.ctypeslib.as_array(self.buf)
+        self.gname = {"Real": "fmi2GetReal", "Integer": "fmi2GetInteger", "Boolean": "fmi2GetBoolean"}[t]
+        self.pname = {"Real": "fmi2SetReal", "Integer": "fmi2SetInteger", "Boolean": "fmi2SetBoolean"}[t]
+        self.get, self.put = getattr(f, self.gname), getattr(f, self.pname)
+        self.raw_get, self.raw_put = inst.raw(self.gname), inst.raw(self.pname)
+        self.what = f"get {t} outputs"
+
+
 class _Port:
     """Fast typed get/set of a fixed list of variables of one instance: the
     value-reference and value buffers are made once, each exchange is one
-    fmi2Get*/fmi2Set* call per base type."""
+    fmi2Get*/fmi2Set* call per base type, made on the library's function
+    directly (not through fmpy's per-call wrapper) and its status checked as
+    `Instance.call` checks it."""
 
     _CTYPES = {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int}
 
@@ -75,34 +107,44 @@ class _Port:
             groups.setdefault(base_type(v), []).append((i, v.valueReference))
         if "String" in groups:
             raise CosimError(f"String variables cannot be exchanged or recorded: {names}")
-        f = inst.fmu
-        self.groups = []
-        for t, g in groups.items():
-            idx = np.array([i for i, _ in g], dtype=int)
-            vrs = (ctypes.c_uint * len(g))(*[vr for _, vr in g])
-            buf = (self._CTYPES[t] * len(g))()
-            get = {"Real": f.fmi2GetReal, "Integer": f.fmi2GetInteger, "Boolean": f.fmi2GetBoolean}[t]
-            put = {"Real": f.fmi2SetReal, "Integer": f.fmi2SetInteger, "Boolean": f.fmi2SetBoolean}[t]
-            self.groups.append((t, idx, vrs, buf, np.ctypeslib.as_array(buf), get, put))
+        self.groups = [_Group(inst, t, g, self._CTYPES[t]) for t, g in groups.items()]
+        # the common case: one Real group in the list's order (one call and one copy)
+        g0 = self.groups[0] if self.groups else None
+        self.real_only = (len(self.groups) == 1 and g0.type == "Real" and g0.raw_get is not None
+                          and isinstance(g0.idx, slice) and g0.idx == slice(0, len(names)))
 
     def get(self) -> np.ndarray:
+        inst = self.inst
+        c = inst.fmu.component
+        if self.real_only:
+            g = self.groups[0]
+            inst.check(g.gname, g.raw_get(c, g.vrs, g.n, g.buf), g.what)
+            return g.view.copy()
         out = np.empty(len(self.names))
-        c = self.inst.fmu.component
-        for t, idx, vrs, buf, view, get, _ in self.groups:
-            self.inst.call(f"get {t} outputs", get, c, vrs, len(vrs), buf)
-            out[idx] = view
+        for g in self.groups:
+            if g.raw_get is not None:
+                inst.check(g.gname, g.raw_get(c, g.vrs, g.n, g.buf), g.what)
+            else:
+                inst.call(g.what, g.get, c, g.vrs, g.n, g.buf)
+            out[g.idx] = g.view
         return out
 
     def set(self, values: np.ndarray):
-        c = self.inst.fmu.component
-        for t, idx, vrs, buf, view, _, put in self.groups:
-            if t == "Real":
-                view[:] = values[idx]
-            elif t == "Integer":
-                view[:] = np.asarray(values[idx]).astype(int)
+        inst = self.inst
+        c = inst.fmu.component
+        for g in self.groups:
+            if self.real_only:
+                g.view[:] = values
+            elif g.type == "Real":
+                g.view[:] = values[g.idx]
+            elif g.type == "Integer":
+                g.view[:] = np.asarray(values[g.idx]).astype(int)
             else:  # fmi2Boolean: fmi2True = 1
-                view[:] = (np.asarray(values[idx]) != 0).astype(int)
-            self.inst.call("set inputs", put, c, vrs, len(vrs), buf)
+                g.view[:] = (np.asarray(values[g.idx]) != 0).astype(int)
+            if g.raw_put is not None:
+                inst.check(g.pname, g.raw_put(c, g.vrs, g.n, g.buf), "set inputs")
+            else:
+                inst.call("set inputs", g.put, c, g.vrs, g.n, g.buf)
 
 
 @dataclass
