@@ -61,12 +61,15 @@ fn report() {
         let mut l = Loop::new(variant, backend);
         let mut whole = Vec::new();
         let mut cpu = Vec::new();
+        // the step outside the four QP solves (condensing, KI, eqs. 45-47, bookkeeping)
+        let mut non_qp = Vec::new();
         let mut ocp: [Vec<f64>; 4] = Default::default();
         let mut its: [Vec<f64>; 4] = Default::default();
         for _ in 0..3000 {
             let (w, s, it, c) = l.step(variant);
             whole.push(w);
             cpu.push(c);
+            non_qp.push(w - s.iter().sum::<f64>());
             for i in 0..4 {
                 ocp[i].push(s[i]);
                 its[i].push(it[i] as f64);
@@ -90,11 +93,13 @@ fn report() {
         println!("{variant:?} whole step           median {:.3} ms  p99 {:.3} ms  max {:.3} ms  (issue 14 target with the faster backend: median <= 0.1 ms, p99 <= 0.3 ms)",
             wm * 1e3, wp * 1e3, pct(&mut whole, 1.0) * 1e3);
         println!("{variant:?} whole step CPU time median {:.3} ms  p99 {:.3} ms (thread CPU clock: what an idle machine would show)", cm * 1e3, cp * 1e3);
-        summary.push(format!("| {} | {variant:?} | {:.3} / {:.3} | {:.3} / {:.3} | {:.1} / {:.1} / {:.1} / {:.1} |", backend.name(), wm * 1e3, wp * 1e3, cm * 1e3, cp * 1e3,
-            medians[0] * 1e6, medians[1] * 1e6, medians[2] * 1e6, medians[3] * 1e6));
+        let (nm, np) = (pct(&mut non_qp, 0.5), pct(&mut non_qp, 0.99));
+        println!("{variant:?} outside the QPs      median {:.3} ms  p99 {:.3} ms (whole step wall time minus the four solve times)", nm * 1e3, np * 1e3);
+        summary.push(format!("| {} | {variant:?} | {:.3} / {:.3} | {:.3} / {:.3} | {:.1} / {:.1} / {:.1} / {:.1} | {:.1} / {:.1} |", backend.name(), wm * 1e3, wp * 1e3, cm * 1e3, cp * 1e3,
+            medians[0] * 1e6, medians[1] * 1e6, medians[2] * 1e6, medians[3] * 1e6, nm * 1e6, np * 1e6));
     }
-    println!("| backend | variant | step wall median / p99 (ms) | step CPU median / p99 (ms) | per-QP median OCP 43 / 44 / 55 / 58 (us) |");
-    println!("|---|---|---|---|---|");
+    println!("| backend | variant | step wall median / p99 (ms) | step CPU median / p99 (ms) | per-QP median OCP 43 / 44 / 55 / 58 (us) | outside the QPs median / p99 (us) |");
+    println!("|---|---|---|---|---|---|");
     for l in summary {
         println!("{l}");
     }
