@@ -17,6 +17,12 @@ use crate::model::Values;
 
 /// `Ok` if `v` may be set in `state`, else why not.
 pub fn may_set(v: &Variable, state: State) -> Result<(), String> {
+    may_set_named(v, state, state.name())
+}
+
+/// As [`may_set`], the refusal naming the state `state_name`: the FMI 3.0 layer applies these
+/// rules in its own states (Instantiated, InitializationMode, and StepMode as StepComplete).
+pub fn may_set_named(v: &Variable, state: State, state_name: &str) -> Result<(), String> {
     let refuse = |why: &str| Err(format!("variable \"{}\" (vr {}) {why}", v.name, v.value_reference));
     match v.causality {
         Causality::Output => return refuse("is an output: it is computed by the FMU"),
@@ -44,7 +50,7 @@ pub fn may_set(v: &Variable, state: State) -> Result<(), String> {
         (Causality::Parameter, Variability::Fixed) => "is a fixed parameter".to_string(),
         (c, var) => format!("has causality {c:?}, variability {var:?}, initial {initial:?}"),
     };
-    refuse(&format!("{what} and may not be set in state {}", state.name()))
+    refuse(&format!("{what} and may not be set in state {state_name}"))
 }
 
 /// The variable behind `vr`, checked to exist and to have base type `ty`.

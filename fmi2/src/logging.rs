@@ -72,47 +72,38 @@ pub fn to_status(s: Severity) -> fmi2Status {
     }
 }
 
-/// The logging half of an instance: callback, environment, own name copy and
-/// the per-category switches. Implements the models' [`Log`].
-pub struct Logger {
-    callback: fmi2CallbackLogger,
-    env: fmi2ComponentEnvironment,
-    name: CString,
+/// The per-category switches of an instance, version-independent (the FMI 3.0 layer filters
+/// its messages with the same rules): the description's categories, switched on as the module
+/// doc says, and `fmi2SetDebugLogging`'s (or `fmi3SetDebugLogging`'s) changes.
+pub struct Categories {
     /// Category names (from the description) and whether each is on.
     names: &'static [model_description::LogCategory],
     cnames: Vec<CString>,
     on: Vec<bool>,
     all: Option<usize>,
     calls: Option<usize>,
-    /// The `loggingOn` flag last given (fmi2Instantiate / fmi2SetDebugLogging).
+    /// The `loggingOn` flag last given (at instantiation or by SetDebugLogging).
     pub logging_on: bool,
 }
 
-// The environment pointer is only handed back to the importer; an instance is
-// used by one thread at a time (FMI 2.0, 2.1.4), so moving it is sound.
-unsafe impl Send for Logger {}
-
-impl Logger {
-    /// The logger of a new instance: the importer's callback and environment, the instance's
-    /// name (copied), the description's categories, switched on as the module doc says.
-    pub fn new(
-        callback: fmi2CallbackLogger,
-        env: fmi2ComponentEnvironment,
-        name: &CStr,
-        md: &'static ModelDescription,
-        logging_on: bool,
-    ) -> Self {
+impl Categories {
+    /// The switches of a new instance: the description's categories, problems on, the others
+    /// as `logging_on`.
+    pub fn new(md: &'static ModelDescription, logging_on: bool) -> Self {
         let names = &md.log_categories[..];
         let cnames = names.iter().map(|c| cstring(c.name)).collect();
         let on = names.iter().map(|c| logging_on || is_problem_category(c.name)).collect();
         let all = names.iter().position(|c| c.name == LOG_ALL);
         let calls = names.iter().position(|c| c.name == LOG_CALLS);
-        Logger { callback, env, name: name.to_owned(), names, cnames, on, all, calls, logging_on }
+        Categories { names, cnames, on, all, calls, logging_on }
     }
 
-    /// The instance's own copy of its name, passed to every callback.
-    pub fn instance_name(&self) -> &CStr {
-        &self.name
+    /// The switches with every category, problems included, set to `logging_on`: FMI 3.0's rule
+    /// (`loggingOn = fmi3False` disables all logging; fmi3Instantiate, 2.3.1).
+    pub fn uniform(md: &'static ModelDescription, logging_on: bool) -> Self {
+        let mut c = Categories::new(md, logging_on);
+        c.on.iter_mut().for_each(|b| *b = logging_on);
+        c
     }
 
     fn index(&self, category: &str) -> Option<usize> {
@@ -134,7 +125,13 @@ impl Logger {
         }
     }
 
-    /// fmi2SetDebugLogging. Unknown categories are refused before anything changes.
+    /// Whether `logCalls` (or `logAll`) is on.
+    pub fn calls_on(&self) -> bool {
+        let on = |i: Option<usize>| i.is_some_and(|i| self.on[i]);
+        on(self.all) || on(self.calls)
+    }
+
+    /// SetDebugLogging. Unknown categories are refused before anything changes.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Result<(), String> {
         let mut idx = Vec::with_capacity(categories.len());
         for c in categories {
@@ -155,15 +152,63 @@ impl Logger {
         Ok(())
     }
 
+    /// The C string of `category`: the description's copy, or a new one if undeclared.
+    pub fn cname(&self, category: &str) -> CString {
+        match self.index(category) {
+            Some(i) => self.cnames[i].clone(),
+            None => cstring(category),
+        }
+    }
+}
+
+/// The logging half of an instance: callback, environment, own name copy and
+/// the per-category switches. Implements the models' [`Log`].
+pub struct Logger {
+    callback: fmi2CallbackLogger,
+    env: fmi2ComponentEnvironment,
+    name: CString,
+    /// The category switches.
+    pub categories: Categories,
+}
+
+// The environment pointer is only handed back to the importer; an instance is
+// used by one thread at a time (FMI 2.0, 2.1.4), so moving it is sound.
+unsafe impl Send for Logger {}
+
+impl Logger {
+    /// The logger of a new instance: the importer's callback and environment, the instance's
+    /// name (copied), the description's categories, switched on as the module doc says.
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        env: fmi2ComponentEnvironment,
+        name: &CStr,
+        md: &'static ModelDescription,
+        logging_on: bool,
+    ) -> Self {
+        Logger { callback, env, name: name.to_owned(), categories: Categories::new(md, logging_on) }
+    }
+
+    /// The instance's own copy of its name, passed to every callback.
+    pub fn instance_name(&self) -> &CStr {
+        &self.name
+    }
+
+    /// Whether a message of `category` and `severity` would be passed on.
+    pub fn enabled(&self, severity: Severity, category: &str) -> bool {
+        self.categories.enabled(severity, category)
+    }
+
+    /// fmi2SetDebugLogging. Unknown categories are refused before anything changes.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Result<(), String> {
+        self.categories.set_debug_logging(on, categories)
+    }
+
     /// Passes `message` to the callback if its category is on.
     pub fn emit(&mut self, severity: Severity, category: &str, message: &str) {
         if !self.enabled(severity, category) {
             return;
         }
-        let cat = match self.index(category) {
-            Some(i) => self.cnames[i].clone(),
-            None => cstring(category),
-        };
+        let cat = self.categories.cname(category);
         let msg = cstring(message);
         // SAFETY: the callback came from the importer; every pointer passed
         // lives until it returns; the format is "%s" with one C string.
@@ -189,8 +234,7 @@ impl Logger {
 
     /// A `logCalls` line, formatted only when that category is on.
     pub fn call(&mut self, f: impl FnOnce() -> String) {
-        let on = |i: Option<usize>| i.is_some_and(|i| self.on[i]);
-        if on(self.all) || on(self.calls) {
+        if self.categories.calls_on() {
             let m = f();
             self.emit(Severity::Ok, LOG_CALLS, &m);
         }

@@ -18,12 +18,13 @@ use crate::ffi::*;
 use crate::instance::{fnv1a, guard, slice, Instance};
 use crate::model::{Model, Values};
 use crate::state::{self, State};
-use serde::{Deserialize, Serialize};
+use serde::{de::DeserializeOwned, Deserialize, Serialize};
 
 const MAGIC: [u8; 8] = *b"fmi2STAT";
 /// Bump when the snapshot layout changes.
 pub const FORMAT_VERSION: u32 = 1;
-const HEADER_LEN: usize = 8 + 4 + 8 + 8 + 8;
+/// Length of the serialized header: magic, version, GUID hash, payload length, checksum.
+pub const HEADER_LEN: usize = 8 + 4 + 8 + 8 + 8;
 /// First word of a live in-memory snapshot ("fmi2SNAP").
 const BOX_MAGIC: u64 = u64::from_le_bytes(*b"fmi2SNAP");
 
@@ -89,12 +90,14 @@ fn new_box<M: Model>(inst: &Instance<M>, snap: Snapshot<M>) -> fmi2FMUstate {
     Box::into_raw(Box::new(StateBox { magic: BOX_MAGIC, guid_hash: inst.guid_hash, snap })) as fmi2FMUstate
 }
 
-/// The serialized bytes of a snapshot.
-fn serialize<M: Model>(guid_hash: u64, snap: &Snapshot<M>) -> Result<Vec<u8>, String> {
-    let payload = postcard::to_stdvec(snap).map_err(|e| format!("cannot serialize the FMU state: {e}"))?;
+/// The serialized form of any payload (version-independent; the FMI 3.0 layer frames its
+/// snapshots the same way under its own magic): `magic`, `version`, `guid_hash`, the payload
+/// length and FNV-1a checksum, then the payload in postcard (module doc).
+pub fn encode<T: Serialize>(magic: &[u8; 8], version: u32, guid_hash: u64, value: &T) -> Result<Vec<u8>, String> {
+    let payload = postcard::to_stdvec(value).map_err(|e| format!("cannot serialize the FMU state: {e}"))?;
     let mut out = Vec::with_capacity(HEADER_LEN + payload.len());
-    out.extend_from_slice(&MAGIC);
-    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(magic);
+    out.extend_from_slice(&version.to_le_bytes());
     out.extend_from_slice(&guid_hash.to_le_bytes());
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
     out.extend_from_slice(&fnv1a(&payload).to_le_bytes());
@@ -102,21 +105,23 @@ fn serialize<M: Model>(guid_hash: u64, snap: &Snapshot<M>) -> Result<Vec<u8>, St
     Ok(out)
 }
 
-/// The snapshot in `bytes`, or why it is refused.
-fn deserialize<M: Model>(inst: &Instance<M>, bytes: &[u8]) -> Result<Snapshot<M>, String> {
+/// The payload of `bytes` written by [`encode`] with the same `magic`, `version` and
+/// `guid_hash`, or why it is refused (truncated, bad magic, other version, other FMU, length,
+/// checksum, undecodable, trailing bytes).
+pub fn decode<T: DeserializeOwned>(magic: &[u8; 8], version: u32, guid_hash: u64, bytes: &[u8]) -> Result<T, String> {
     let refuse = |why: &str| Err(format!("serialized FMU state refused: {why}"));
     if bytes.len() < HEADER_LEN {
         return refuse(&format!("{} bytes, shorter than the {HEADER_LEN}-byte header", bytes.len()));
     }
     let u64_at = |i: usize| u64::from_le_bytes(bytes[i..i + 8].try_into().expect("8 bytes"));
-    if bytes[..8] != MAGIC {
+    if bytes[..8] != magic[..] {
         return refuse("not an FMU state of this layer (bad magic)");
     }
-    let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
-    if version != FORMAT_VERSION {
-        return refuse(&format!("format version {version}, this FMU reads {FORMAT_VERSION}"));
+    let found = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+    if found != version {
+        return refuse(&format!("format version {found}, this FMU reads {version}"));
     }
-    if u64_at(12) != inst.guid_hash {
+    if u64_at(12) != guid_hash {
         return refuse("it belongs to another FMU (GUID differs)");
     }
     let payload = &bytes[HEADER_LEN..];
@@ -126,15 +131,26 @@ fn deserialize<M: Model>(inst: &Instance<M>, bytes: &[u8]) -> Result<Snapshot<M>
     if u64_at(28) != fnv1a(payload) {
         return refuse("checksum mismatch (corrupt)");
     }
-    let (snap, rest): (Snapshot<M>, &[u8]) = match postcard::take_from_bytes(payload) {
+    let (value, rest): (T, &[u8]) = match postcard::take_from_bytes(payload) {
         Ok(x) => x,
         Err(e) => return refuse(&format!("cannot decode: {e}")),
     };
     if !rest.is_empty() {
         return refuse(&format!("{} trailing bytes", rest.len()));
     }
+    Ok(value)
+}
+
+/// The serialized bytes of a snapshot.
+fn serialize<M: Model>(guid_hash: u64, snap: &Snapshot<M>) -> Result<Vec<u8>, String> {
+    encode(&MAGIC, FORMAT_VERSION, guid_hash, snap)
+}
+
+/// The snapshot in `bytes`, or why it is refused.
+fn deserialize<M: Model>(inst: &Instance<M>, bytes: &[u8]) -> Result<Snapshot<M>, String> {
+    let snap: Snapshot<M> = decode(&MAGIC, FORMAT_VERSION, inst.guid_hash, bytes)?;
     if !values_fit(inst.md, &snap.values) || snap.state == State::StartAndEnd {
-        return refuse("its values do not fit this FMU's variables");
+        return Err("serialized FMU state refused: its values do not fit this FMU's variables".to_string());
     }
     Ok(snap)
 }
