@@ -1,0 +1,199 @@
+//! One FMU instance (everything per instance, no globals) and the guard every entry point runs
+//! through: null/foreign instance check, state mask, panic containment, error -> Terminated.
+
+use crate::ffi::{fmi3Instance, fmi3Status};
+use crate::layout::Layout;
+use crate::logging::Logger;
+use crate::state::{Mask, State};
+use fmi2::access;
+use fmi2::instance::panic_message;
+use fmi2::{Model, Values};
+use model_description::{BaseType, Causality, ModelDescription};
+use std::ffi::CString;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+/// First word of every live instance ("fmi3INST"): a cheap guard against a pointer that is not
+/// one of our instances (e.g. an fmi3FMUState, or an fmi2 instance).
+pub(crate) const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"fmi3INST");
+
+/// What an `fmi3Instance` points to.
+#[repr(C)]
+pub struct Instance<M: Model> {
+    magic: u64,
+    pub(crate) md: &'static ModelDescription,
+    pub(crate) layout: &'static Layout,
+    pub(crate) log: Logger,
+    pub(crate) state: State,
+    pub(crate) values: Values,
+    pub(crate) model: M,
+    pub(crate) start_time: f64,
+    /// `stopTime` of fmi3EnterInitializationMode, if defined: no step may go past it.
+    pub(crate) stop_time: Option<f64>,
+    /// The current communication point.
+    pub(crate) time: f64,
+    pub(crate) last_successful_time: f64,
+    /// A step ended with [`fmi2::StepOutcome::Terminate`]: `terminateSimulation` was returned
+    /// true and no step goes on. Cleared by fmi3Reset; saved with the FMU state.
+    pub(crate) terminate_simulation: bool,
+    /// Terminated was entered by an fmi3Error (the values are for debugging only).
+    pub(crate) failed: bool,
+    /// Parameters/inputs changed since the last `Model::calculate`.
+    pub(crate) dirty: bool,
+    /// `earlyReturnAllowed` of the instantiation.
+    pub(crate) early_return_allowed: bool,
+    /// The strings last returned by fmi3GetString, alive until its next call.
+    pub(crate) strings: Vec<CString>,
+}
+
+impl<M: Model> Instance<M> {
+    pub(crate) fn new(log: Logger, layout: &'static Layout, early_return_allowed: bool) -> Self {
+        let md = M::description();
+        let values = access::start_values(md);
+        let model = M::new(&values);
+        let mut inst = Instance {
+            magic: INSTANCE_MAGIC,
+            md,
+            layout,
+            log,
+            state: State::Instantiated,
+            values,
+            model,
+            start_time: 0.0,
+            stop_time: None,
+            time: 0.0,
+            last_successful_time: 0.0,
+            terminate_simulation: false,
+            failed: false,
+            dirty: true,
+            early_return_allowed,
+            strings: Vec::new(),
+        };
+        inst.sync_time();
+        inst
+    }
+
+    /// Back to Instantiated with start values and a fresh model (fmi3Reset).
+    pub(crate) fn reset(&mut self) {
+        self.values = access::start_values(self.md);
+        self.model = M::new(&self.values);
+        self.state = State::Instantiated;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.time = 0.0;
+        self.last_successful_time = 0.0;
+        self.terminate_simulation = false;
+        self.failed = false;
+        self.dirty = true;
+        self.strings.clear();
+        self.sync_time();
+    }
+
+    /// Writes the current time into the independent variable, if any.
+    pub(crate) fn sync_time(&mut self) {
+        for (i, v) in self.md.variables.iter().enumerate() {
+            if v.causality == Causality::Independent && v.base_type() == BaseType::Real {
+                self.values.real[i] = self.time;
+            }
+        }
+    }
+
+    /// Lets the model compute calculated values before a read in initialization mode, if
+    /// anything changed since.
+    pub(crate) fn refresh(&mut self) -> Result<(), String> {
+        if self.state == State::InitializationMode && self.dirty {
+            self.model.calculate(&mut self.values, &mut self.log)?;
+            self.dirty = false;
+        }
+        Ok(())
+    }
+
+    /// Moves to Terminated after an fmi3Error (FMI 3.0, 2.3.1; Fatal stays Fatal).
+    pub(crate) fn fail(&mut self) {
+        if self.state != State::Fatal {
+            self.state = State::Terminated;
+            self.failed = true;
+        }
+    }
+}
+
+/// The instance behind `c`, or `None` for NULL or a foreign pointer.
+///
+/// # Safety
+/// `c` must be NULL or a pointer returned by our fmi3InstantiateCoSimulation for `M` and not
+/// yet freed.
+pub(crate) unsafe fn instance<'a, M: Model>(c: fmi3Instance) -> Option<&'a mut Instance<M>> {
+    if c.is_null() {
+        return None;
+    }
+    let inst = &mut *(c as *mut Instance<M>);
+    (inst.magic == INSTANCE_MAGIC).then_some(inst)
+}
+
+/// Runs `body` for the function `fname` on the instance behind `c`.
+///
+/// NULL or foreign `c` -> fmi3Error without a log (nobody to log to); a state outside `mask`
+/// -> fmi3Error with a log naming the function, the state and the allowed states; `Err(msg)`
+/// from `body` -> log "fname: msg", state Terminated, fmi3Error; a panic in `body` -> log,
+/// state Terminated, fmi3Error (the other instances are unaffected; fmi3Reset or
+/// fmi3SetFMUState recovers it).
+///
+/// # Safety
+/// As [`instance`].
+pub(crate) unsafe fn guard<M: Model>(
+    c: fmi3Instance,
+    fname: &'static str,
+    mask: Mask,
+    body: impl FnOnce(&mut Instance<M>) -> Result<fmi3Status, String>,
+) -> fmi3Status {
+    let Some(inst) = instance::<M>(c) else {
+        return fmi3Status::fmi3Error;
+    };
+    if !mask.contains(inst.state) {
+        let mut msg = if mask == crate::state::OTHER_INTERFACE {
+            format!(
+                "{fname}: not a Co-Simulation function (Model Exchange / Scheduled Execution only; \
+                 this FMU is Co-Simulation only); illegal call sequence"
+            )
+        } else {
+            format!(
+                "{fname}: not allowed in state {} (allowed in: {}); illegal call sequence",
+                inst.state.name(),
+                mask.names()
+            )
+        };
+        if inst.state == State::Terminated && inst.failed {
+            msg.push_str("; Terminated was entered by an earlier fmi3Error (fmi3Reset or fmi3SetFMUState recovers)");
+        }
+        inst.log.error(&msg);
+        inst.fail();
+        return fmi3Status::fmi3Error;
+    }
+    let result = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));
+    // re-borrow: the closure's borrow ended with the unwind
+    let inst = &mut *(c as *mut Instance<M>);
+    match result {
+        Ok(Ok(status)) => status,
+        Ok(Err(msg)) => {
+            let _ = catch_unwind(AssertUnwindSafe(|| inst.log.error(&format!("{fname}: {msg}"))));
+            inst.fail();
+            fmi3Status::fmi3Error
+        }
+        Err(payload) => {
+            let msg = panic_message(&*payload);
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                inst.log.error(&format!(
+                    "{fname}: internal error (panic: {msg}); the instance is now in state Terminated, \
+                     fmi3Reset or fmi3SetFMUState recovers it"
+                ))
+            }));
+            inst.fail();
+            fmi3Status::fmi3Error
+        }
+    }
+}
+
+/// Clears the magic before an instance is dropped (a stale pointer used afterwards then fails
+/// the check while the memory is not reused).
+pub(crate) fn retire<M: Model>(inst: &mut Instance<M>) {
+    inst.magic = 0;
+}
