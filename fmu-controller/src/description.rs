@@ -102,6 +102,8 @@ pub fn build(variant: Variant) -> ModelDescription {
     controller_outputs(&mut b, &PLANT_INPUTS, DIAGNOSTICS, INT_DIAGNOSTICS);
     parameter_rows(&mut b, &param_table(variant), "", "");
     parameter_rows(&mut b, PLANT_PARAMS, "model.", "controller's model: ");
+    // last, so that every other value reference stays what it was before FMI 3.0 asked for it
+    b.time();
     b.build()
 }
 

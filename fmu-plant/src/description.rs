@@ -9,7 +9,7 @@
 //! The coupling signals and the parameter table come from rdmv-model (what plant and
 //! controllers agree on); this module also holds what the other rdmv FMUs' tables share with it:
 //! the `Case` enumeration, the parameter rows and the project's identity ([`builder`]).
-use model_description::{Builder, Causality, ModelDescription, Type, Variability};
+use model_description::{Builder, ModelDescription, Variability};
 use rdmv_plant::{Case, Integrator, OUTPUTS, PLANT_PARAMS};
 
 /// The project's identity and the parameter rows, shared by every rdmv FMU's table.
@@ -55,7 +55,7 @@ pub fn description() -> ModelDescription {
     );
     b.log_category("logPhysics", "Plant diagnostics: refused states, integration details");
     b.default_experiment(0.0, Some(150.0), 0.05);
-    b.add("time", "Simulation time", Causality::Independent, Variability::Continuous, None, Type::Real { start: None, unit: Some("s"), min: None, max: None });
+    b.time();
     // inputs start at the trim that holds the default initial state (no current, no noise):
     // the plant run on its own holds its initial state, with zero thrust the HROV would let go
     let (_, tau2, tau3) = rdmv_plant::default_trim();
@@ -83,6 +83,7 @@ pub fn description() -> ModelDescription {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use model_description::Causality;
 
     #[test]
     fn table_is_valid_and_carries_the_contract() {

@@ -9,7 +9,7 @@
 //! assert_eq!((md.vr("k"), md.vr("y")), (k, y));
 //! ```
 use crate::{
-    si_unit, standard_log_categories, Causality, CoSimCapabilities, DefaultExperiment, EnumType,
+    si_unit, standard_log_categories, Causality, Choice, CoSimCapabilities, DefaultExperiment, EnumType,
     Initial, LogCategory, ModelDescription, Type, Unit, Variability, Variable,
 };
 
@@ -48,6 +48,7 @@ impl Builder {
                 default_experiment: DefaultExperiment::default(),
                 direct_feedthrough: false,
                 variables: Vec::new(),
+                choices: Vec::new(),
             },
         }
     }
@@ -193,6 +194,8 @@ impl Builder {
         let lo = items.iter().map(|i| i.1).min().unwrap_or(start);
         let hi = items.iter().map(|i| i.1).max().unwrap_or(start);
         self.range_integer(vr, lo, hi);
+        let items = items.iter().map(|(n, v, d)| (n.to_string(), *v, d.to_string())).collect();
+        self.md.choices.push(Choice { value_reference: vr, items });
         vr
     }
 
@@ -230,6 +233,12 @@ impl Builder {
     /// A discrete Boolean input with its start value.
     pub fn input_boolean(&mut self, name: &str, start: bool, description: &str) -> u32 {
         self.add(name, description, Causality::Input, Variability::Discrete, None, Type::Boolean { start: Some(start) })
+    }
+
+    /// The independent variable `time` (s), which the layer keeps at the current time. FMI 3.0
+    /// requires one in every description; FMI 2.0 allows none.
+    pub fn time(&mut self) -> u32 {
+        self.add("time", "Simulation time", Causality::Independent, Variability::Continuous, None, real(None, "s"))
     }
 
     /// A continuous Real output, initial calculated.

@@ -1,4 +1,6 @@
-//! Typed FMI 2.0 co-simulation model descriptions and their `modelDescription.xml`.
+//! Typed FMI 2.0 co-simulation model descriptions and their `modelDescription.xml`, and the FMI
+//! 3.0 view of the same table ([`ModelDescription::fmi3_variables`],
+//! [`ModelDescription::to_fmi3_xml`]).
 //!
 //! An FMU's variable table is built with a [`Builder`], one method per variable, each
 //! returning the new variable's value reference (its index). From the one table come the
@@ -43,6 +45,8 @@ mod types;
 pub use types::*;
 mod builder;
 mod defaults;
+mod fmi3;
+pub use fmi3::{Fmi3Type, Fmi3Variable};
 mod names;
 mod units;
 mod validate;

@@ -245,4 +245,19 @@ pub struct ModelDescription {
     pub direct_feedthrough: bool,
     /// In value-reference order: `variables[i].value_reference == i`.
     pub variables: Vec<Variable>,
+    /// The Integer variables whose values name items ([`Builder::parameter_integer_items`]):
+    /// an Integer in FMI 2.0 (what every FMI 2.0 master sets), an Enumeration in FMI 3.0
+    /// ([`ModelDescription::to_fmi3_xml`]).
+    ///
+    /// [`Builder::parameter_integer_items`]: crate::Builder::parameter_integer_items
+    pub choices: Vec<Choice>,
+}
+
+/// An Integer variable whose values name items.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Choice {
+    /// The variable's value reference.
+    pub value_reference: u32,
+    /// (name, value, description) of each item.
+    pub items: Vec<(String, i32, String)>,
 }

@@ -8,7 +8,11 @@ impl ModelDescription {
     /// formatted `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}`. Any change of the
     /// description changes it; the same description always gives the same one.
     pub fn guid(&self) -> String {
-        let content = self.write_xml(None);
+        self.uuid_of(&self.write_xml(None))
+    }
+
+    /// The v5 UUID of `content` in the namespace of [`ModelDescription::guid_namespace`].
+    pub(crate) fn uuid_of(&self, content: &str) -> String {
         let namespace = uuid::Uuid::new_v5(&uuid::Uuid::NAMESPACE_URL, self.guid_namespace.as_bytes());
         uuid::Uuid::new_v5(&namespace, content.as_bytes()).braced().to_string()
     }
@@ -20,50 +24,38 @@ impl ModelDescription {
 
     pub(crate) fn write_xml(&self, guid: Option<&str>) -> String {
         let mut x = String::with_capacity(4096 + 300 * self.variables.len());
-        x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-        x.push_str("<fmiModelDescription");
-        attr(&mut x, "fmiVersion", "2.0");
-        attr(&mut x, "modelName", self.model_name);
-        if let Some(g) = guid {
-            attr(&mut x, "guid", g);
-        }
-        attr(&mut x, "description", self.description);
-        for (name, value) in [("author", self.author), ("version", self.version)] {
-            if !value.is_empty() {
-                attr(&mut x, name, value);
-            }
-        }
-        attr(&mut x, "generationTool", self.generation_tool);
-        attr(&mut x, "variableNamingConvention", "structured");
-        x.push_str(">\n");
+        self.write_header(&mut x, "2.0", "guid", guid);
         self.write_cosim(&mut x);
         self.write_units(&mut x);
         self.write_types(&mut x);
-        if !self.log_categories.is_empty() {
-            x.push_str("  <LogCategories>\n");
-            for c in &self.log_categories {
-                x.push_str("    <Category");
-                attr(&mut x, "name", c.name);
-                attr(&mut x, "description", c.description);
-                x.push_str("/>\n");
-            }
-            x.push_str("  </LogCategories>\n");
-        }
-        let de = &self.default_experiment;
-        x.push_str("  <DefaultExperiment");
-        attr(&mut x, "startTime", &real(de.start_time));
-        if let Some(t) = de.stop_time {
-            attr(&mut x, "stopTime", &real(t));
-        }
-        if let Some(t) = de.tolerance {
-            attr(&mut x, "tolerance", &real(t));
-        }
-        attr(&mut x, "stepSize", &real(de.step_size));
-        x.push_str("/>\n");
+        self.write_log_categories(&mut x);
+        self.write_default_experiment(&mut x);
         self.write_variables(&mut x);
         self.write_structure(&mut x);
         x.push_str("</fmiModelDescription>\n");
         x
+    }
+
+    /// The XML declaration and the fmiModelDescription start tag: `fmi_version`, the FMU's
+    /// identity (`token_name` = `guid` in FMI 2.0, `instantiationToken` in 3.0, left out when
+    /// `None`: the text a GUID or token is derived from) and the common attributes.
+    pub(crate) fn write_header(&self, x: &mut String, fmi_version: &str, token_name: &str, token: Option<&str>) {
+        x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+        x.push_str("<fmiModelDescription");
+        attr(x, "fmiVersion", fmi_version);
+        attr(x, "modelName", self.model_name);
+        if let Some(g) = token {
+            attr(x, token_name, g);
+        }
+        attr(x, "description", self.description);
+        for (name, value) in [("author", self.author), ("version", self.version)] {
+            if !value.is_empty() {
+                attr(x, name, value);
+            }
+        }
+        attr(x, "generationTool", self.generation_tool);
+        attr(x, "variableNamingConvention", "structured");
+        x.push_str(">\n");
     }
 
     fn write_cosim(&self, x: &mut String) {
@@ -93,7 +85,38 @@ impl ModelDescription {
         x.push_str("/>\n");
     }
 
-    fn write_units(&self, x: &mut String) {
+    /// LogCategories (the same element in FMI 2.0 and 3.0).
+    pub(crate) fn write_log_categories(&self, x: &mut String) {
+        if self.log_categories.is_empty() {
+            return;
+        }
+        x.push_str("  <LogCategories>\n");
+        for c in &self.log_categories {
+            x.push_str("    <Category");
+            attr(x, "name", c.name);
+            attr(x, "description", c.description);
+            x.push_str("/>\n");
+        }
+        x.push_str("  </LogCategories>\n");
+    }
+
+    /// DefaultExperiment (the same element in FMI 2.0 and 3.0).
+    pub(crate) fn write_default_experiment(&self, x: &mut String) {
+        let de = &self.default_experiment;
+        x.push_str("  <DefaultExperiment");
+        attr(x, "startTime", &real(de.start_time));
+        if let Some(t) = de.stop_time {
+            attr(x, "stopTime", &real(t));
+        }
+        if let Some(t) = de.tolerance {
+            attr(x, "tolerance", &real(t));
+        }
+        attr(x, "stepSize", &real(de.step_size));
+        x.push_str("/>\n");
+    }
+
+    /// UnitDefinitions (the same element in FMI 2.0 and 3.0).
+    pub(crate) fn write_units(&self, x: &mut String) {
         if self.units.is_empty() {
             return;
         }
@@ -219,7 +242,7 @@ impl ModelDescription {
     }
 }
 
-fn attr(x: &mut String, name: &str, value: &str) {
+pub(crate) fn attr(x: &mut String, name: &str, value: &str) {
     x.push(' ');
     x.push_str(name);
     x.push_str("=\"");
@@ -227,7 +250,7 @@ fn attr(x: &mut String, name: &str, value: &str) {
     x.push('"');
 }
 
-fn opt(x: &mut String, name: &str, value: Option<String>) {
+pub(crate) fn opt(x: &mut String, name: &str, value: Option<String>) {
     if let Some(v) = value {
         attr(x, name, &v);
     }
@@ -253,7 +276,7 @@ fn escape_into(x: &mut String, s: &str) {
 }
 
 /// An xs:double that parses back to the same f64 (shortest round-trip form).
-fn real(v: f64) -> String {
+pub(crate) fn real(v: f64) -> String {
     if v.is_nan() {
         "NaN".into()
     } else if v.is_infinite() {
@@ -268,11 +291,11 @@ fn real(v: f64) -> String {
     }
 }
 
-fn bool_str(b: bool) -> &'static str {
+pub(crate) fn bool_str(b: bool) -> &'static str {
     if b { "true" } else { "false" }
 }
 
-fn causality(c: Causality) -> &'static str {
+pub(crate) fn causality(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculatedParameter",
@@ -283,7 +306,7 @@ fn causality(c: Causality) -> &'static str {
     }
 }
 
-fn variability(v: Variability) -> &'static str {
+pub(crate) fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Constant => "constant",
         Variability::Fixed => "fixed",
@@ -293,7 +316,7 @@ fn variability(v: Variability) -> &'static str {
     }
 }
 
-fn initial(i: Initial) -> &'static str {
+pub(crate) fn initial(i: Initial) -> &'static str {
     match i {
         Initial::Exact => "exact",
         Initial::Approx => "approx",

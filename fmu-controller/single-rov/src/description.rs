@@ -43,6 +43,8 @@ pub fn description() -> ModelDescription {
     b.parameter_real("ref.z_amp", 0.5, "m", "depth reference amplitude z_amp (our choice; 0 = hold depth)", Variability::Fixed);
     b.parameter_real("ref.z_omega", 0.05, "rad/s", "depth reference angular frequency z_omega (our choice)", Variability::Fixed);
     parameter_rows(&mut b, PLANT_PARAMS, "model.", "controller's model: ");
+    // last, so that every other value reference stays what it was before FMI 3.0 asked for it
+    b.time();
     b.build()
 }
 

@@ -3,7 +3,7 @@
 //! `rdmv_single_rov_lmpc` couples with it by names: the controller's inputs are the plant's
 //! outputs (`rov.*`), its outputs the plant's [`INPUTS`] (`tau.*`).
 use fmu_plant::description::{builder, case_parameter, parameter_rows, seed_parameter};
-use model_description::{Causality, ModelDescription, Type, Variability};
+use model_description::{ModelDescription, Variability};
 use rdmv_plant::single_rov::STATE_VARS;
 use rdmv_plant::PLANT_PARAMS;
 
@@ -26,7 +26,7 @@ pub fn description() -> ModelDescription {
     );
     b.log_category("logPhysics", "Plant diagnostics: refused states and steps");
     b.default_experiment(0.0, Some(150.0), 0.05);
-    b.add("time", "Simulation time", Causality::Independent, Variability::Continuous, None, Type::Real { start: None, unit: Some("s"), min: None, max: None });
+    b.time();
     for (name, unit, desc) in INPUTS {
         b.input_real(name, 0.0, unit, desc);
     }
