@@ -1,10 +1,14 @@
 """One FMU instance, addressed by variable names.
 
-A thin layer over fmpy's `FMU2Slave`: it reads the model description once,
-resolves names to value references and types, converts parameter values by
-the variable's declared type, captures the FMU's log messages, turns any
-failed FMI call into a `CosimError` that names the FMU, the call, the time
+A thin layer over fmpy's `FMU2Slave` (FMI 2.0) or `FMU3Slave` (FMI 3.0, chosen by the FMU's
+`fmiVersion`): it reads the model description once, resolves names to value references and
+types, converts parameter values by the variable's declared type, captures the FMU's log
+messages, turns any failed FMI call into a `CosimError` that names the FMU, the call, the time
 and the FMU's last log lines, and frees the instance in every case.
+
+An FMI 3.0 array variable (e.g. the controllers' `R_n2`) is set as one variable from a list
+(or a text `1,2,3`); where it is recorded, its elements are the columns `name[1]`, `name[2]`, ...:
+the FMI 2.0 FMUs' names of the same values.
 """
 from __future__ import annotations
 
@@ -16,8 +20,11 @@ import math
 import re
 import shutil
 
+import numpy as np
+
 from fmpy import extract, read_model_description
 from fmpy.fmi1 import FMICallException
+from fmpy.fmi3 import FMU3Slave
 from fmpy.fmi2 import (
     FMU2Slave,
     fmi2CallbackAllocateMemoryTYPE,
@@ -74,10 +81,23 @@ class Description:
         self.md = read_model_description(self.path, validate=False)
         if self.md.coSimulation is None:
             raise CosimError(f"{self.path}: not a co-simulation FMU")
-        if self.md.fmiVersion != "2.0":
-            raise CosimError(f"{self.path}: FMI {self.md.fmiVersion}, expected 2.0")
+        if self.md.fmiVersion not in ("2.0", "3.0"):
+            raise CosimError(f"{self.path}: FMI {self.md.fmiVersion}, expected 2.0 or 3.0")
+        #: 2 or 3
+        self.fmi = int(self.md.fmiVersion[0])
         self.model_identifier = self.md.coSimulation.modelIdentifier
         self.variables = {v.name: v for v in self.md.modelVariables}
+
+    def size(self, name: str) -> int:
+        """The number of values of `name`: its array's element count (FMI 3.0), else 1."""
+        dims = getattr(self.variable(name), "dimensions", None) or []
+        return int(np.prod([int(d.start) for d in dims])) if dims else 1
+
+    def elements(self, name: str) -> list[str]:
+        """The column names of `name`'s values: `name` for a scalar, `name[1]`, ... for an array."""
+        n = self.size(name)
+        return [name] if n == 1 and not getattr(self.variable(name), "dimensions", None) else \
+            [f"{name}[{i + 1}]" for i in range(n)]
 
     def names(self, causality: str) -> list[str]:
         """Names of the variables with `causality`, in description order."""
@@ -137,16 +157,42 @@ def value_of_name(items: dict[str, int], name: str):
     return next((code for n, code in items.items() if n.lower() == key), None)
 
 
+#: FMI 3.0 type names as the FMI 2.0 base types they hold (an FMI 3.0 Enumeration is an integer)
+_BASE = {"Float64": "Real", "Int32": "Integer", "Enumeration": "Integer"}
+
+
 def base_type(v) -> str:
-    """The FMI base type a variable is accessed as (Enumeration -> Integer)."""
-    return "Integer" if v.type == "Enumeration" else v.type
+    """The FMI 2.0 base type a variable's values are (Enumeration, Int32 -> Integer, Float64 ->
+    Real): what two connected variables must agree in."""
+    return _BASE.get(v.type, v.type)
+
+
+def access_type(v, fmi: int) -> str:
+    """Which get/set pair accesses `v`: Real, Integer, Int64 (an FMI 3.0 Enumeration), Boolean
+    or String."""
+    if fmi == 3 and v.type == "Enumeration":
+        return "Int64"
+    return base_type(v)
 
 
 def convert(v, value):
     """`value` (a Python value or the text of a command line) as the type of
     variable `v`: float for Real, int for Integer and Enumeration (a named value's
-    name accepted, `named_values`), bool for Boolean, str for String. Raises CosimError."""
-    t = v.type
+    name accepted, `named_values`), bool for Boolean, str for String; for an FMI 3.0
+    array, a list of its element count (from a list or a text `1,2,3`). Raises CosimError."""
+    dims = getattr(v, "dimensions", None) or []
+    if dims:
+        n = int(np.prod([int(d.start) for d in dims]))
+        items = value.replace(",", " ").split() if isinstance(value, str) else list(np.ravel(value))
+        if len(items) != n:
+            raise CosimError(f"variable '{v.name}' is an array of {n}: cannot use {value!r} "
+                             f"({len(items)} values)")
+        return [_convert_scalar(v, x) for x in items]
+    return _convert_scalar(v, value)
+
+
+def _convert_scalar(v, value):
+    t = base_type(v) if v.type != "Enumeration" else v.type
     try:
         if t == "Real":
             x = float(value)
@@ -222,14 +268,24 @@ class Instance:
         self._initialized = False
         self.fmu = None
         try:
-            self.fmu = FMU2Slave(
-                guid=desc.md.guid,
-                modelIdentifier=desc.model_identifier,
-                unzipDirectory=self.unzipdir,
-                instanceName=role,
-            )
-            self._callbacks = self._make_callbacks()
-            self.fmu.instantiate(callbacks=self._callbacks, loggingOn=False)
+            if desc.fmi == 3:
+                self.fmu = FMU3Slave(
+                    guid=desc.md.instantiationToken,
+                    modelIdentifier=desc.model_identifier,
+                    unzipDirectory=self.unzipdir,
+                    instanceName=role,
+                )
+                # FMI 3.0 messages are plain text (no printf formatting): a callback per instance
+                self.fmu.instantiate(loggingOn=False, logMessage=self._log3)
+            else:
+                self.fmu = FMU2Slave(
+                    guid=desc.md.guid,
+                    modelIdentifier=desc.model_identifier,
+                    unzipDirectory=self.unzipdir,
+                    instanceName=role,
+                )
+                self._callbacks = self._make_callbacks()
+                self.fmu.instantiate(callbacks=self._callbacks, loggingOn=False)
         except Exception as e:
             self._release()
             if isinstance(e, CosimError):
@@ -252,6 +308,10 @@ class Instance:
         except Exception:  # pragma: no cover - platform without the proxy
             pass
         return cb
+
+    def _log3(self, env, status, category, message):
+        self._on_log(status, category.decode("utf-8", "replace") if category else "",
+                     message.decode("utf-8", "replace") if message else "")
 
     def _on_log(self, status, category, message):
         if status >= 1:
@@ -279,18 +339,24 @@ class Instance:
         """Set variable `name` to `value`, converted by its declared type."""
         v = self.desc.variable(name)
         x = convert(v, value)
-        vr = [v.valueReference]
-        t = base_type(v)
-        setter = {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger,
-                  "Boolean": self.fmu.setBoolean, "String": self.fmu.setString}[t]
-        self.call(f"set {name}={x!r}", setter, vr, [x])
+        values = x if isinstance(x, list) else [x]
+        f = self.fmu
+        setter = {"Real": f.setReal, "Integer": f.setInteger, "Boolean": f.setBoolean,
+                  "String": f.setString} if self.desc.fmi == 2 else \
+            {"Real": f.setFloat64, "Integer": f.setInt32, "Int64": f.setInt64,
+             "Boolean": f.setBoolean, "String": f.setString}
+        self.call(f"set {name}={x!r}", setter[access_type(v, self.desc.fmi)], [v.valueReference], values)
 
     def setup(self, start_time: float):
         self.time = start_time
-        self.call("setupExperiment", self.fmu.setupExperiment, None, start_time)
+        if self.desc.fmi == 2:
+            self.call("setupExperiment", self.fmu.setupExperiment, None, start_time)
 
     def enter_init(self):
-        self.call("enterInitializationMode", self.fmu.enterInitializationMode)
+        if self.desc.fmi == 3:  # FMI 3.0 passes the start time here
+            self.call("enterInitializationMode", self.fmu.enterInitializationMode, None, self.time)
+        else:
+            self.call("enterInitializationMode", self.fmu.enterInitializationMode)
         self._initialized = True
 
     def exit_init(self):
@@ -298,7 +364,11 @@ class Instance:
 
     def do_step(self, t: float, h: float):
         self.time = t
-        self.call(f"doStep({t:.6g}, {h:.6g})", self.fmu.doStep, t, h)
+        r = self.call(f"doStep({t:.6g}, {h:.6g})", self.fmu.doStep, t, h)
+        if self.desc.fmi == 3 and r[1]:  # terminateSimulation: the FMU cannot go on
+            self._broken = 2
+            raise CosimError(f"{self.role} FMU {self.desc.model_identifier}: fmi3DoStep at "
+                             f"t={t:.6g} s asked to terminate the simulation" + self._log_tail())
         self.time = t + h
 
     # -- freeing -------------------------------------------------------------
@@ -315,7 +385,8 @@ class Instance:
                     pass
             if self._broken != 4:  # after fmi2Fatal no call into the FMU is allowed
                 try:
-                    self.fmu.fmi2FreeInstance(self.fmu.component)
+                    free_instance = self.fmu.fmi3FreeInstance if self.desc.fmi == 3 else self.fmu.fmi2FreeInstance
+                    free_instance(self.fmu.component)
                 except Exception:
                     pass
             self.fmu.component = None

@@ -1,4 +1,5 @@
-"""The co-simulation master: a plant FMU and a controller FMU coupled by names.
+"""The co-simulation master: a plant FMU and a controller FMU coupled by names
+(FMI 2.0 or FMI 3.0 co-simulation FMUs, each driven by its own `fmiVersion`).
 
 Wiring (`connections`): every controller input whose name is a plant output is
 fed from that output, every controller output whose name is a plant input
@@ -28,7 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .fmu import CosimError, Description, Instance, base_type, convert
+from .fmu import CosimError, Description, Instance, access_type, base_type, convert
 from .result import Result
 
 MASTERS = ("gauss-seidel", "jacobi")
@@ -49,6 +50,9 @@ def connections(plant: Description, ctrl: Description) -> list[Connection]:
         a, b = plant.variable(c.name), ctrl.variable(c.name)
         if base_type(a) != base_type(b):
             raise CosimError(f"connection '{c.name}': plant {a.type} vs controller {b.type}")
+        if plant.size(c.name) != ctrl.size(c.name):
+            raise CosimError(f"connection '{c.name}': plant {plant.size(c.name)} values vs "
+                             f"controller {ctrl.size(c.name)}")
         if base_type(a) == "String":
             raise CosimError(f"connection '{c.name}': String variables are not exchanged")
     if not any(c.source == "plant" for c in conns) or not any(c.source == "controller" for c in conns):
@@ -62,31 +66,45 @@ def connections(plant: Description, ctrl: Description) -> list[Connection]:
 class _Port:
     """Fast typed get/set of a fixed list of variables of one instance: the
     value-reference and value buffers are made once, each exchange is one
-    fmi2Get*/fmi2Set* call per base type."""
+    fmi2Get*/fmi2Set* (fmi3Get*/fmi3Set*) call per type. An FMI 3.0 array fills
+    as many consecutive values as it has elements (`Description.elements`)."""
 
-    _CTYPES = {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int}
+    _CTYPES = {2: {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int},
+               3: {"Real": ctypes.c_double, "Integer": ctypes.c_int32, "Int64": ctypes.c_int64,
+                   "Boolean": ctypes.c_bool}}
+    _FUNCTIONS = {2: {"Real": "Real", "Integer": "Integer", "Boolean": "Boolean"},
+                  3: {"Real": "Float64", "Integer": "Int32", "Int64": "Int64", "Boolean": "Boolean"}}
 
     def __init__(self, inst: Instance, names: list[str]):
         self.inst = inst
         self.names = names
-        groups: dict[str, list[tuple[int, int]]] = {}
-        for i, n in enumerate(names):
+        fmi = inst.desc.fmi
+        groups: dict[str, list[tuple[list[int], int]]] = {}
+        pos = 0
+        for n in names:
             v = inst.desc.variable(n)
-            groups.setdefault(base_type(v), []).append((i, v.valueReference))
+            size = inst.desc.size(n)
+            groups.setdefault(access_type(v, fmi), []).append((list(range(pos, pos + size)), v.valueReference))
+            pos += size
+        #: the number of values (columns): the elements of every variable
+        self.size = pos
         if "String" in groups:
             raise CosimError(f"String variables cannot be exchanged or recorded: {names}")
         f = inst.fmu
         self.groups = []
         for t, g in groups.items():
-            idx = np.array([i for i, _ in g], dtype=int)
+            idx = np.array([i for ii, _ in g for i in ii], dtype=int)
             vrs = (ctypes.c_uint * len(g))(*[vr for _, vr in g])
-            buf = (self._CTYPES[t] * len(g))()
-            get = {"Real": f.fmi2GetReal, "Integer": f.fmi2GetInteger, "Boolean": f.fmi2GetBoolean}[t]
-            put = {"Real": f.fmi2SetReal, "Integer": f.fmi2SetInteger, "Boolean": f.fmi2SetBoolean}[t]
+            buf = (self._CTYPES[fmi][t] * len(idx))()
+            name = self._FUNCTIONS[fmi][t]
+            get, put = getattr(f, f"fmi{fmi}Get{name}"), getattr(f, f"fmi{fmi}Set{name}")
+            if fmi == 3:  # fmi3Get/Set*(instance, vrs, nvr, values, nValues)
+                get = _with_count(get, len(idx))
+                put = _with_count(put, len(idx))
             self.groups.append((t, idx, vrs, buf, np.ctypeslib.as_array(buf), get, put))
 
     def get(self) -> np.ndarray:
-        out = np.empty(len(self.names))
+        out = np.empty(self.size)
         c = self.inst.fmu.component
         for t, idx, vrs, buf, view, get, _ in self.groups:
             self.inst.call(f"get {t} outputs", get, c, vrs, len(vrs), buf)
@@ -98,11 +116,18 @@ class _Port:
         for t, idx, vrs, buf, view, _, put in self.groups:
             if t == "Real":
                 view[:] = values[idx]
-            elif t == "Integer":
+            elif t in ("Integer", "Int64"):
                 view[:] = np.asarray(values[idx]).astype(int)
+            elif self.inst.desc.fmi == 3:  # fmi3Boolean: C bool
+                view[:] = np.asarray(values[idx]) != 0
             else:  # fmi2Boolean: fmi2True = 1
                 view[:] = (np.asarray(values[idx]) != 0).astype(int)
             self.inst.call("set inputs", put, c, vrs, len(vrs), buf)
+
+
+def _with_count(fn, n_values: int):
+    """An fmi3Get*/fmi3Set* called as its FMI 2.0 counterpart: nValues appended."""
+    return lambda c, vrs, nvr, buf: fn(c, vrs, nvr, buf, n_values)
 
 
 @dataclass
@@ -157,13 +182,15 @@ class Coupling:
         c_out = [n_ for n_ in self.controller.outputs if self.controller.variable(n_).type != "String"]
         to_ctrl = [c.name for c in self.wiring if c.source == "plant"]
         to_plant = [c.name for c in self.wiring if c.source == "controller"]
-        columns = list(p_out) + [("controller." + c if c in p_out else c) for c in c_out]
+        p_cols = [e for n_ in p_out for e in self.plant.elements(n_)]
+        c_cols = [e for n_ in c_out for e in self.controller.elements(n_)]
+        columns = p_cols + [("controller." + c if c in p_cols else c) for c in c_cols]
         data = np.empty((n + 1, len(columns)))
         time = np.empty(n + 1)
         # positions of the exchanged values within the recorded rows
-        i_to_ctrl = np.array([p_out.index(x) for x in to_ctrl])
-        i_to_plant = np.array([c_out.index(x) for x in to_plant])
-        np_ = len(p_out)
+        i_to_ctrl = np.array([p_cols.index(e) for x in to_ctrl for e in self.plant.elements(x)])
+        i_to_plant = np.array([c_cols.index(e) for x in to_plant for e in self.controller.elements(x)])
+        np_ = len(p_cols)
 
         plant = ctrl = None
         bar = None
