@@ -12,7 +12,7 @@ use crate::ffi::*;
 use crate::instance::{guard, instance, retire, Instance};
 use crate::layout::{type_name, Layout};
 use crate::logging::{log_without_instance, Logger};
-use crate::md3::Fmi3Type;
+use model_description::Fmi3Type;
 use crate::state::{self, Mask, State};
 use fmi2::access::may_set_named;
 use fmi2::instance::{panic_message, slice, slice_mut};
@@ -447,17 +447,21 @@ pub unsafe fn set_int64<M: Model>(c: fmi3Instance, vr: *const fmi3ValueReference
         n,
         is_enumeration,
         |inst, j, v, x| {
-            let Type::Enumeration { declared_type, .. } = v.ty else { return Ok(()) };
-            let items = inst.md.enum_types.iter().find(|e| e.name == declared_type).map(|e| &e.items[..]).unwrap_or(&[]);
-            if items.iter().any(|(_, value, _)| *value as i64 == x) {
+            // the items: a choice's (an Integer in FMI 2.0), or the declared Enumeration type's
+            let i = v.value_reference;
+            let (type_name, items): (String, Vec<(String, i32)>) = match (&v.ty, inst.md.choices.iter().find(|c| c.value_reference == i)) {
+                (_, Some(c)) => (format!("{}Type", v.name), c.items.iter().map(|(n, val, _)| (n.clone(), *val)).collect()),
+                (Type::Enumeration { declared_type, .. }, None) => (
+                    declared_type.to_string(),
+                    inst.md.enum_types.iter().find(|e| e.name == *declared_type).map(|e| e.items.iter().map(|(n, val, _)| (n.to_string(), *val)).collect()).unwrap_or_default(),
+                ),
+                _ => return Ok(()),
+            };
+            if items.iter().any(|(_, val)| *val as i64 == x) {
                 return Ok(());
             }
-            let known: Vec<String> = items.iter().map(|(n, value, _)| format!("{value} = {n}")).collect();
-            Err(format!(
-                "values[{j}] = {x} for \"{}\" is not an item of {declared_type} ({}); value unchanged",
-                v.name,
-                known.join(", ")
-            ))
+            let known: Vec<String> = items.iter().map(|(n, val)| format!("{val} = {n}")).collect();
+            Err(format!("values[{j}] = {x} for \"{}\" is not an item of {type_name} ({}); value unchanged", v.name, known.join(", ")))
         },
         |vals, i, x| vals.integer[i] = x as i32,
     )

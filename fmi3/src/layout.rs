@@ -5,7 +5,7 @@
 //! scalar, n for a 1-D array); its value reference is the first of them. The other indices
 //! are not FMI 3.0 value references and are refused.
 
-use crate::md3::{Fmi3Description as _, Fmi3Type, Fmi3Variable};
+use model_description::{Fmi3Type, Fmi3Variable};
 use model_description::ModelDescription;
 use std::sync::Mutex;
 

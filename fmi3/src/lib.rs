@@ -52,8 +52,6 @@ pub mod ffi;
 pub mod instance;
 pub mod layout;
 pub mod logging;
-#[doc(hidden)]
-pub mod md3;
 pub mod snapshot;
 pub mod state;
 pub mod testing;
