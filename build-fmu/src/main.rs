@@ -1,8 +1,11 @@
 //! `cargo run --release -p build-fmu [-- [--no-build] [--out DIR] [modelIdentifier...]]`
 //!
-//! Builds every FMU's cdylib in release mode (one cargo invocation), then
-//! writes `<target>/fmu/<modelIdentifier>.fmu`: `modelDescription.xml` from the
-//! FMU's table, `binaries/linux64/<modelIdentifier>.so`, `documentation/`.
+//! Builds every FMU's cdylibs in release mode (one cargo invocation), then
+//! writes `<target>/fmu/<modelIdentifier>.fmu` (FMI 2.0): `modelDescription.xml` from the
+//! FMU's table, `binaries/linux64/<modelIdentifier>.so`, `documentation/`; and
+//! `<target>/fmu/fmi3/<modelIdentifier>.fmu` (FMI 3.0, from the same table and model):
+//! `modelDescription.xml` from `to_fmi3_xml()`, `binaries/x86_64-linux/<modelIdentifier>.so`,
+//! `documentation/`.
 //! Then, for the plant and each controller that closes a loop with it, an SSP 1.0 system
 //! `<target>/fmu/<controller>_system.ssp` (`ssp.rs`) that fmpy's `simulate_ssp` runs.
 //! `<target>` is `$CARGO_TARGET_DIR` or the workspace's `target/`.
@@ -62,7 +65,7 @@ fn run() -> Result<(), String> {
         let mut cmd = Command::new(cargo);
         cmd.current_dir(&root).args(["build", "--release"]);
         for (_, f) in &fmus {
-            cmd.args(["-p", f.package]);
+            cmd.args(["-p", f.package, "-p", f.package3]);
         }
         eprintln!("build-fmu: {cmd:?}");
         let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
@@ -80,7 +83,17 @@ fn run() -> Result<(), String> {
         println!("{}", path.display());
         packed.push((path, md));
     }
-    // the coupled systems as SSP 1.0 files: the plant with each controller that closes a loop
+    // the same FMUs in FMI 3.0, beside: out/fmi3/<same file name>
+    let out3 = out.join("fmi3");
+    std::fs::create_dir_all(&out3).map_err(|e| format!("{}: {e}", out3.display()))?;
+    for (md, f) in &fmus {
+        let so = target.join("release").join(format!("lib{}.so", f.lib3));
+        symbols::check_exports_of(&so, &fmi3::EXPORTED_FUNCTIONS)?;
+        let path = out3.join(format!("{}.fmu", md.model_identifier));
+        pack::write_fmu_version(pack::Version::Fmi3, &path, md, &so, &root, f.docs)?;
+        println!("{}", path.display());
+    }
+    // the coupled systems as SSP 1.0 files (FMI 2.0 FMUs: what fmpy's simulate_ssp runs): the plant with each controller that closes a loop
     let refs: Vec<_> = packed.iter().map(|(p, md)| (p.as_path(), &**md)).collect();
     for ssp in ssp::write_systems(&out, "rdmv_plant", &refs).map_err(|e| format!("SSP: {e}"))? {
         println!("{}", ssp.display());

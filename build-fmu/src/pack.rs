@@ -1,11 +1,42 @@
-//! Writes one `.fmu` (a zip in the FMI 2.0 layout) with fixed timestamps.
+//! Writes one `.fmu` (a zip in the FMI 2.0 or the FMI 3.0 layout) with fixed timestamps.
 use model_description::{Causality, ModelDescription, Type};
 use std::io::Write;
 use std::path::Path;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
+/// The FMI version of an FMU: its `modelDescription.xml` and its binaries' platform directory.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Version {
+    /// FMI 2.0: `to_xml()`, `binaries/linux64/`.
+    Fmi2,
+    /// FMI 3.0: `to_fmi3_xml()`, `binaries/x86_64-linux/` (the FMI 3.0 platform tuple).
+    Fmi3,
+}
+
+impl Version {
+    /// The `modelDescription.xml` of `md` in this version.
+    pub fn xml(self, md: &ModelDescription) -> String {
+        match self {
+            Version::Fmi2 => md.to_xml(),
+            Version::Fmi3 => md.to_fmi3_xml(),
+        }
+    }
+
+    /// The platform directory under `binaries/`.
+    pub fn platform(self) -> &'static str {
+        match self {
+            Version::Fmi2 => "linux64",
+            Version::Fmi3 => "x86_64-linux",
+        }
+    }
+}
+
 pub fn write_fmu(path: &Path, md: &ModelDescription, so: &Path, root: &Path, docs: &[&str]) -> Result<(), String> {
+    write_fmu_version(Version::Fmi2, path, md, so, root, docs)
+}
+
+pub fn write_fmu_version(version: Version, path: &Path, md: &ModelDescription, so: &Path, root: &Path, docs: &[&str]) -> Result<(), String> {
     let lib = stripped(so, &path.with_extension("so.tmp"))?;
     let tmp = path.with_extension("fmu.tmp");
     let file = std::fs::File::create(&tmp).map_err(|e| format!("{}: {e}", tmp.display()))?;
@@ -19,8 +50,8 @@ pub fn write_fmu(path: &Path, md: &ModelDescription, so: &Path, root: &Path, doc
         zip.start_file(name, opts.unix_permissions(mode)).map_err(z)?;
         zip.write_all(data).map_err(|e| e.to_string())
     };
-    add(&mut zip, "modelDescription.xml", md.to_xml().as_bytes(), 0o644)?;
-    add(&mut zip, &format!("binaries/linux64/{}.so", md.model_identifier), &lib, 0o755)?;
+    add(&mut zip, "modelDescription.xml", version.xml(md).as_bytes(), 0o644)?;
+    add(&mut zip, &format!("binaries/{}/{}.so", version.platform(), md.model_identifier), &lib, 0o755)?;
     let mut names = Vec::new();
     for d in docs {
         let src = root.join(d);
@@ -29,7 +60,7 @@ pub fn write_fmu(path: &Path, md: &ModelDescription, so: &Path, root: &Path, doc
         add(&mut zip, &format!("documentation/{name}"), &data, 0o644)?;
         names.push(name);
     }
-    add(&mut zip, "documentation/index.html", index_html(md, &names).as_bytes(), 0o644)?;
+    add(&mut zip, "documentation/index.html", index_html(version, md, &names).as_bytes(), 0o644)?;
     zip.finish().map_err(z)?;
     std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
 }
@@ -54,7 +85,7 @@ fn stripped(so: &Path, tmp: &Path) -> Result<Vec<u8>, String> {
 }
 
 /// documentation/index.html: what the FMU is, its variables, its documents.
-fn index_html(md: &ModelDescription, docs: &[String]) -> String {
+fn index_html(version: Version, md: &ModelDescription, docs: &[String]) -> String {
     let mut h = String::new();
     h.push_str("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>");
     h.push_str(&esc(md.model_name));
@@ -62,11 +93,14 @@ fn index_html(md: &ModelDescription, docs: &[String]) -> String {
     h.push_str(&esc(md.model_name));
     h.push_str("</h1>\n<p>");
     h.push_str(&esc(md.description));
+    let (fmi, id_name, id) = match version {
+        Version::Fmi2 => ("FMI 2.0", "GUID", md.guid()),
+        Version::Fmi3 => ("FMI 3.0", "instantiationToken", md.fmi3_instantiation_token()),
+    };
     h.push_str(&format!(
-        "</p>\n<p>FMI 2.0 co-simulation, modelIdentifier <code>{}</code>, version {}, GUID <code>{}</code>, default step {} s.</p>\n",
+        "</p>\n<p>{fmi} co-simulation, modelIdentifier <code>{}</code>, version {}, {id_name} <code>{id}</code>, default step {} s.</p>\n",
         esc(md.model_identifier),
         esc(md.version),
-        md.guid(),
         md.default_experiment.step_size
     ));
     if !docs.is_empty() {
@@ -156,8 +190,31 @@ mod tests {
     }
 
     #[test]
+    fn writes_the_fmi3_layout() {
+        let dir = std::env::temp_dir().join(format!("build-fmu-test3-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let so = dir.join("libt.so");
+        std::fs::write(&so, b"not really a library").unwrap();
+        let a = dir.join("a.fmu");
+        write_fmu_version(Version::Fmi3, &a, &md(), &so, &dir, &[]).unwrap();
+        let mut z = zip::ZipArchive::new(std::fs::File::open(&a).unwrap()).unwrap();
+        let mut names: Vec<String> = z.file_names().map(|n| n.unwrap().to_string()).collect();
+        names.sort();
+        assert_eq!(names, ["binaries/x86_64-linux/t_fmu.so", "documentation/index.html", "modelDescription.xml"]);
+        let mut xml = String::new();
+        std::io::Read::read_to_string(&mut z.by_name("modelDescription.xml").unwrap(), &mut xml).unwrap();
+        assert_eq!(xml, md().to_fmi3_xml());
+        let doc = roxmltree::Document::parse(&xml).unwrap();
+        assert_eq!(doc.root_element().attribute("fmiVersion"), Some("3.0"));
+        let mut html = String::new();
+        std::io::Read::read_to_string(&mut z.by_name("documentation/index.html").unwrap(), &mut html).unwrap();
+        assert!(html.contains("FMI 3.0 co-simulation") && html.contains(&md().fmi3_instantiation_token()));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
     fn index_lists_variables_escaped() {
-        let h = index_html(&md(), &["MODEL.md".into()]);
+        let h = index_html(Version::Fmi2, &md(), &["MODEL.md".into()]);
         assert!(h.contains("a &lt;test&gt;") && h.contains("rate &amp; more") && h.contains("href=\"MODEL.md\""));
         assert!(h.contains("<h2>Outputs</h2>") && h.contains("<code>y</code>"));
     }

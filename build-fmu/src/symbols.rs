@@ -3,7 +3,7 @@ use std::path::Path;
 use std::process::Command;
 
 // the FMI 2.0 co-simulation API (common + CS functions) that every FMU must export: the
-// layer's list, kept next to the macro that defines them
+// layer's list, kept next to the macro that defines them (fmi3::EXPORTED_FUNCTIONS for FMI 3.0)
 use fmi2::EXPORTED_FUNCTIONS;
 
 /// Symbols the linker itself may define in a shared object.
@@ -12,6 +12,11 @@ const LINKER_SYMBOLS: &[&str] = &["_init", "_fini", "_edata", "_end", "__bss_sta
 /// `Ok` if `so` exports every FMI 2.0 CS function and no other symbol of
 /// ours; otherwise the missing and the extra symbols.
 pub fn check_exports(so: &Path) -> Result<(), String> {
+    check_exports_of(so, &EXPORTED_FUNCTIONS)
+}
+
+/// As [`check_exports`], against the list `expected` (e.g. `fmi3::EXPORTED_FUNCTIONS`).
+pub fn check_exports_of(so: &Path, expected: &[&str]) -> Result<(), String> {
     let out = Command::new("nm")
         .args(["-D", "--defined-only", "--format=posix"])
         .arg(so)
@@ -20,11 +25,16 @@ pub fn check_exports(so: &Path) -> Result<(), String> {
     if !out.status.success() {
         return Err(format!("nm failed on {}: {}", so.display(), String::from_utf8_lossy(&out.stderr)));
     }
-    check_nm_output(so, &String::from_utf8_lossy(&out.stdout))
+    check_nm_output_of(so, &String::from_utf8_lossy(&out.stdout), expected)
 }
 
 /// The check on `nm -D --defined-only --format=posix` output.
+#[cfg(test)]
 fn check_nm_output(so: &Path, text: &str) -> Result<(), String> {
+    check_nm_output_of(so, text, &EXPORTED_FUNCTIONS)
+}
+
+fn check_nm_output_of(so: &Path, text: &str, expected: &[&str]) -> Result<(), String> {
     // posix format: "name type value [size]"; type 'A' marks version definitions
     let exported: Vec<&str> = text
         .lines()
@@ -36,11 +46,11 @@ fn check_nm_output(so: &Path, text: &str) -> Result<(), String> {
         })
         .map(|n| n.split('@').next().unwrap_or(n))
         .collect();
-    let missing: Vec<&str> = EXPORTED_FUNCTIONS.iter().copied().filter(|f| !exported.contains(f)).collect();
+    let missing: Vec<&str> = expected.iter().copied().filter(|f| !exported.contains(f)).collect();
     let extra: Vec<&str> = exported
         .iter()
         .copied()
-        .filter(|s| !EXPORTED_FUNCTIONS.contains(s) && !LINKER_SYMBOLS.contains(s))
+        .filter(|s| !expected.contains(s) && !LINKER_SYMBOLS.contains(s))
         .collect();
     if missing.is_empty() && extra.is_empty() {
         Ok(())
@@ -63,6 +73,14 @@ mod tests {
         all.extend(["_init", "_fini"]);
         let text = nm(&all) + "RDMV_1.0 A 0\n";
         assert_eq!(check_nm_output(Path::new("x.so"), &text), Ok(()));
+    }
+
+    #[test]
+    fn an_fmi3_library_exports_the_fmi3_functions_only() {
+        let text = nm(&fmi3::EXPORTED_FUNCTIONS);
+        assert_eq!(check_nm_output_of(Path::new("x.so"), &text, &fmi3::EXPORTED_FUNCTIONS), Ok(()));
+        let e = check_nm_output_of(Path::new("x.so"), &nm(&EXPORTED_FUNCTIONS), &fmi3::EXPORTED_FUNCTIONS).unwrap_err();
+        assert!(e.contains("fmi3DoStep") && e.contains("fmi2DoStep"), "{e}");
     }
 
     #[test]
