@@ -14,6 +14,8 @@
 //! TEST-ONLY (a real importer supplies a true variadic function).
 #![allow(clippy::missing_safety_doc)]
 
+pub mod v3;
+
 use fmi2::ffi::{fmi2CallbackFunctions, fmi2CallbackLogger};
 use model_description::{BaseType, ModelDescription};
 use std::ffi::{c_void, CStr, CString};

@@ -1,6 +1,7 @@
 //! The robustness suite of issue 6 (see tests/robustness/README.md).
 mod concurrency;
 mod determinism;
+mod fmi3_abi;
 mod fuzz;
 mod long_run;
 mod memory;
