@@ -45,7 +45,10 @@ pub struct Env {
     pub recs: Mutex<Vec<Record>>,
 }
 
-/// The recording `logMessage` callback: `env` must be NULL (ignored) or point to an [`Env`].
+/// The recording `logMessage` callback.
+///
+/// # Safety
+/// `env` must be NULL (ignored) or point to an [`Env`]; the strings NULL or NUL-terminated.
 pub unsafe extern "C" fn recorder(env: *mut c_void, status: fmi3Status, category: fmi3String, message: fmi3String) {
     let s = |p: *const c_char| if p.is_null() { String::new() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
     if env.is_null() {
