@@ -174,8 +174,9 @@ def test_jacobi_master_stays_stable(table, capsys):
 ISSUE11 = {
     "lmpc_gs": ("lmpc", "gauss-seidel", {"path_avg": 0.01, "path_max": 0.02, "sinkage_avg": 0.01,
                                           "sinkage_max": 0.02, "sync_avg": 0.005}),
-    # sinkage max: 0.0365-0.0400 m on the plastic soil closure (issue 10), at the target's edge;
-    # the bound reached, 0.045, is asserted (test_issue11_mpc_gauss_seidel_sinkage_max prints it)
+    # sinkage max: 0.0376-0.040009 m on the plastic soil closure (issue 10), at the target's edge:
+    # here 0.045 guards against a regression; the target 0.04 is the strict xfail
+    # test_issue11_mpc_gauss_seidel_sinkage_max below
     "mpc_gs": ("mpc", "gauss-seidel", {"path_avg": (0.03, 0.3), "path_max": 0.6, "sinkage_avg": 0.02,
                                         "sinkage_max": 0.045, "sync_avg": 0.2, "sync_max": 0.5}),
     "lmpc_jacobi": ("lmpc", "jacobi", {"path_avg": 0.01, "path_max": 0.03, "sinkage_avg": 0.01,
@@ -222,6 +223,16 @@ def test_issue11_figures(table, capsys, which):
 def test_issue11_lmpc_gauss_seidel_sync_max(table):
     worst = max(gs(table, "lmpc", "OcdRan", s)["sync_max"] for s in SEEDS)
     assert worst <= 0.012, worst
+
+
+@pytest.mark.xfail(strict=True, reason="issue 11 target not reached by 9 um: MPC Gauss-Seidel sinkage "
+                   "max 0.0376-0.040009 m over seeds 1-5 against 0.04 m: at t = 7.0-7.3 s (seed 1) the "
+                   "nominal MPC's heave lifts the MRT off the seabed (sinkage -9e-6 m), where e_z = dz_r "
+                   "= 0.04 m is the most it can be; the paper's MPC reaches 0.04 too (Table 8)")
+def test_issue11_mpc_gauss_seidel_sinkage_max(table, capsys):
+    worst = max(gs(table, "mpc", "OcdRan", s)["sinkage_max"] for s in SEEDS)
+    show(capsys, f"issue 11, mpc gauss-seidel, OcdRan seeds 1-5: sinkage max {worst:.6f} m (target 0.04)")
+    assert worst <= 0.04, worst
 
 
 def test_issue11_lmpc_jacobi_reached(table, capsys):
