@@ -1,4 +1,5 @@
-"""The co-simulation master: a plant FMU and a controller FMU coupled by names.
+"""The co-simulation master: a plant FMU and a controller FMU coupled by names
+(FMI 2.0 or FMI 3.0 co-simulation FMUs, each driven by its own `fmiVersion`).
 
 Wiring (`connections`): every controller input whose name is a plant output is
 fed from that output, every controller output whose name is a plant input
@@ -28,7 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .fmu import CosimError, Description, Instance, base_type, convert
+from .fmu import CosimError, Description, Instance, access_type, base_type, convert
 from .result import Result
 
 MASTERS = ("gauss-seidel", "jacobi")
@@ -49,6 +50,9 @@ def connections(plant: Description, ctrl: Description) -> list[Connection]:
         a, b = plant.variable(c.name), ctrl.variable(c.name)
         if base_type(a) != base_type(b):
             raise CosimError(f"connection '{c.name}': plant {a.type} vs controller {b.type}")
+        if plant.size(c.name) != ctrl.size(c.name):
+            raise CosimError(f"connection '{c.name}': plant {plant.size(c.name)} values vs "
+                             f"controller {ctrl.size(c.name)}")
         if base_type(a) == "String":
             raise CosimError(f"connection '{c.name}': String variables are not exchanged")
     if not any(c.source == "plant" for c in conns) or not any(c.source == "controller" for c in conns):
@@ -60,58 +64,77 @@ def connections(plant: Description, ctrl: Description) -> list[Connection]:
 
 
 class _Group:
-    """The variables of one base type of a `_Port`: positions in the port's list, value
-    references, the ctypes buffer and its numpy view, the FMI getter and setter (fmpy's, and
-    the raw library functions when no fmpy call logger is set: `Instance.raw`)."""
+    """The variables of one type of a `_Port`: their value positions in the port's values
+    (an FMI 3.0 array has as many as it has elements), value references, the ctypes buffer and
+    its numpy view, the getter and setter (fmpy's), and for FMI 2.0 the library's own functions
+    (`Instance.raw`: no fmpy wrapper per call; None when fmpy is to log the calls)."""
 
     __slots__ = ("type", "idx", "vrs", "n", "buf", "view", "get", "put", "gname", "pname",
                  "raw_get", "raw_put", "what")
 
-    @staticmethod
-    def _positions(idx):
-        """idx as a slice when it is a run of consecutive positions (a view, not a gather)."""
-        if len(idx) and list(idx) == list(range(idx[0], idx[0] + len(idx))):
-            return slice(int(idx[0]), int(idx[0]) + len(idx))
-        return idx
-
-    def __init__(self, inst: Instance, t: str, g: list[tuple[int, int]], ctype):
+    def __init__(self, inst: Instance, fmi: int, t: str, g: list[tuple[list[int], int]], ctype, name: str):
         f = inst.fmu
         self.type = t
-        self.idx = self._positions(np.array([i for i, _ in g], dtype=int))
+        self.idx = _positions(np.array([i for ii, _ in g for i in ii], dtype=int))
         self.n = len(g)
         self.vrs = (ctypes.c_uint * self.n)(*[vr for _, vr in g])
-        self.buf = (ctype * self.n)()
+        n_values = sum(len(ii) for ii, _ in g)
+        self.buf = (ctype * n_values)()
         self.view = np.ctypeslib.as_array(self.buf)
-        self.gname = {"Real": "fmi2GetReal", "Integer": "fmi2GetInteger", "Boolean": "fmi2GetBoolean"}[t]
-        self.pname = {"Real": "fmi2SetReal", "Integer": "fmi2SetInteger", "Boolean": "fmi2SetBoolean"}[t]
+        self.gname, self.pname = f"fmi{fmi}Get{name}", f"fmi{fmi}Set{name}"
         self.get, self.put = getattr(f, self.gname), getattr(f, self.pname)
-        self.raw_get, self.raw_put = inst.raw(self.gname), inst.raw(self.pname)
+        if fmi == 3:  # fmi3Get/Set*(instance, vrs, nvr, values, nValues)
+            self.get = _with_count(self.get, n_values)
+            self.put = _with_count(self.put, n_values)
+            self.raw_get = self.raw_put = None
+        else:
+            self.raw_get, self.raw_put = inst.raw(self.gname), inst.raw(self.pname)
         self.what = f"get {t} outputs"
+
+
+def _positions(idx):
+    """idx as a slice when it is a run of consecutive positions (a view, not a gather)."""
+    if len(idx) and list(idx) == list(range(idx[0], idx[0] + len(idx))):
+        return slice(int(idx[0]), int(idx[0]) + len(idx))
+    return idx
 
 
 class _Port:
     """Fast typed get/set of a fixed list of variables of one instance: the
     value-reference and value buffers are made once, each exchange is one
-    fmi2Get*/fmi2Set* call per base type, made on the library's function
-    directly (not through fmpy's per-call wrapper) and its status checked as
-    `Instance.call` checks it."""
+    fmi2Get*/fmi2Set* (fmi3Get*/fmi3Set*) call per type. An FMI 3.0 array fills
+    as many consecutive values as it has elements (`Description.elements`). The
+    FMI 2.0 calls are made on the library's functions directly (not through
+    fmpy's per-call wrapper), their status checked as `Instance.call` checks it."""
 
-    _CTYPES = {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int}
+    _CTYPES = {2: {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int},
+               3: {"Real": ctypes.c_double, "Integer": ctypes.c_int32, "Int64": ctypes.c_int64,
+                   "Boolean": ctypes.c_bool}}
+    _FUNCTIONS = {2: {"Real": "Real", "Integer": "Integer", "Boolean": "Boolean"},
+                  3: {"Real": "Float64", "Integer": "Int32", "Int64": "Int64", "Boolean": "Boolean"}}
 
     def __init__(self, inst: Instance, names: list[str]):
         self.inst = inst
         self.names = names
-        groups: dict[str, list[tuple[int, int]]] = {}
-        for i, n in enumerate(names):
+        fmi = inst.desc.fmi
+        groups: dict[str, list[tuple[list[int], int]]] = {}
+        pos = 0
+        for n in names:
             v = inst.desc.variable(n)
-            groups.setdefault(base_type(v), []).append((i, v.valueReference))
+            size = inst.desc.size(n)
+            groups.setdefault(access_type(v, fmi), []).append((list(range(pos, pos + size)), v.valueReference))
+            pos += size
+        #: the number of values (columns): the elements of every variable
+        self.size = pos
         if "String" in groups:
             raise CosimError(f"String variables cannot be exchanged or recorded: {names}")
-        self.groups = [_Group(inst, t, g, self._CTYPES[t]) for t, g in groups.items()]
-        # the common case: one Real group in the list's order (one call and one copy)
+        self.groups = [_Group(inst, fmi, t, g, self._CTYPES[fmi][t], self._FUNCTIONS[fmi][t])
+                       for t, g in groups.items()]
+        # the common case: one Real group of raw FMI 2.0 calls in the list's order (one call
+        # and one copy per exchange)
         g0 = self.groups[0] if self.groups else None
         self.real_only = (len(self.groups) == 1 and g0.type == "Real" and g0.raw_get is not None
-                          and isinstance(g0.idx, slice) and g0.idx == slice(0, len(names)))
+                          and isinstance(g0.idx, slice) and g0.idx == slice(0, self.size))
 
     def get(self) -> np.ndarray:
         inst = self.inst
@@ -120,7 +143,7 @@ class _Port:
             g = self.groups[0]
             inst.check(g.gname, g.raw_get(c, g.vrs, g.n, g.buf), g.what)
             return g.view.copy()
-        out = np.empty(len(self.names))
+        out = np.empty(self.size)
         for g in self.groups:
             if g.raw_get is not None:
                 inst.check(g.gname, g.raw_get(c, g.vrs, g.n, g.buf), g.what)
@@ -137,14 +160,21 @@ class _Port:
                 g.view[:] = values
             elif g.type == "Real":
                 g.view[:] = values[g.idx]
-            elif g.type == "Integer":
+            elif g.type in ("Integer", "Int64"):
                 g.view[:] = np.asarray(values[g.idx]).astype(int)
+            elif inst.desc.fmi == 3:  # fmi3Boolean: C bool
+                g.view[:] = np.asarray(values[g.idx]) != 0
             else:  # fmi2Boolean: fmi2True = 1
                 g.view[:] = (np.asarray(values[g.idx]) != 0).astype(int)
             if g.raw_put is not None:
                 inst.check(g.pname, g.raw_put(c, g.vrs, g.n, g.buf), "set inputs")
             else:
                 inst.call("set inputs", g.put, c, g.vrs, g.n, g.buf)
+
+
+def _with_count(fn, n_values: int):
+    """An fmi3Get*/fmi3Set* called as its FMI 2.0 counterpart: nValues appended."""
+    return lambda c, vrs, nvr, buf: fn(c, vrs, nvr, buf, n_values)
 
 
 @dataclass
@@ -199,13 +229,15 @@ class Coupling:
         c_out = [n_ for n_ in self.controller.outputs if self.controller.variable(n_).type != "String"]
         to_ctrl = [c.name for c in self.wiring if c.source == "plant"]
         to_plant = [c.name for c in self.wiring if c.source == "controller"]
-        columns = list(p_out) + [("controller." + c if c in p_out else c) for c in c_out]
+        p_cols = [e for n_ in p_out for e in self.plant.elements(n_)]
+        c_cols = [e for n_ in c_out for e in self.controller.elements(n_)]
+        columns = p_cols + [("controller." + c if c in p_cols else c) for c in c_cols]
         data = np.empty((n + 1, len(columns)))
         time = np.empty(n + 1)
         # positions of the exchanged values within the recorded rows
-        i_to_ctrl = np.array([p_out.index(x) for x in to_ctrl])
-        i_to_plant = np.array([c_out.index(x) for x in to_plant])
-        np_ = len(p_out)
+        i_to_ctrl = np.array([p_cols.index(e) for x in to_ctrl for e in self.plant.elements(x)])
+        i_to_plant = np.array([c_cols.index(e) for x in to_plant for e in self.controller.elements(x)])
+        np_ = len(p_cols)
 
         plant = ctrl = None
         bar = None
