@@ -63,11 +63,49 @@ def connections(plant: Description, ctrl: Description) -> list[Connection]:
     return conns
 
 
+class _Group:
+    """The variables of one type of a `_Port`: their value positions in the port's values
+    (an FMI 3.0 array has as many as it has elements), value references, the ctypes buffer and
+    its numpy view, the getter and setter (fmpy's), and for FMI 2.0 the library's own functions
+    (`Instance.raw`: no fmpy wrapper per call; None when fmpy is to log the calls)."""
+
+    __slots__ = ("type", "idx", "vrs", "n", "buf", "view", "get", "put", "gname", "pname",
+                 "raw_get", "raw_put", "what")
+
+    def __init__(self, inst: Instance, fmi: int, t: str, g: list[tuple[list[int], int]], ctype, name: str):
+        f = inst.fmu
+        self.type = t
+        self.idx = _positions(np.array([i for ii, _ in g for i in ii], dtype=int))
+        self.n = len(g)
+        self.vrs = (ctypes.c_uint * self.n)(*[vr for _, vr in g])
+        n_values = sum(len(ii) for ii, _ in g)
+        self.buf = (ctype * n_values)()
+        self.view = np.ctypeslib.as_array(self.buf)
+        self.gname, self.pname = f"fmi{fmi}Get{name}", f"fmi{fmi}Set{name}"
+        self.get, self.put = getattr(f, self.gname), getattr(f, self.pname)
+        if fmi == 3:  # fmi3Get/Set*(instance, vrs, nvr, values, nValues)
+            self.get = _with_count(self.get, n_values)
+            self.put = _with_count(self.put, n_values)
+            self.raw_get = self.raw_put = None
+        else:
+            self.raw_get, self.raw_put = inst.raw(self.gname), inst.raw(self.pname)
+        self.what = f"get {t} outputs"
+
+
+def _positions(idx):
+    """idx as a slice when it is a run of consecutive positions (a view, not a gather)."""
+    if len(idx) and list(idx) == list(range(idx[0], idx[0] + len(idx))):
+        return slice(int(idx[0]), int(idx[0]) + len(idx))
+    return idx
+
+
 class _Port:
     """Fast typed get/set of a fixed list of variables of one instance: the
     value-reference and value buffers are made once, each exchange is one
     fmi2Get*/fmi2Set* (fmi3Get*/fmi3Set*) call per type. An FMI 3.0 array fills
-    as many consecutive values as it has elements (`Description.elements`)."""
+    as many consecutive values as it has elements (`Description.elements`). The
+    FMI 2.0 calls are made on the library's functions directly (not through
+    fmpy's per-call wrapper), their status checked as `Instance.call` checks it."""
 
     _CTYPES = {2: {"Real": ctypes.c_double, "Integer": ctypes.c_int, "Boolean": ctypes.c_int},
                3: {"Real": ctypes.c_double, "Integer": ctypes.c_int32, "Int64": ctypes.c_int64,
@@ -90,39 +128,48 @@ class _Port:
         self.size = pos
         if "String" in groups:
             raise CosimError(f"String variables cannot be exchanged or recorded: {names}")
-        f = inst.fmu
-        self.groups = []
-        for t, g in groups.items():
-            idx = np.array([i for ii, _ in g for i in ii], dtype=int)
-            vrs = (ctypes.c_uint * len(g))(*[vr for _, vr in g])
-            buf = (self._CTYPES[fmi][t] * len(idx))()
-            name = self._FUNCTIONS[fmi][t]
-            get, put = getattr(f, f"fmi{fmi}Get{name}"), getattr(f, f"fmi{fmi}Set{name}")
-            if fmi == 3:  # fmi3Get/Set*(instance, vrs, nvr, values, nValues)
-                get = _with_count(get, len(idx))
-                put = _with_count(put, len(idx))
-            self.groups.append((t, idx, vrs, buf, np.ctypeslib.as_array(buf), get, put))
+        self.groups = [_Group(inst, fmi, t, g, self._CTYPES[fmi][t], self._FUNCTIONS[fmi][t])
+                       for t, g in groups.items()]
+        # the common case: one Real group of raw FMI 2.0 calls in the list's order (one call
+        # and one copy per exchange)
+        g0 = self.groups[0] if self.groups else None
+        self.real_only = (len(self.groups) == 1 and g0.type == "Real" and g0.raw_get is not None
+                          and isinstance(g0.idx, slice) and g0.idx == slice(0, self.size))
 
     def get(self) -> np.ndarray:
+        inst = self.inst
+        c = inst.fmu.component
+        if self.real_only:
+            g = self.groups[0]
+            inst.check(g.gname, g.raw_get(c, g.vrs, g.n, g.buf), g.what)
+            return g.view.copy()
         out = np.empty(self.size)
-        c = self.inst.fmu.component
-        for t, idx, vrs, buf, view, get, _ in self.groups:
-            self.inst.call(f"get {t} outputs", get, c, vrs, len(vrs), buf)
-            out[idx] = view
+        for g in self.groups:
+            if g.raw_get is not None:
+                inst.check(g.gname, g.raw_get(c, g.vrs, g.n, g.buf), g.what)
+            else:
+                inst.call(g.what, g.get, c, g.vrs, g.n, g.buf)
+            out[g.idx] = g.view
         return out
 
     def set(self, values: np.ndarray):
-        c = self.inst.fmu.component
-        for t, idx, vrs, buf, view, _, put in self.groups:
-            if t == "Real":
-                view[:] = values[idx]
-            elif t in ("Integer", "Int64"):
-                view[:] = np.asarray(values[idx]).astype(int)
-            elif self.inst.desc.fmi == 3:  # fmi3Boolean: C bool
-                view[:] = np.asarray(values[idx]) != 0
+        inst = self.inst
+        c = inst.fmu.component
+        for g in self.groups:
+            if self.real_only:
+                g.view[:] = values
+            elif g.type == "Real":
+                g.view[:] = values[g.idx]
+            elif g.type in ("Integer", "Int64"):
+                g.view[:] = np.asarray(values[g.idx]).astype(int)
+            elif inst.desc.fmi == 3:  # fmi3Boolean: C bool
+                g.view[:] = np.asarray(values[g.idx]) != 0
             else:  # fmi2Boolean: fmi2True = 1
-                view[:] = (np.asarray(values[idx]) != 0).astype(int)
-            self.inst.call("set inputs", put, c, vrs, len(vrs), buf)
+                g.view[:] = (np.asarray(values[g.idx]) != 0).astype(int)
+            if g.raw_put is not None:
+                inst.check(g.pname, g.raw_put(c, g.vrs, g.n, g.buf), "set inputs")
+            else:
+                inst.call("set inputs", g.put, c, g.vrs, g.n, g.buf)
 
 
 def _with_count(fn, n_values: int):
