@@ -59,8 +59,6 @@ def comparison_table(ours: dict[str, dict]) -> str:
 
 
 def cmd_run(args) -> int:
-    from . import plots  # matplotlib on demand: --help and the other commands start without it
-
     sc = scenario_from_args(args)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -71,6 +69,7 @@ def cmd_run(args) -> int:
     print(f"{sc.label()}: {format_metrics(m)}")
     print(f"results: {out / (stem + '.csv')}")
     if not args.no_plots:
+        from . import plots  # matplotlib (1.3 s to import) only when plotting
         print("plots:", plots.fig6({sc.controller.upper(): r}, out / f"{stem}_fig6.png"),
               plots.fig7({sc.case: r}, out / f"{stem}_fig7.png"))
     if args.json:
