@@ -167,10 +167,10 @@ pub unsafe fn setup_experiment<M: Model>(
             return Err(format!("startTime = {start_time} is not finite"));
         }
         // nothing depends on the stop time (importers often leave it undefined)
-        inst.start_time = start_time;
-        inst.time = start_time;
-        inst.last_successful_time = start_time;
-        inst.sync_time();
+        inst.core.start_time = start_time;
+        inst.core.time = start_time;
+        inst.core.last_successful_time = start_time;
+        inst.core.sync_time();
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -180,7 +180,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
     guard::<M>(c, "fmi2EnterInitializationMode", state::ENTER_INITIALIZATION_MODE, |inst| {
         inst.log.call(|| "fmi2EnterInitializationMode".to_string());
         inst.state = State::InitializationMode;
-        inst.dirty = true;
+        inst.core.dirty = true;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -190,12 +190,12 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2ExitInitializationMode", state::EXIT_INITIALIZATION_MODE, |inst| {
         inst.log.call(|| "fmi2ExitInitializationMode".to_string());
-        let t0 = inst.start_time;
-        inst.model.exit_initialization(&mut inst.values, t0, &mut inst.log)?;
-        inst.time = t0;
-        inst.last_successful_time = t0;
-        inst.dirty = false;
-        inst.sync_time();
+        let t0 = inst.core.start_time;
+        inst.core.model.exit_initialization(&mut inst.core.values, t0, &mut inst.log)?;
+        inst.core.time = t0;
+        inst.core.last_successful_time = t0;
+        inst.core.dirty = false;
+        inst.core.sync_time();
         inst.state = State::StepComplete;
         Ok(fmi2Status::fmi2OK)
     })
@@ -222,7 +222,7 @@ pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
 /// Checks every value reference of a get for existence and base type.
 fn check_vrs<M: Model>(inst: &Instance<M>, vrs: &[fmi2ValueReference], ty: BaseType) -> Result<(), String> {
     for (k, vr) in vrs.iter().enumerate() {
-        lookup(inst.md, *vr, ty).map_err(|e| format!("vr[{k}]: {e}"))?;
+        lookup(inst.core.md, *vr, ty).map_err(|e| format!("vr[{k}]: {e}"))?;
     }
     Ok(())
 }
@@ -230,7 +230,7 @@ fn check_vrs<M: Model>(inst: &Instance<M>, vrs: &[fmi2ValueReference], ty: BaseT
 /// Checks every value reference of a set: existence, base type, permission.
 fn check_set<M: Model>(inst: &Instance<M>, vrs: &[fmi2ValueReference], ty: BaseType) -> Result<(), String> {
     for (k, vr) in vrs.iter().enumerate() {
-        let v = lookup(inst.md, *vr, ty).map_err(|e| format!("vr[{k}]: {e}"))?;
+        let v = lookup(inst.core.md, *vr, ty).map_err(|e| format!("vr[{k}]: {e}"))?;
         may_set(v, inst.state).map_err(|e| format!("vr[{k}]: {e}"))?;
     }
     Ok(())
@@ -271,7 +271,7 @@ macro_rules! getter {
                 check_vrs(inst, vrs, BaseType::$base)?;
                 inst.refresh()?;
                 for (o, r) in out.iter_mut().zip(vrs) {
-                    *o = $conv(&inst.values.$field[*r as usize]);
+                    *o = $conv(&inst.core.values.$field[*r as usize]);
                 }
                 Ok(fmi2Status::fmi2OK)
             })
@@ -297,8 +297,8 @@ pub unsafe fn get_string<M: Model>(
         let out = slice_mut(value, nvr, "value")?;
         check_vrs(inst, vrs, BaseType::String)?;
         inst.refresh()?;
-        inst.strings = vrs.iter().map(|r| cstring(&inst.values.string[*r as usize])).collect();
-        for (o, s) in out.iter_mut().zip(&inst.strings) {
+        inst.core.strings = vrs.iter().map(|r| cstring(&inst.core.values.string[*r as usize])).collect();
+        for (o, s) in out.iter_mut().zip(&inst.core.strings) {
             *o = s.as_ptr();
         }
         Ok(fmi2Status::fmi2OK)
@@ -319,7 +319,7 @@ pub unsafe fn set_real<M: Model>(
         let vals = slice(value, nvr, "value")?;
         check_set(inst, vrs, BaseType::Real)?;
         for (k, (r, x)) in vrs.iter().zip(vals).enumerate() {
-            let v = &inst.md.variables[*r as usize];
+            let v = &inst.core.md.variables[*r as usize];
             if !x.is_finite() {
                 return Err(format!("value[{k}] = {x} for \"{}\" (vr {r}) is not finite; value unchanged", v.name));
             }
@@ -328,9 +328,9 @@ pub unsafe fn set_real<M: Model>(
             }
         }
         for (r, x) in vrs.iter().zip(vals) {
-            inst.values.real[*r as usize] = *x;
+            inst.core.values.real[*r as usize] = *x;
         }
-        inst.dirty = true;
+        inst.core.dirty = true;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -348,15 +348,15 @@ pub unsafe fn set_integer<M: Model>(
         let vals = slice(value, nvr, "value")?;
         check_set(inst, vrs, BaseType::Integer)?;
         for (k, (r, x)) in vrs.iter().zip(vals).enumerate() {
-            let v = &inst.md.variables[*r as usize];
+            let v = &inst.core.md.variables[*r as usize];
             if let Type::Integer { min, max, .. } = v.ty {
                 in_range(k, v, *x, min, max)?;
             }
         }
         for (r, x) in vrs.iter().zip(vals) {
-            inst.values.integer[*r as usize] = *x;
+            inst.core.values.integer[*r as usize] = *x;
         }
-        inst.dirty = true;
+        inst.core.dirty = true;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -374,9 +374,9 @@ pub unsafe fn set_boolean<M: Model>(
         let vals = slice(value, nvr, "value")?;
         check_set(inst, vrs, BaseType::Boolean)?;
         for (r, x) in vrs.iter().zip(vals) {
-            inst.values.boolean[*r as usize] = *x != fmi2False;
+            inst.core.values.boolean[*r as usize] = *x != fmi2False;
         }
-        inst.dirty = true;
+        inst.core.dirty = true;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -404,9 +404,9 @@ pub unsafe fn set_string<M: Model>(
             }
         }
         for (r, s) in vrs.iter().zip(texts) {
-            inst.values.string[*r as usize] = s;
+            inst.core.values.string[*r as usize] = s;
         }
-        inst.dirty = true;
+        inst.core.dirty = true;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -437,22 +437,22 @@ pub unsafe fn do_step<M: Model>(
         if !(h > 0.0 && h.is_finite()) {
             return Err(format!("communicationStepSize = {h} must be positive and finite"));
         }
-        let tol = COMMUNICATION_POINT_RTOL * (1.0 + inst.time.abs());
-        if !current.is_finite() || (current - inst.time).abs() > tol {
+        let tol = COMMUNICATION_POINT_RTOL * (1.0 + inst.core.time.abs());
+        if !current.is_finite() || (current - inst.core.time).abs() > tol {
             return Err(format!(
                 "currentCommunicationPoint = {current:.17} but the last communication point is {:.17}: \
                  steps must follow each other",
-                inst.time
+                inst.core.time
             ));
         }
         // the Real values before the step: a step whose outputs come out non-finite is
         // discarded with them restored, so a master never reads a NaN
-        let reals_before = inst.values.real.clone();
-        let outcome = inst.model.do_step(&mut inst.values, current, h, &mut inst.log);
+        let reals_before = inst.core.values.real.clone();
+        let outcome = inst.core.model.do_step(&mut inst.core.values, current, h, &mut inst.log);
         let outcome = match outcome {
             StepOutcome::Ok | StepOutcome::Warning => match non_finite_output(inst) {
                 Some(name) => {
-                    inst.values.real = reals_before;
+                    inst.core.values.real = reals_before;
                     StepOutcome::Terminate(format!(
                         "the model produced a non-finite output \"{name}\" (the outputs keep their values of t = {current})"
                     ))
@@ -463,14 +463,14 @@ pub unsafe fn do_step<M: Model>(
         };
         match outcome {
             StepOutcome::Ok | StepOutcome::Warning => {
-                inst.time = current + h;
-                inst.last_successful_time = inst.time;
-                inst.sync_time();
+                inst.core.time = current + h;
+                inst.core.last_successful_time = inst.core.time;
+                inst.core.sync_time();
                 Ok(if outcome == StepOutcome::Ok { fmi2Status::fmi2OK } else { fmi2Status::fmi2Warning })
             }
             StepOutcome::Discard(why) => {
                 inst.log.discard(&format!("fmi2DoStep: step from t = {current} by h = {h} discarded: {why}"));
-                inst.last_successful_time = inst.time;
+                inst.core.last_successful_time = inst.core.time;
                 inst.state = State::StepFailed;
                 Ok(fmi2Status::fmi2Discard)
             }
@@ -478,9 +478,9 @@ pub unsafe fn do_step<M: Model>(
                 inst.log.discard(&format!(
                     "fmi2DoStep: step from t = {current} by h = {h} discarded and the simulation cannot continue \
                      (fmi2Terminated = true, last successful time {}): {why}",
-                    inst.time
+                    inst.core.time
                 ));
-                inst.last_successful_time = inst.time;
+                inst.core.last_successful_time = inst.core.time;
                 inst.terminated = true;
                 inst.state = State::StepFailed;
                 Ok(fmi2Status::fmi2Discard)
@@ -492,8 +492,8 @@ pub unsafe fn do_step<M: Model>(
 
 /// The name of the first Real output that is NaN or infinite, if any.
 fn non_finite_output<M: Model>(inst: &Instance<M>) -> Option<&'static str> {
-    inst.md.variables.iter().enumerate().find_map(|(i, v)| {
-        (v.causality == Causality::Output && v.base_type() == BaseType::Real && !inst.values.real[i].is_finite())
+    inst.core.md.variables.iter().enumerate().find_map(|(i, v)| {
+        (v.causality == Causality::Output && v.base_type() == BaseType::Real && !inst.core.values.real[i].is_finite())
             .then_some(v.name.as_str())
     })
 }
@@ -540,7 +540,7 @@ pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, value: *m
             return Err("argument value is NULL".to_string());
         }
         if fmi2StatusKind::from_c(kind) == Some(fmi2StatusKind::fmi2LastSuccessfulTime) {
-            *value = inst.last_successful_time;
+            *value = inst.core.last_successful_time;
             return Ok(fmi2Status::fmi2OK);
         }
         unavailable(inst, "fmi2GetRealStatus", kind)

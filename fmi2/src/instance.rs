@@ -5,7 +5,7 @@
 use crate::access;
 use crate::ffi::{fmi2Component, fmi2Status};
 use crate::logging::Logger;
-use crate::model::{Model, Values};
+use crate::model::{Log, Model, Values};
 use crate::state::{Mask, State};
 use model_description::{BaseType, Causality, ModelDescription};
 use std::any::Any;
@@ -16,71 +16,62 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 /// pointer that is not one of our instances (e.g. an fmi2FMUstate).
 pub(crate) const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"fmi2INST");
 
-/// What an `fmi2Component` points to.
-#[repr(C)]
-pub struct Instance<M: Model> {
-    magic: u64,
-    pub(crate) md: &'static ModelDescription,
-    /// Hash of the description's GUID, for the FMU-state header.
-    pub(crate) guid_hash: u64,
-    pub(crate) log: Logger,
-    pub(crate) state: State,
-    pub(crate) values: Values,
-    pub(crate) model: M,
-    pub(crate) start_time: f64,
+/// The part of an instance that is the same in every FMI version: the description, the
+/// values, the model, the times and the strings last handed out. The FMI 2.0 [`Instance`] and
+/// the FMI 3.0 one (crate `fmi3`) embed it beside their own state machine, logger and flags.
+pub struct Core<M: Model> {
+    /// The model's description.
+    pub md: &'static ModelDescription,
+    /// Every variable's current value.
+    pub values: Values,
+    /// The model.
+    pub model: M,
+    /// The start time of the experiment.
+    pub start_time: f64,
     /// The current communication point.
-    pub(crate) time: f64,
-    pub(crate) last_successful_time: f64,
-    /// fmi2Terminated status: a step ended with [`crate::StepOutcome::Terminate`] (the model,
-    /// or the layer on a non-finite output, says the simulation cannot continue). Cleared by
-    /// fmi2Reset; saved and restored with the FMU state.
-    pub(crate) terminated: bool,
+    pub time: f64,
+    /// The end of the last step that was taken.
+    pub last_successful_time: f64,
     /// Parameters/inputs changed since the last `Model::calculate`.
-    pub(crate) dirty: bool,
-    /// The strings last returned by fmi2GetString, alive until its next call.
-    pub(crate) strings: Vec<CString>,
+    pub dirty: bool,
+    /// The strings last returned by the String getter, alive until its next call.
+    pub strings: Vec<CString>,
 }
 
-impl<M: Model> Instance<M> {
-    pub(crate) fn new(log: Logger, guid_hash: u64) -> Self {
+impl<M: Model> Core<M> {
+    /// Start values, a fresh model, time 0, the independent variable synchronized.
+    pub fn new() -> Self {
         let md = M::description();
         let values = access::start_values(md);
         let model = M::new(&values);
-        let mut inst = Instance {
-            magic: INSTANCE_MAGIC,
+        let mut core = Core {
             md,
-            guid_hash,
-            log,
-            state: State::Instantiated,
             values,
             model,
             start_time: 0.0,
             time: 0.0,
             last_successful_time: 0.0,
-            terminated: false,
             dirty: true,
             strings: Vec::new(),
         };
-        inst.sync_time();
-        inst
+        core.sync_time();
+        core
     }
 
-    /// Back to Instantiated with start values and a fresh model (fmi2Reset).
-    pub(crate) fn reset(&mut self) {
+    /// Back to start values, a fresh model and time 0 (the Reset functions).
+    pub fn reset(&mut self) {
         self.values = access::start_values(self.md);
         self.model = M::new(&self.values);
-        self.state = State::Instantiated;
         self.start_time = 0.0;
         self.time = 0.0;
         self.last_successful_time = 0.0;
-        self.terminated = false;
         self.dirty = true;
         self.strings.clear();
         self.sync_time();
     }
 
     /// Writes the current time into the independent variable, if any.
-    pub(crate) fn sync_time(&mut self) {
+    pub fn sync_time(&mut self) {
         for (i, v) in self.md.variables.iter().enumerate() {
             if v.causality == Causality::Independent && v.base_type() == BaseType::Real {
                 self.values.real[i] = self.time;
@@ -88,12 +79,56 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// Lets the model compute calculated values, if anything changed since (before a read in
+    /// initialization mode: the caller checks the state).
+    pub fn refresh(&mut self, log: &mut dyn Log) -> Result<(), String> {
+        if self.dirty {
+            self.model.calculate(&mut self.values, log)?;
+            self.dirty = false;
+        }
+        Ok(())
+    }
+}
+
+impl<M: Model> Default for Core<M> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// What an `fmi2Component` points to.
+#[repr(C)]
+pub struct Instance<M: Model> {
+    magic: u64,
+    /// Hash of the description's GUID, for the FMU-state header.
+    pub(crate) guid_hash: u64,
+    pub(crate) log: Logger,
+    pub(crate) state: State,
+    /// Values, model, times, strings (the version-independent part).
+    pub(crate) core: Core<M>,
+    /// fmi2Terminated status: a step ended with [`crate::StepOutcome::Terminate`] (the model,
+    /// or the layer on a non-finite output, says the simulation cannot continue). Cleared by
+    /// fmi2Reset; saved and restored with the FMU state.
+    pub(crate) terminated: bool,
+}
+
+impl<M: Model> Instance<M> {
+    pub(crate) fn new(log: Logger, guid_hash: u64) -> Self {
+        Instance { magic: INSTANCE_MAGIC, guid_hash, log, state: State::Instantiated, core: Core::new(), terminated: false }
+    }
+
+    /// Back to Instantiated with start values and a fresh model (fmi2Reset).
+    pub(crate) fn reset(&mut self) {
+        self.state = State::Instantiated;
+        self.terminated = false;
+        self.core.reset();
+    }
+
     /// Lets the model compute calculated values before a read in
     /// initialization mode, if anything changed since.
     pub(crate) fn refresh(&mut self) -> Result<(), String> {
-        if self.state == State::InitializationMode && self.dirty {
-            self.model.calculate(&mut self.values, &mut self.log)?;
-            self.dirty = false;
+        if self.state == State::InitializationMode {
+            self.core.refresh(&mut self.log)?;
         }
         Ok(())
     }

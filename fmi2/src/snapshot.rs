@@ -15,10 +15,11 @@
 
 use crate::access::values_fit;
 use crate::ffi::*;
-use crate::instance::{fnv1a, guard, slice, Instance};
+use crate::instance::{fnv1a, guard, slice, Core, Instance};
 use crate::model::{Model, Values};
 use crate::state::{self, State};
-use serde::{de::DeserializeOwned, Deserialize, Serialize};
+use serde::{de::DeserializeOwned, Deserialize, Deserializer, Serialize, Serializer};
+use std::os::raw::c_void;
 
 const MAGIC: [u8; 8] = *b"fmi2STAT";
 /// Bump when the snapshot layout changes.
@@ -28,66 +29,176 @@ pub const HEADER_LEN: usize = 8 + 4 + 8 + 8 + 8;
 /// First word of a live in-memory snapshot ("fmi2SNAP").
 const BOX_MAGIC: u64 = u64::from_le_bytes(*b"fmi2SNAP");
 
-#[derive(Clone, Serialize, Deserialize)]
-pub(crate) struct Snapshot<M> {
-    state: State,
-    values: Values,
-    model: M,
-    start_time: f64,
-    time: f64,
-    last_successful_time: f64,
-    terminated: bool,
-    dirty: bool,
+/// The version-independent part of an FMU state: a copy of an instance's [`Core`] (its values,
+/// model, times and dirty flag; not the strings handed out, which stay alive until the next
+/// String getter). Both layers' snapshots hold one and take and restore it here.
+#[derive(Clone)]
+pub struct CoreSnapshot<M> {
+    /// [`Core::values`].
+    pub values: Values,
+    /// [`Core::model`].
+    pub model: M,
+    /// [`Core::start_time`].
+    pub start_time: f64,
+    /// [`Core::time`].
+    pub time: f64,
+    /// [`Core::last_successful_time`].
+    pub last_successful_time: f64,
+    /// [`Core::dirty`].
+    pub dirty: bool,
 }
 
-/// What an `fmi2FMUstate` points to.
+impl<M: Model> CoreSnapshot<M> {
+    /// A copy of `core`.
+    pub fn take(core: &Core<M>) -> Self {
+        CoreSnapshot {
+            values: core.values.clone(),
+            model: core.model.clone(),
+            start_time: core.start_time,
+            time: core.time,
+            last_successful_time: core.last_successful_time,
+            dirty: core.dirty,
+        }
+    }
+
+    /// `core` as it was when the copy was taken.
+    pub fn restore(&self, core: &mut Core<M>) {
+        core.values = self.values.clone();
+        core.model = self.model.clone();
+        core.start_time = self.start_time;
+        core.time = self.time;
+        core.last_successful_time = self.last_successful_time;
+        core.dirty = self.dirty;
+    }
+}
+
+/// What an FMU-state pointer of either layer points to.
 #[repr(C)]
-pub(crate) struct StateBox<M> {
+struct StateBox<S> {
     magic: u64,
-    guid_hash: u64,
-    snap: Snapshot<M>,
+    hash: u64,
+    snap: S,
+}
+
+/// A layer's in-memory FMU states (the pointers its Get/Set/FreeFMUState functions hand out):
+/// boxes marked with the layer's `magic` and the FMU's `hash`, so a foreign or freed pointer
+/// is refused. `arg` is the argument's name in the messages ("FMUstate", "FMUState").
+pub struct StateBoxes {
+    /// The first word of a live box.
+    pub magic: u64,
+    /// The FMU's hash (GUID or instantiation token).
+    pub hash: u64,
+    /// The argument's name in the messages.
+    pub arg: &'static str,
+}
+
+impl StateBoxes {
+    /// The snapshot behind `s`, checked to be one of this layer's and this FMU's.
+    ///
+    /// # Safety
+    /// `s` must be NULL or point to at least two readable words; if they carry this layer's
+    /// magic and hash, it must be a live box of a snapshot of type `S`.
+    pub unsafe fn get<'a, S>(&self, s: *mut c_void) -> Result<&'a mut S, String> {
+        if s.is_null() {
+            return Err(format!("argument {} is NULL", self.arg));
+        }
+        let b = &mut *(s as *mut StateBox<S>);
+        if b.magic != self.magic || b.hash != self.hash {
+            return Err(format!("{} is not an FMU state of this FMU (or was freed)", self.arg));
+        }
+        Ok(&mut b.snap)
+    }
+
+    /// Stores `snap` at `*s`: in a new box if `*s` is NULL, else in the box there, updated in
+    /// place (as the standards say; fmpy and the Reference FMUs re-use states so).
+    ///
+    /// # Safety
+    /// `s` must be a valid non-NULL pointer; `*s` as for [`StateBoxes::get`].
+    pub unsafe fn put<S>(&self, s: *mut *mut c_void, snap: S) -> Result<(), String> {
+        if (*s).is_null() {
+            *s = Box::into_raw(Box::new(StateBox { magic: self.magic, hash: self.hash, snap })) as *mut c_void;
+        } else {
+            *self.get::<S>(*s)? = snap;
+        }
+        Ok(())
+    }
+
+    /// Frees the box at `*s` and sets `*s` to NULL (a NULL `*s` is ignored).
+    ///
+    /// # Safety
+    /// `s` must be NULL or a valid pointer; `*s` as for [`StateBoxes::get`].
+    pub unsafe fn free<S>(&self, s: *mut *mut c_void) -> Result<(), String> {
+        if s.is_null() {
+            return Err(format!("argument {} is NULL", self.arg));
+        }
+        if (*s).is_null() {
+            return Ok(()); // the standards: a NULL *FMUstate is ignored
+        }
+        self.get::<S>(*s)?;
+        let b = *s as *mut StateBox<S>;
+        (*b).magic = 0;
+        drop(Box::from_raw(b));
+        *s = std::ptr::null_mut();
+        Ok(())
+    }
+}
+
+/// Copies a serialized state into the importer's buffer of `size` bytes (`size_fn`: the
+/// function that tells the size needed).
+///
+/// # Safety
+/// A non-NULL `buf` must point to `size` writable bytes.
+pub unsafe fn copy_serialized(bytes: &[u8], buf: *mut u8, size: usize, size_fn: &str) -> Result<(), String> {
+    if buf.is_null() {
+        return Err("argument serializedState is NULL".to_string());
+    }
+    if size < bytes.len() {
+        return Err(format!("buffer of {size} bytes, the state needs {} ({size_fn})", bytes.len()));
+    }
+    std::ptr::copy_nonoverlapping(bytes.as_ptr(), buf, bytes.len());
+    Ok(())
+}
+
+/// An FMI 2.0 FMU state: the state, the [`CoreSnapshot`] and fmi2Terminated.
+#[derive(Clone)]
+pub(crate) struct Snapshot<M> {
+    state: State,
+    core: CoreSnapshot<M>,
+    terminated: bool,
+}
+
+// The serialized payload, field after field (format version 1): state, values, model,
+// start_time, time, last_successful_time, terminated, dirty.
+impl<M: Model> Serialize for Snapshot<M> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let c = &self.core;
+        (self.state, &c.values, &c.model, c.start_time, c.time, c.last_successful_time, self.terminated, c.dirty).serialize(s)
+    }
+}
+
+impl<'de, M: Model> Deserialize<'de> for Snapshot<M> {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let (state, values, model, start_time, time, last_successful_time, terminated, dirty) = Deserialize::deserialize(d)?;
+        let core = CoreSnapshot { values, model, start_time, time, last_successful_time, dirty };
+        Ok(Snapshot { state, core, terminated })
+    }
 }
 
 impl<M: Model> Snapshot<M> {
     fn take(inst: &Instance<M>) -> Self {
-        Snapshot {
-            state: inst.state,
-            values: inst.values.clone(),
-            model: inst.model.clone(),
-            start_time: inst.start_time,
-            time: inst.time,
-            last_successful_time: inst.last_successful_time,
-            terminated: inst.terminated,
-            dirty: inst.dirty,
-        }
+        Snapshot { state: inst.state, core: CoreSnapshot::take(&inst.core), terminated: inst.terminated }
     }
 
     fn restore(&self, inst: &mut Instance<M>) {
         inst.state = self.state;
-        inst.values = self.values.clone();
-        inst.model = self.model.clone();
-        inst.start_time = self.start_time;
-        inst.time = self.time;
-        inst.last_successful_time = self.last_successful_time;
+        self.core.restore(&mut inst.core);
         inst.terminated = self.terminated;
-        inst.dirty = self.dirty;
     }
 }
 
-/// Our snapshot behind `s`, checked to be one of this FMU's.
-unsafe fn state_box<'a, M: Model>(inst: &Instance<M>, s: fmi2FMUstate) -> Result<&'a mut StateBox<M>, String> {
-    if s.is_null() {
-        return Err("argument FMUstate is NULL".to_string());
-    }
-    let b = &mut *(s as *mut StateBox<M>);
-    if b.magic != BOX_MAGIC || b.guid_hash != inst.guid_hash {
-        return Err("FMUstate is not an FMU state of this FMU (or was freed)".to_string());
-    }
-    Ok(b)
-}
-
-fn new_box<M: Model>(inst: &Instance<M>, snap: Snapshot<M>) -> fmi2FMUstate {
-    Box::into_raw(Box::new(StateBox { magic: BOX_MAGIC, guid_hash: inst.guid_hash, snap })) as fmi2FMUstate
+/// This FMU's in-memory states.
+fn boxes<M: Model>(inst: &Instance<M>) -> StateBoxes {
+    StateBoxes { magic: BOX_MAGIC, hash: inst.guid_hash, arg: "FMUstate" }
 }
 
 /// The serialized form of any payload (version-independent; the FMI 3.0 layer frames its
@@ -149,7 +260,7 @@ fn serialize<M: Model>(guid_hash: u64, snap: &Snapshot<M>) -> Result<Vec<u8>, St
 /// The snapshot in `bytes`, or why it is refused.
 fn deserialize<M: Model>(inst: &Instance<M>, bytes: &[u8]) -> Result<Snapshot<M>, String> {
     let snap: Snapshot<M> = decode(&MAGIC, FORMAT_VERSION, inst.guid_hash, bytes)?;
-    if !values_fit(inst.md, &snap.values) || snap.state == State::StartAndEnd {
+    if !values_fit(inst.core.md, &snap.core.values) || snap.state == State::StartAndEnd {
         return Err("serialized FMU state refused: its values do not fit this FMU's variables".to_string());
     }
     Ok(snap)
@@ -162,13 +273,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) ->
         if s.is_null() {
             return Err("argument FMUstate is NULL".to_string());
         }
-        let snap = Snapshot::take(inst);
-        if (*s).is_null() {
-            *s = new_box(inst, snap);
-        } else {
-            // standard: a non-NULL *FMUstate is updated in place
-            state_box(inst, *s)?.snap = snap;
-        }
+        boxes(inst).put(s, Snapshot::take(inst))?;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -177,8 +282,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) ->
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
     guard::<M>(c, "fmi2SetFMUstate", state::SET_FMU_STATE, |inst| {
         inst.log.call(|| "fmi2SetFMUstate".to_string());
-        let b = state_box(inst, s)?;
-        b.snap.restore(inst);
+        boxes(inst).get::<Snapshot<M>>(s)?.restore(inst);
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -187,16 +291,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, s: fmi2FMUstate) -> fmi2
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
     guard::<M>(c, "fmi2FreeFMUstate", state::FREE_FMU_STATE, |inst| {
         inst.log.call(|| "fmi2FreeFMUstate".to_string());
-        if s.is_null() {
-            return Err("argument FMUstate is NULL".to_string());
-        }
-        if (*s).is_null() {
-            return Ok(fmi2Status::fmi2OK); // standard: NULL *FMUstate is ignored
-        }
-        let b = state_box(inst, *s)?;
-        b.magic = 0;
-        drop(Box::from_raw(b as *mut StateBox<M>));
-        *s = std::ptr::null_mut();
+        boxes(inst).free::<Snapshot<M>>(s)?;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -207,8 +302,8 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, s: fmi2FMUst
         if size.is_null() {
             return Err("argument size is NULL".to_string());
         }
-        let b = state_box(inst, s)?;
-        *size = serialize(inst.guid_hash, &b.snap)?.len();
+        let snap = boxes(inst).get::<Snapshot<M>>(s)?;
+        *size = serialize(inst.guid_hash, snap)?.len();
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -221,15 +316,9 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     size: usize,
 ) -> fmi2Status {
     guard::<M>(c, "fmi2SerializeFMUstate", state::SERIALIZE_FMU_STATE, |inst| {
-        let b = state_box(inst, s)?;
-        let bytes = serialize(inst.guid_hash, &b.snap)?;
-        if buf.is_null() {
-            return Err("argument serializedState is NULL".to_string());
-        }
-        if size < bytes.len() {
-            return Err(format!("buffer of {size} bytes, the state needs {} (fmi2SerializedFMUstateSize)", bytes.len()));
-        }
-        std::ptr::copy_nonoverlapping(bytes.as_ptr(), buf as *mut u8, bytes.len());
+        let snap = boxes(inst).get::<Snapshot<M>>(s)?;
+        let bytes = serialize(inst.guid_hash, snap)?;
+        copy_serialized(&bytes, buf as *mut u8, size, "fmi2SerializedFMUstateSize")?;
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -251,12 +340,7 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         }
         let bytes = slice(buf as *const u8, size, "serializedState")?;
         let snap = deserialize(inst, bytes)?;
-        if (*s).is_null() {
-            *s = new_box(inst, snap);
-        } else {
-            // re-use a previous state (as fmpy and the Reference FMUs do)
-            state_box(inst, *s)?.snap = snap;
-        }
+        boxes(inst).put(s, snap)?;
         Ok(fmi2Status::fmi2OK)
     })
 }

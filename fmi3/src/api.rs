@@ -179,13 +179,13 @@ pub unsafe fn enter_initialization_mode<M: Model>(
         if stop_time_defined && !(stop_time.is_finite() && stop_time >= start_time) {
             return Err(format!("stopTime = {stop_time} must be finite and >= startTime = {start_time}"));
         }
-        inst.start_time = start_time;
+        inst.core.start_time = start_time;
         inst.stop_time = stop_time_defined.then_some(stop_time);
-        inst.time = start_time;
-        inst.last_successful_time = start_time;
-        inst.sync_time();
+        inst.core.time = start_time;
+        inst.core.last_successful_time = start_time;
+        inst.core.sync_time();
         inst.state = State::InitializationMode;
-        inst.dirty = true;
+        inst.core.dirty = true;
         Ok(fmi3Status::fmi3OK)
     })
 }
@@ -195,12 +195,12 @@ pub unsafe fn enter_initialization_mode<M: Model>(
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi3Instance) -> fmi3Status {
     guard::<M>(c, "fmi3ExitInitializationMode", state::EXIT_INITIALIZATION_MODE, |inst| {
         inst.log.call(|| "fmi3ExitInitializationMode".to_string());
-        let t0 = inst.start_time;
-        inst.model.exit_initialization(&mut inst.values, t0, &mut inst.log)?;
-        inst.time = t0;
-        inst.last_successful_time = t0;
-        inst.dirty = false;
-        inst.sync_time();
+        let t0 = inst.core.start_time;
+        inst.core.model.exit_initialization(&mut inst.core.values, t0, &mut inst.log)?;
+        inst.core.time = t0;
+        inst.core.last_successful_time = t0;
+        inst.core.dirty = false;
+        inst.core.sync_time();
         inst.state = State::StepMode;
         Ok(fmi3Status::fmi3OK)
     })
@@ -303,14 +303,14 @@ unsafe fn set_values<M: Model, T: Copy>(
         let idx: Vec<usize> = ranges.into_iter().flatten().collect();
         let (s2, name) = (inst.state.fmi2_equivalent(), inst.state.name());
         for (j, (i, x)) in idx.iter().zip(vals).enumerate() {
-            let v = &inst.md.variables[*i];
+            let v = &inst.core.md.variables[*i];
             may_set_named(v, s2, name).map_err(|e| format!("values[{j}]: {e}"))?;
             check(inst, j, v, *x)?;
         }
         for (i, x) in idx.iter().zip(vals) {
-            write(&mut inst.values, *i, *x);
+            write(&mut inst.core.values, *i, *x);
         }
-        inst.dirty = true;
+        inst.core.dirty = true;
         Ok(fmi3Status::fmi3OK)
     })
 }
@@ -351,7 +351,7 @@ fn is_string(t: &Fmi3Type) -> bool {
 pub unsafe fn get_float64<M: Model>(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, values: *mut fmi3Float64, n: usize) -> fmi3Status {
     get_values::<M, _>(c, "fmi3GetFloat64", vr, nvr, values, n, is_float64, |inst, idx, out| {
         for (o, i) in out.iter_mut().zip(idx) {
-            *o = inst.values.real[*i];
+            *o = inst.core.values.real[*i];
         }
     })
 }
@@ -360,7 +360,7 @@ pub unsafe fn get_float64<M: Model>(c: fmi3Instance, vr: *const fmi3ValueReferen
 pub unsafe fn get_int32<M: Model>(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, values: *mut fmi3Int32, n: usize) -> fmi3Status {
     get_values::<M, _>(c, "fmi3GetInt32", vr, nvr, values, n, is_int32, |inst, idx, out| {
         for (o, i) in out.iter_mut().zip(idx) {
-            *o = inst.values.integer[*i];
+            *o = inst.core.values.integer[*i];
         }
     })
 }
@@ -369,7 +369,7 @@ pub unsafe fn get_int32<M: Model>(c: fmi3Instance, vr: *const fmi3ValueReference
 pub unsafe fn get_int64<M: Model>(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, values: *mut fmi3Int64, n: usize) -> fmi3Status {
     get_values::<M, _>(c, "fmi3GetInt64", vr, nvr, values, n, is_enumeration, |inst, idx, out| {
         for (o, i) in out.iter_mut().zip(idx) {
-            *o = inst.values.integer[*i] as i64;
+            *o = inst.core.values.integer[*i] as i64;
         }
     })
 }
@@ -378,7 +378,7 @@ pub unsafe fn get_int64<M: Model>(c: fmi3Instance, vr: *const fmi3ValueReference
 pub unsafe fn get_boolean<M: Model>(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, values: *mut fmi3Boolean, n: usize) -> fmi3Status {
     get_values::<M, _>(c, "fmi3GetBoolean", vr, nvr, values, n, is_boolean, |inst, idx, out| {
         for (o, i) in out.iter_mut().zip(idx) {
-            *o = inst.values.boolean[*i];
+            *o = inst.core.values.boolean[*i];
         }
     })
 }
@@ -387,8 +387,8 @@ pub unsafe fn get_boolean<M: Model>(c: fmi3Instance, vr: *const fmi3ValueReferen
 /// `fmi3Reset`/`fmi3FreeInstance`) of this instance.
 pub unsafe fn get_string<M: Model>(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, values: *mut fmi3String, n: usize) -> fmi3Status {
     get_values::<M, _>(c, "fmi3GetString", vr, nvr, values, n, is_string, |inst, idx, out| {
-        inst.strings = idx.iter().map(|i| cstring(&inst.values.string[*i])).collect();
-        for (o, s) in out.iter_mut().zip(&inst.strings) {
+        inst.core.strings = idx.iter().map(|i| cstring(&inst.core.values.string[*i])).collect();
+        for (o, s) in out.iter_mut().zip(&inst.core.strings) {
             *o = s.as_ptr();
         }
     })
@@ -449,11 +449,11 @@ pub unsafe fn set_int64<M: Model>(c: fmi3Instance, vr: *const fmi3ValueReference
         |inst, j, v, x| {
             // the items: a choice's (an Integer in FMI 2.0), or the declared Enumeration type's
             let i = v.value_reference;
-            let (type_name, items): (String, Vec<(String, i32)>) = match (&v.ty, inst.md.choices.iter().find(|c| c.value_reference == i)) {
+            let (type_name, items): (String, Vec<(String, i32)>) = match (&v.ty, inst.core.md.choices.iter().find(|c| c.value_reference == i)) {
                 (_, Some(c)) => (format!("{}Type", v.name), c.items.iter().map(|(n, val, _)| (n.clone(), *val)).collect()),
                 (Type::Enumeration { declared_type, .. }, None) => (
                     declared_type.to_string(),
-                    inst.md.enum_types.iter().find(|e| e.name == *declared_type).map(|e| e.items.iter().map(|(n, val, _)| (n.to_string(), *val)).collect()).unwrap_or_default(),
+                    inst.core.md.enum_types.iter().find(|e| e.name == *declared_type).map(|e| e.items.iter().map(|(n, val, _)| (n.to_string(), *val)).collect()).unwrap_or_default(),
                 ),
                 _ => return Ok(()),
             };
@@ -571,23 +571,23 @@ pub unsafe fn do_step<M: Model>(
         *event_handling_needed = false;
         *terminate_simulation = inst.terminate_simulation;
         *early_return = false;
-        *last_successful_time = inst.time;
+        *last_successful_time = inst.core.time;
         if inst.terminate_simulation {
             return Err(format!(
                 "an earlier fmi3DoStep returned terminateSimulation = true at t = {}: the simulation cannot \
                  continue (its logStatusDiscard message says why; fmi3Reset, or fmi3SetFMUState to an earlier state)",
-                inst.time
+                inst.core.time
             ));
         }
         if !(h > 0.0 && h.is_finite()) {
             return Err(format!("communicationStepSize = {h} must be positive and finite"));
         }
-        let tol = COMMUNICATION_POINT_RTOL * (1.0 + inst.time.abs());
-        if !current.is_finite() || (current - inst.time).abs() > tol {
+        let tol = COMMUNICATION_POINT_RTOL * (1.0 + inst.core.time.abs());
+        if !current.is_finite() || (current - inst.core.time).abs() > tol {
             return Err(format!(
                 "currentCommunicationPoint = {current:.17} but the last communication point is {:.17}: \
                  steps must follow each other",
-                inst.time
+                inst.core.time
             ));
         }
         if let Some(stop) = inst.stop_time {
@@ -597,12 +597,12 @@ pub unsafe fn do_step<M: Model>(
                 ));
             }
         }
-        let reals_before = inst.values.real.clone();
-        let outcome = inst.model.do_step(&mut inst.values, current, h, &mut inst.log);
+        let reals_before = inst.core.values.real.clone();
+        let outcome = inst.core.model.do_step(&mut inst.core.values, current, h, &mut inst.log);
         let outcome = match outcome {
             StepOutcome::Ok | StepOutcome::Warning => match non_finite_output(inst) {
                 Some(name) => {
-                    inst.values.real = reals_before;
+                    inst.core.values.real = reals_before;
                     StepOutcome::Terminate(format!(
                         "the model produced a non-finite output \"{name}\" (the outputs keep their values of t = {current})"
                     ))
@@ -613,17 +613,17 @@ pub unsafe fn do_step<M: Model>(
         };
         match outcome {
             StepOutcome::Ok | StepOutcome::Warning => {
-                inst.time = current + h;
-                inst.last_successful_time = inst.time;
-                inst.sync_time();
-                *last_successful_time = inst.time;
+                inst.core.time = current + h;
+                inst.core.last_successful_time = inst.core.time;
+                inst.core.sync_time();
+                *last_successful_time = inst.core.time;
                 Ok(if outcome == StepOutcome::Ok { fmi3Status::fmi3OK } else { fmi3Status::fmi3Warning })
             }
             StepOutcome::Discard(why) => {
                 inst.log.discard(&format!(
                     "fmi3DoStep: step from t = {current} by h = {h} discarded: {why} (the FMU is at t = {} as \
                      before the call: retry, e.g. with a shorter step)",
-                    inst.time
+                    inst.core.time
                 ));
                 Ok(fmi3Status::fmi3Discard)
             }
@@ -631,7 +631,7 @@ pub unsafe fn do_step<M: Model>(
                 inst.log.discard(&format!(
                     "fmi3DoStep: step from t = {current} by h = {h} not taken and the simulation cannot continue \
                      (terminateSimulation = true, lastSuccessfulTime = {}): {why}",
-                    inst.time
+                    inst.core.time
                 ));
                 inst.terminate_simulation = true;
                 *terminate_simulation = true;
@@ -645,10 +645,10 @@ pub unsafe fn do_step<M: Model>(
 
 /// The name of the first Real output that is NaN or infinite, if any.
 fn non_finite_output<M: Model>(inst: &Instance<M>) -> Option<&'static str> {
-    inst.md.variables.iter().enumerate().find_map(|(i, v)| {
+    inst.core.md.variables.iter().enumerate().find_map(|(i, v)| {
         (v.causality == Causality::Output
             && matches!(v.ty, Type::Real { .. })
-            && !inst.values.real[i].is_finite())
+            && !inst.core.values.real[i].is_finite())
         .then_some(v.name.as_str())
     })
 }

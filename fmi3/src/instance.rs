@@ -5,11 +5,8 @@ use crate::ffi::{fmi3Instance, fmi3Status};
 use crate::layout::Layout;
 use crate::logging::Logger;
 use crate::state::{Mask, State};
-use fmi2::access;
-use fmi2::instance::panic_message;
-use fmi2::{Model, Values};
-use model_description::{BaseType, Causality, ModelDescription};
-use std::ffi::CString;
+use fmi2::instance::{panic_message, Core};
+use fmi2::Model;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// First word of every live instance ("fmi3INST"): a cheap guard against a pointer that is not
@@ -20,89 +17,51 @@ pub(crate) const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"fmi3INST");
 #[repr(C)]
 pub struct Instance<M: Model> {
     magic: u64,
-    pub(crate) md: &'static ModelDescription,
     pub(crate) layout: &'static Layout,
     pub(crate) log: Logger,
     pub(crate) state: State,
-    pub(crate) values: Values,
-    pub(crate) model: M,
-    pub(crate) start_time: f64,
+    /// Values, model, times, strings: the part shared with the fmi2 layer ([`fmi2::instance::Core`]).
+    pub(crate) core: Core<M>,
     /// `stopTime` of fmi3EnterInitializationMode, if defined: no step may go past it.
     pub(crate) stop_time: Option<f64>,
-    /// The current communication point.
-    pub(crate) time: f64,
-    pub(crate) last_successful_time: f64,
     /// A step ended with [`fmi2::StepOutcome::Terminate`]: `terminateSimulation` was returned
     /// true and no step goes on. Cleared by fmi3Reset; saved with the FMU state.
     pub(crate) terminate_simulation: bool,
     /// Terminated was entered by an fmi3Error (the values are for debugging only).
     pub(crate) failed: bool,
-    /// Parameters/inputs changed since the last `Model::calculate`.
-    pub(crate) dirty: bool,
     /// `earlyReturnAllowed` of the instantiation.
     pub(crate) early_return_allowed: bool,
-    /// The strings last returned by fmi3GetString, alive until its next call.
-    pub(crate) strings: Vec<CString>,
 }
 
 impl<M: Model> Instance<M> {
     pub(crate) fn new(log: Logger, layout: &'static Layout, early_return_allowed: bool) -> Self {
-        let md = M::description();
-        let values = access::start_values(md);
-        let model = M::new(&values);
-        let mut inst = Instance {
+        Instance {
             magic: INSTANCE_MAGIC,
-            md,
             layout,
             log,
             state: State::Instantiated,
-            values,
-            model,
-            start_time: 0.0,
+            core: Core::new(),
             stop_time: None,
-            time: 0.0,
-            last_successful_time: 0.0,
             terminate_simulation: false,
             failed: false,
-            dirty: true,
             early_return_allowed,
-            strings: Vec::new(),
-        };
-        inst.sync_time();
-        inst
+        }
     }
 
     /// Back to Instantiated with start values and a fresh model (fmi3Reset).
     pub(crate) fn reset(&mut self) {
-        self.values = access::start_values(self.md);
-        self.model = M::new(&self.values);
         self.state = State::Instantiated;
-        self.start_time = 0.0;
         self.stop_time = None;
-        self.time = 0.0;
-        self.last_successful_time = 0.0;
         self.terminate_simulation = false;
         self.failed = false;
-        self.dirty = true;
-        self.strings.clear();
-        self.sync_time();
-    }
-
-    /// Writes the current time into the independent variable, if any.
-    pub(crate) fn sync_time(&mut self) {
-        for (i, v) in self.md.variables.iter().enumerate() {
-            if v.causality == Causality::Independent && v.base_type() == BaseType::Real {
-                self.values.real[i] = self.time;
-            }
-        }
+        self.core.reset();
     }
 
     /// Lets the model compute calculated values before a read in initialization mode, if
     /// anything changed since.
     pub(crate) fn refresh(&mut self) -> Result<(), String> {
-        if self.state == State::InitializationMode && self.dirty {
-            self.model.calculate(&mut self.values, &mut self.log)?;
-            self.dirty = false;
+        if self.state == State::InitializationMode {
+            self.core.refresh(&mut self.log)?;
         }
         Ok(())
     }
