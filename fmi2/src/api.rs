@@ -11,7 +11,7 @@
 
 use crate::access::{lookup, may_set};
 use crate::ffi::*;
-use crate::instance::{fnv1a, guard, instance, panic_message, retire, slice, slice_mut, Instance};
+use crate::instance::{c_strings, fnv1a, guard, instance, panic_message, retire, slice, slice_mut, Instance};
 use crate::logging::{cstring, log_without_instance, Logger};
 use crate::model::{Model, Severity, StepOutcome};
 use crate::state::{self, State};
@@ -133,14 +133,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     categories: *const fmi2String,
 ) -> fmi2Status {
     guard::<M>(c, "fmi2SetDebugLogging", state::SET_DEBUG_LOGGING, |inst| {
-        let ptrs = slice(categories, n, "categories")?;
-        let mut names = Vec::with_capacity(n);
-        for (i, p) in ptrs.iter().enumerate() {
-            if p.is_null() {
-                return Err(format!("categories[{i}] is NULL"));
-            }
-            names.push(CStr::from_ptr(*p).to_string_lossy().into_owned());
-        }
+        let names = c_strings(categories, n, "categories")?;
         inst.log.set_debug_logging(logging_on != fmi2False, &names)?;
         inst.log.call(|| format!("fmi2SetDebugLogging(loggingOn={logging_on}, categories={names:?})"));
         Ok(fmi2Status::fmi2OK)

@@ -9,7 +9,8 @@ use crate::model::{Log, Model, Values};
 use crate::state::{Mask, State};
 use model_description::{BaseType, Causality, ModelDescription};
 use std::any::Any;
-use std::ffi::CString;
+use std::ffi::{CStr, CString};
+use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// First word of every live instance ("fmi2INST"): a cheap guard against a
@@ -255,6 +256,24 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mu
     } else {
         Ok(std::slice::from_raw_parts_mut(p, n))
     }
+}
+
+/// The `n` strings of a C array of C strings (e.g. the category names of SetDebugLogging),
+/// read lossily; a NULL array is refused unless `n == 0`, a NULL element always
+/// ("`what`[i] is NULL").
+///
+/// # Safety
+/// A non-NULL `p` must point to `n` pointers, each NULL or to a NUL-terminated string.
+pub unsafe fn c_strings(p: *const *const c_char, n: usize, what: &str) -> Result<Vec<String>, String> {
+    let ptrs = slice(p, n, what)?;
+    let mut names = Vec::with_capacity(n);
+    for (i, p) in ptrs.iter().enumerate() {
+        if p.is_null() {
+            return Err(format!("{what}[{i}] is NULL"));
+        }
+        names.push(CStr::from_ptr(*p).to_string_lossy().into_owned());
+    }
+    Ok(names)
 }
 
 /// 64-bit FNV-1a: a stable hash (same in every process and Rust version) for

@@ -7,6 +7,7 @@
 //! (our memory is never corrupted: a panic is caught before it unwinds out).
 
 use serde::{Deserialize, Serialize};
+use std::marker::PhantomData;
 
 /// One state of the co-simulation state machine. `StartAndEnd` has no
 /// instance; `StepInProgress`/`StepCanceled` are never reached (no
@@ -73,22 +74,59 @@ impl State {
     }
 }
 
-/// A set of states (bit mask): where a function may be called.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Mask(
-    /// The [`State::bit`]s of the states in the set.
-    pub u16,
-);
+/// A state of an FMI state machine, for [`Mask`]: its bit, its name, and every state in the
+/// standard's order. The FMI 2.0 [`State`] and the FMI 3.0 one (crate `fmi3`) implement it.
+pub trait MachineState: Copy + 'static {
+    /// All states, in the order of the standard's table.
+    const ALL: &'static [Self];
+    /// The state's bit in a [`Mask`].
+    fn bit(self) -> u16;
+    /// The standard's name of the state.
+    fn name(self) -> &'static str;
+}
 
-impl Mask {
-    /// Whether `s` is in the set.
-    pub fn contains(self, s: State) -> bool {
-        self.0 & s.bit() != 0
+impl MachineState for State {
+    const ALL: &'static [State] = &ALL_STATES;
+    fn bit(self) -> u16 {
+        State::bit(self)
+    }
+    fn name(self) -> &'static str {
+        State::name(self)
+    }
+}
+
+/// A set of states of the state machine `S` (bit mask): where a function may be called.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Mask<S = State> {
+    bits: u16,
+    states: PhantomData<S>,
+}
+
+impl<S: MachineState> Mask<S> {
+    /// The set of the states whose [`MachineState::bit`]s are `bits`.
+    pub const fn from_bits(bits: u16) -> Self {
+        Mask { bits, states: PhantomData }
     }
 
-    /// The names of the states in the mask, e.g. "StepComplete, StepFailed".
+    /// The [`MachineState::bit`]s of the states in the set.
+    pub const fn bits(self) -> u16 {
+        self.bits
+    }
+
+    /// This set and the states of `other`.
+    pub const fn union(self, other: Self) -> Self {
+        Self::from_bits(self.bits | other.bits)
+    }
+
+    /// Whether `s` is in the set.
+    pub fn contains(self, s: S) -> bool {
+        self.bits & s.bit() != 0
+    }
+
+    /// The names of the states in the mask, in the standard's order, e.g.
+    /// "StepComplete, StepFailed".
     pub fn names(self) -> String {
-        let v: Vec<&str> = ALL_STATES.iter().filter(|s| self.contains(**s)).map(|s| s.name()).collect();
+        let v: Vec<&str> = S::ALL.iter().filter(|s| self.contains(**s)).map(|s| s.name()).collect();
         if v.is_empty() {
             "no state".to_string()
         } else {
@@ -104,7 +142,7 @@ const fn m(states: &[State]) -> Mask {
         bits |= states[i] as u16;
         i += 1;
     }
-    Mask(bits)
+    Mask::from_bits(bits)
 }
 
 use State::*;
@@ -122,7 +160,7 @@ const GET_LIKE: Mask = m(&[InitializationMode, StepComplete, StepFailed, StepCan
 pub const SET_DEBUG_LOGGING: Mask = ALIVE;
 /// Where `fmi2FreeInstance` may be called; our deviation: FREE_LIKE plus Fatal (see the
 /// module doc).
-pub const FREE_INSTANCE: Mask = Mask(FREE_LIKE.0 | Fatal as u16);
+pub const FREE_INSTANCE: Mask = FREE_LIKE.union(m(&[Fatal]));
 /// Where `fmi2SetupExperiment` may be called.
 pub const SETUP_EXPERIMENT: Mask = m(&[Instantiated]);
 /// Where `fmi2EnterInitializationMode` may be called.
@@ -170,7 +208,7 @@ mod tests {
     #[test]
     fn names_list_the_states_in_table_order() {
         assert_eq!(TERMINATE.names(), "StepComplete, StepFailed");
-        assert_eq!(Mask(0).names(), "no state");
+        assert_eq!(m(&[]).names(), "no state");
         assert!(FREE_INSTANCE.contains(Fatal) && !RESET.contains(Fatal));
         assert!(!DO_STEP.contains(StepFailed));
     }

@@ -15,7 +15,7 @@ use crate::logging::{log_without_instance, Logger};
 use model_description::Fmi3Type;
 use crate::state::{self, Mask, State};
 use fmi2::access::may_set_named;
-use fmi2::instance::{panic_message, slice, slice_mut};
+use fmi2::instance::{c_strings, panic_message, slice, slice_mut};
 use fmi2::logging::cstring;
 use fmi2::{Model, StepOutcome, Values};
 use model_description::{Causality, Type, Variable};
@@ -142,14 +142,7 @@ pub unsafe fn set_debug_logging<M: Model>(
     categories: *const fmi3String,
 ) -> fmi3Status {
     guard::<M>(c, "fmi3SetDebugLogging", state::SET_DEBUG_LOGGING, |inst| {
-        let ptrs = slice(categories, n, "categories")?;
-        let mut names = Vec::with_capacity(n);
-        for (i, p) in ptrs.iter().enumerate() {
-            if p.is_null() {
-                return Err(format!("categories[{i}] is NULL"));
-            }
-            names.push(CStr::from_ptr(*p).to_string_lossy().into_owned());
-        }
+        let names = c_strings(categories, n, "categories")?;
         inst.log.categories.set_debug_logging(logging_on, &names)?;
         inst.log.call(|| format!("fmi3SetDebugLogging(loggingOn={logging_on}, categories={names:?})"));
         Ok(fmi3Status::fmi3OK)

@@ -13,6 +13,7 @@
 //! the instance remembers that Terminated was entered by an error, for its messages.
 //! `fmi3FreeInstance` is accepted in Fatal too (never reached: refusing would only leak).
 
+use fmi2::state::MachineState;
 use serde::{Deserialize, Serialize};
 
 /// One state of the FMI 3.0 co-simulation state machine.
@@ -92,29 +93,19 @@ impl State {
     }
 }
 
-/// A set of states (bit mask): where a function may be called.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Mask(
-    /// The [`State::bit`]s of the states in the set.
-    pub u16,
-);
-
-impl Mask {
-    /// Whether `s` is in the set.
-    pub fn contains(self, s: State) -> bool {
-        self.0 & s.bit() != 0
+impl MachineState for State {
+    const ALL: &'static [State] = &ALL_STATES;
+    fn bit(self) -> u16 {
+        State::bit(self)
     }
-
-    /// The names of the states in the mask, e.g. "StepMode, Terminated".
-    pub fn names(self) -> String {
-        let v: Vec<&str> = ALL_STATES.iter().filter(|s| self.contains(**s)).map(|s| s.name()).collect();
-        if v.is_empty() {
-            "no state".to_string()
-        } else {
-            v.join(", ")
-        }
+    fn name(self) -> &'static str {
+        State::name(self)
     }
 }
+
+/// A set of FMI 3.0 states (bit mask, [`fmi2::state::Mask`] over this machine): where a
+/// function may be called.
+pub type Mask = fmi2::state::Mask<State>;
 
 const fn m(states: &[State]) -> Mask {
     let mut bits = 0u16;
@@ -123,7 +114,7 @@ const fn m(states: &[State]) -> Mask {
         bits |= states[i] as u16;
         i += 1;
     }
-    Mask(bits)
+    Mask::from_bits(bits)
 }
 
 use State::*;
@@ -137,7 +128,7 @@ const SETTABLE: Mask = m(&[
 /// Where `fmi3SetDebugLogging` may be called.
 pub const SET_DEBUG_LOGGING: Mask = SETTABLE;
 /// Where `fmi3FreeInstance` may be called (Fatal included, see the module doc).
-pub const FREE_INSTANCE: Mask = Mask(SETTABLE.0 | Fatal as u16);
+pub const FREE_INSTANCE: Mask = SETTABLE.union(m(&[Fatal]));
 /// Where `fmi3EnterInitializationMode` may be called.
 pub const ENTER_INITIALIZATION_MODE: Mask = m(&[Instantiated]);
 /// Where `fmi3ExitInitializationMode` may be called.
@@ -181,7 +172,7 @@ pub const GET_OUTPUT_DERIVATIVES: Mask = m(&[StepMode, Terminated]);
 /// Where `fmi3DoStep` may be called.
 pub const DO_STEP: Mask = m(&[StepMode]);
 /// The Model Exchange and Scheduled Execution functions: no state of a Co-Simulation instance.
-pub const OTHER_INTERFACE: Mask = Mask(0);
+pub const OTHER_INTERFACE: Mask = Mask::from_bits(0);
 
 #[cfg(test)]
 mod tests {
