@@ -15,7 +15,7 @@ use crate::instance::{c_strings, fnv1a, guard, instance, panic_message, retire, 
 use crate::logging::{cstring, log_without_instance, Logger};
 use crate::model::{Model, Severity, StepOutcome};
 use crate::state::{self, State};
-use model_description::{BaseType, Causality, Type, Variable};
+use model_description::{BaseType, Type, Variable};
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_int};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -160,10 +160,7 @@ pub unsafe fn setup_experiment<M: Model>(
             return Err(format!("startTime = {start_time} is not finite"));
         }
         // nothing depends on the stop time (importers often leave it undefined)
-        inst.core.start_time = start_time;
-        inst.core.time = start_time;
-        inst.core.last_successful_time = start_time;
-        inst.core.sync_time();
+        inst.core.start_at(start_time);
         Ok(fmi2Status::fmi2OK)
     })
 }
@@ -183,12 +180,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2ExitInitializationMode", state::EXIT_INITIALIZATION_MODE, |inst| {
         inst.log.call(|| "fmi2ExitInitializationMode".to_string());
-        let t0 = inst.core.start_time;
-        inst.core.model.exit_initialization(&mut inst.core.values, t0, &mut inst.log)?;
-        inst.core.time = t0;
-        inst.core.last_successful_time = t0;
-        inst.core.dirty = false;
-        inst.core.sync_time();
+        inst.core.exit_initialization(&mut inst.log)?;
         inst.state = State::StepComplete;
         Ok(fmi2Status::fmi2OK)
     })
@@ -427,38 +419,11 @@ pub unsafe fn do_step<M: Model>(
                  noSetFMUStatePriorToCurrentPoint={no_set_prior})"
             )
         });
-        if !(h > 0.0 && h.is_finite()) {
-            return Err(format!("communicationStepSize = {h} must be positive and finite"));
-        }
-        let tol = COMMUNICATION_POINT_RTOL * (1.0 + inst.core.time.abs());
-        if !current.is_finite() || (current - inst.core.time).abs() > tol {
-            return Err(format!(
-                "currentCommunicationPoint = {current:.17} but the last communication point is {:.17}: \
-                 steps must follow each other",
-                inst.core.time
-            ));
-        }
-        // the Real values before the step: a step whose outputs come out non-finite is
-        // discarded with them restored, so a master never reads a NaN
-        let reals_before = inst.core.values.real.clone();
-        let outcome = inst.core.model.do_step(&mut inst.core.values, current, h, &mut inst.log);
-        let outcome = match outcome {
-            StepOutcome::Ok | StepOutcome::Warning => match non_finite_output(inst) {
-                Some(name) => {
-                    inst.core.values.real = reals_before;
-                    StepOutcome::Terminate(format!(
-                        "the model produced a non-finite output \"{name}\" (the outputs keep their values of t = {current})"
-                    ))
-                }
-                None => outcome,
-            },
-            other => other,
-        };
+        inst.core.check_step(current, h)?;
+        let outcome = inst.core.step(current, h, &mut inst.log);
         match outcome {
             StepOutcome::Ok | StepOutcome::Warning => {
-                inst.core.time = current + h;
-                inst.core.last_successful_time = inst.core.time;
-                inst.core.sync_time();
+                inst.core.advance(current + h);
                 Ok(if outcome == StepOutcome::Ok { fmi2Status::fmi2OK } else { fmi2Status::fmi2Warning })
             }
             StepOutcome::Discard(why) => {
@@ -480,14 +445,6 @@ pub unsafe fn do_step<M: Model>(
             }
             StepOutcome::Error(why) => Err(format!("step from t = {current} by h = {h} failed: {why}")),
         }
-    })
-}
-
-/// The name of the first Real output that is NaN or infinite, if any.
-fn non_finite_output<M: Model>(inst: &Instance<M>) -> Option<&'static str> {
-    inst.core.md.variables.iter().enumerate().find_map(|(i, v)| {
-        (v.causality == Causality::Output && v.base_type() == BaseType::Real && !inst.core.values.real[i].is_finite())
-            .then_some(v.name.as_str())
     })
 }
 

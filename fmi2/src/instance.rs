@@ -5,7 +5,7 @@
 use crate::access;
 use crate::ffi::{fmi2Component, fmi2Status};
 use crate::logging::Logger;
-use crate::model::{Log, Model, Values};
+use crate::model::{Log, Model, StepOutcome, Values};
 use crate::state::{Mask, State};
 use model_description::{BaseType, Causality, ModelDescription};
 use std::any::Any;
@@ -78,6 +78,80 @@ impl<M: Model> Core<M> {
                 self.values.real[i] = self.time;
             }
         }
+    }
+
+    /// The experiment starts at `t0` (finite, checked by the caller): start time, current
+    /// communication point and last successful time.
+    pub fn start_at(&mut self, t0: f64) {
+        self.start_time = t0;
+        self.time = t0;
+        self.last_successful_time = t0;
+        self.sync_time();
+    }
+
+    /// [`Model::exit_initialization`] at the start time; the instance then steps from there.
+    pub fn exit_initialization(&mut self, log: &mut dyn Log) -> Result<(), String> {
+        let t0 = self.start_time;
+        self.model.exit_initialization(&mut self.values, t0, log)?;
+        self.time = t0;
+        self.last_successful_time = t0;
+        self.dirty = false;
+        self.sync_time();
+        Ok(())
+    }
+
+    /// Checks a step's arguments: `h` positive and finite, `current` the last communication
+    /// point (within [`crate::api::COMMUNICATION_POINT_RTOL`]).
+    pub fn check_step(&self, current: f64, h: f64) -> Result<(), String> {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(format!("communicationStepSize = {h} must be positive and finite"));
+        }
+        let tol = crate::api::COMMUNICATION_POINT_RTOL * (1.0 + self.time.abs());
+        if !current.is_finite() || (current - self.time).abs() > tol {
+            return Err(format!(
+                "currentCommunicationPoint = {current:.17} but the last communication point is {:.17}: \
+                 steps must follow each other",
+                self.time
+            ));
+        }
+        Ok(())
+    }
+
+    /// The model's step from `current` by `h` (time is not advanced: see [`Core::advance`]).
+    /// A done step whose Real outputs come out non-finite is turned into
+    /// [`StepOutcome::Terminate`] with the Real values as before the step, so a master never
+    /// reads a NaN.
+    pub fn step(&mut self, current: f64, h: f64, log: &mut dyn Log) -> StepOutcome {
+        let reals_before = self.values.real.clone();
+        let outcome = self.model.do_step(&mut self.values, current, h, log);
+        match outcome {
+            StepOutcome::Ok | StepOutcome::Warning => match self.non_finite_output() {
+                Some(name) => {
+                    self.values.real = reals_before;
+                    StepOutcome::Terminate(format!(
+                        "the model produced a non-finite output \"{name}\" (the outputs keep their values of t = {current})"
+                    ))
+                }
+                None => outcome,
+            },
+            other => other,
+        }
+    }
+
+    /// A step to `t` was taken: the new communication point and last successful time.
+    pub fn advance(&mut self, t: f64) {
+        self.time = t;
+        self.last_successful_time = t;
+        self.sync_time();
+    }
+
+    /// The name of the first Real output that is NaN or infinite, if any.
+    fn non_finite_output(&self) -> Option<&'static str> {
+        let md = self.md;
+        md.variables.iter().enumerate().find_map(|(i, v)| {
+            (v.causality == Causality::Output && v.base_type() == BaseType::Real && !self.values.real[i].is_finite())
+                .then_some(v.name.as_str())
+        })
     }
 
     /// Lets the model compute calculated values, if anything changed since (before a read in

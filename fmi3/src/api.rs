@@ -18,7 +18,7 @@ use fmi2::access::may_set_named;
 use fmi2::instance::{c_strings, panic_message, slice, slice_mut};
 use fmi2::logging::cstring;
 use fmi2::{Model, StepOutcome, Values};
-use model_description::{Causality, Type, Variable};
+use model_description::{Type, Variable};
 use std::ffi::CStr;
 use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -172,11 +172,8 @@ pub unsafe fn enter_initialization_mode<M: Model>(
         if stop_time_defined && !(stop_time.is_finite() && stop_time >= start_time) {
             return Err(format!("stopTime = {stop_time} must be finite and >= startTime = {start_time}"));
         }
-        inst.core.start_time = start_time;
+        inst.core.start_at(start_time);
         inst.stop_time = stop_time_defined.then_some(stop_time);
-        inst.core.time = start_time;
-        inst.core.last_successful_time = start_time;
-        inst.core.sync_time();
         inst.state = State::InitializationMode;
         inst.core.dirty = true;
         Ok(fmi3Status::fmi3OK)
@@ -188,12 +185,7 @@ pub unsafe fn enter_initialization_mode<M: Model>(
 pub unsafe fn exit_initialization_mode<M: Model>(c: fmi3Instance) -> fmi3Status {
     guard::<M>(c, "fmi3ExitInitializationMode", state::EXIT_INITIALIZATION_MODE, |inst| {
         inst.log.call(|| "fmi3ExitInitializationMode".to_string());
-        let t0 = inst.core.start_time;
-        inst.core.model.exit_initialization(&mut inst.core.values, t0, &mut inst.log)?;
-        inst.core.time = t0;
-        inst.core.last_successful_time = t0;
-        inst.core.dirty = false;
-        inst.core.sync_time();
+        inst.core.exit_initialization(&mut inst.log)?;
         inst.state = State::StepMode;
         Ok(fmi3Status::fmi3OK)
     })
@@ -572,17 +564,7 @@ pub unsafe fn do_step<M: Model>(
                 inst.core.time
             ));
         }
-        if !(h > 0.0 && h.is_finite()) {
-            return Err(format!("communicationStepSize = {h} must be positive and finite"));
-        }
-        let tol = COMMUNICATION_POINT_RTOL * (1.0 + inst.core.time.abs());
-        if !current.is_finite() || (current - inst.core.time).abs() > tol {
-            return Err(format!(
-                "currentCommunicationPoint = {current:.17} but the last communication point is {:.17}: \
-                 steps must follow each other",
-                inst.core.time
-            ));
-        }
+        inst.core.check_step(current, h)?;
         if let Some(stop) = inst.stop_time {
             if current + h > stop + 1e-9 * (1.0 + stop.abs()) {
                 return Err(format!(
@@ -590,25 +572,10 @@ pub unsafe fn do_step<M: Model>(
                 ));
             }
         }
-        let reals_before = inst.core.values.real.clone();
-        let outcome = inst.core.model.do_step(&mut inst.core.values, current, h, &mut inst.log);
-        let outcome = match outcome {
-            StepOutcome::Ok | StepOutcome::Warning => match non_finite_output(inst) {
-                Some(name) => {
-                    inst.core.values.real = reals_before;
-                    StepOutcome::Terminate(format!(
-                        "the model produced a non-finite output \"{name}\" (the outputs keep their values of t = {current})"
-                    ))
-                }
-                None => outcome,
-            },
-            other => other,
-        };
+        let outcome = inst.core.step(current, h, &mut inst.log);
         match outcome {
             StepOutcome::Ok | StepOutcome::Warning => {
-                inst.core.time = current + h;
-                inst.core.last_successful_time = inst.core.time;
-                inst.core.sync_time();
+                inst.core.advance(current + h);
                 *last_successful_time = inst.core.time;
                 Ok(if outcome == StepOutcome::Ok { fmi3Status::fmi3OK } else { fmi3Status::fmi3Warning })
             }
@@ -636,12 +603,3 @@ pub unsafe fn do_step<M: Model>(
     })
 }
 
-/// The name of the first Real output that is NaN or infinite, if any.
-fn non_finite_output<M: Model>(inst: &Instance<M>) -> Option<&'static str> {
-    inst.core.md.variables.iter().enumerate().find_map(|(i, v)| {
-        (v.causality == Causality::Output
-            && matches!(v.ty, Type::Real { .. })
-            && !inst.core.values.real[i].is_finite())
-        .then_some(v.name.as_str())
-    })
-}
