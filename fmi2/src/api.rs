@@ -12,7 +12,7 @@
 use crate::access::{lookup, may_set};
 use crate::ffi::*;
 use crate::instance::{c_strings, fnv1a, guard, instance, panic_message, retire, slice, slice_mut, Instance};
-use crate::logging::{cstring, log_without_instance, Logger};
+use crate::logging::{cstring, log_without_instance, Emit, Logger};
 use crate::model::{Model, Severity, StepOutcome};
 use crate::state::{self, State};
 use model_description::{BaseType, Type, Variable};

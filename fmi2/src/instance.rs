@@ -4,7 +4,7 @@
 
 use crate::access;
 use crate::ffi::{fmi2Component, fmi2Status};
-use crate::logging::Logger;
+use crate::logging::{Emit, Logger};
 use crate::model::{Log, Model, StepOutcome, Values};
 use crate::state::{Mask, State};
 use model_description::{BaseType, Causality, ModelDescription};

@@ -161,6 +161,43 @@ impl Categories {
     }
 }
 
+/// What both layers' loggers do over their own [`Emit::emit`] (which maps a severity to the
+/// version's status, and applies the version's logging rule): a message in each status
+/// category, and `logCalls` lines formatted only when they are passed on.
+pub trait Emit {
+    /// Passes `message` to the importer's callback if the version's rule and the switches say so.
+    fn emit(&mut self, severity: Severity, category: &str, message: &str);
+
+    /// Whether `logCalls` lines are passed on.
+    fn calls_on(&self) -> bool;
+
+    /// A message with the Error status in `logStatusError`.
+    fn error(&mut self, message: &str) {
+        self.emit(Severity::Error, LOG_STATUS_ERROR, message);
+    }
+
+    /// A message with the Warning status in `logStatusWarning`.
+    fn warning(&mut self, message: &str) {
+        self.emit(Severity::Warning, LOG_STATUS_WARNING, message);
+    }
+
+    /// A message with the Discard status in `logStatusDiscard`.
+    fn discard(&mut self, message: &str) {
+        self.emit(Severity::Discard, LOG_STATUS_DISCARD, message);
+    }
+
+    /// A `logCalls` line, formatted only when that category is passed on.
+    fn call(&mut self, f: impl FnOnce() -> String)
+    where
+        Self: Sized,
+    {
+        if self.calls_on() {
+            let m = f();
+            self.emit(Severity::Ok, LOG_CALLS, &m);
+        }
+    }
+}
+
 /// The logging half of an instance: callback, environment, own name copy and
 /// the per-category switches. Implements the models' [`Log`].
 pub struct Logger {
@@ -202,9 +239,11 @@ impl Logger {
     pub fn set_debug_logging(&mut self, on: bool, categories: &[String]) -> Result<(), String> {
         self.categories.set_debug_logging(on, categories)
     }
+}
 
+impl Emit for Logger {
     /// Passes `message` to the callback if its category is on.
-    pub fn emit(&mut self, severity: Severity, category: &str, message: &str) {
+    fn emit(&mut self, severity: Severity, category: &str, message: &str) {
         if !self.enabled(severity, category) {
             return;
         }
@@ -217,27 +256,8 @@ impl Logger {
         }
     }
 
-    /// A message with status fmi2Error in `logStatusError`.
-    pub fn error(&mut self, message: &str) {
-        self.emit(Severity::Error, LOG_STATUS_ERROR, message);
-    }
-
-    /// A message with status fmi2Warning in `logStatusWarning`.
-    pub fn warning(&mut self, message: &str) {
-        self.emit(Severity::Warning, LOG_STATUS_WARNING, message);
-    }
-
-    /// A message with status fmi2Discard in `logStatusDiscard`.
-    pub fn discard(&mut self, message: &str) {
-        self.emit(Severity::Discard, LOG_STATUS_DISCARD, message);
-    }
-
-    /// A `logCalls` line, formatted only when that category is on.
-    pub fn call(&mut self, f: impl FnOnce() -> String) {
-        if self.categories.calls_on() {
-            let m = f();
-            self.emit(Severity::Ok, LOG_CALLS, &m);
-        }
+    fn calls_on(&self) -> bool {
+        self.categories.calls_on()
     }
 }
 

@@ -16,6 +16,7 @@
 use crate::access::values_fit;
 use crate::ffi::*;
 use crate::instance::{fnv1a, guard, slice, Core, Instance};
+use crate::logging::Emit;
 use crate::model::{Model, Values};
 use crate::state::{self, State};
 use serde::{de::DeserializeOwned, Deserialize, Deserializer, Serialize, Serializer};

@@ -12,6 +12,7 @@ use crate::ffi::*;
 use crate::instance::{guard, instance, retire, Instance};
 use crate::layout::{type_name, Layout};
 use crate::logging::{log_without_instance, Logger};
+use fmi2::logging::Emit;
 use model_description::Fmi3Type;
 use crate::state::{self, Mask, State};
 use fmi2::access::may_set_named;

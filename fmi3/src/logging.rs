@@ -10,7 +10,7 @@
 //! `logMessage` may be NULL (the standard allows it): nothing is logged then.
 
 use crate::ffi::{fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3Status};
-use fmi2::logging::{cstring, Categories, LOG_CALLS, LOG_STATUS_DISCARD, LOG_STATUS_ERROR, LOG_STATUS_WARNING};
+use fmi2::logging::{cstring, Categories, Emit};
 use fmi2::{Log, Severity};
 use model_description::ModelDescription;
 
@@ -53,9 +53,11 @@ impl Logger {
     pub fn enabled(&self, severity: Severity, category: &str) -> bool {
         self.callback.is_some() && self.categories.enabled(severity, category)
     }
+}
 
+impl Emit for Logger {
     /// Passes `message` to the callback if its category is on.
-    pub fn emit(&mut self, severity: Severity, category: &str, message: &str) {
+    fn emit(&mut self, severity: Severity, category: &str, message: &str) {
         let Some(cb) = self.callback else { return };
         if !self.categories.enabled(severity, category) {
             return;
@@ -66,27 +68,8 @@ impl Logger {
         unsafe { cb(self.env, to_status(severity), cat.as_ptr(), msg.as_ptr()) }
     }
 
-    /// A message with status fmi3Error in `logStatusError`.
-    pub fn error(&mut self, message: &str) {
-        self.emit(Severity::Error, LOG_STATUS_ERROR, message);
-    }
-
-    /// A message with status fmi3Warning in `logStatusWarning`.
-    pub fn warning(&mut self, message: &str) {
-        self.emit(Severity::Warning, LOG_STATUS_WARNING, message);
-    }
-
-    /// A message with status fmi3Discard in `logStatusDiscard`.
-    pub fn discard(&mut self, message: &str) {
-        self.emit(Severity::Discard, LOG_STATUS_DISCARD, message);
-    }
-
-    /// A `logCalls` line, formatted only when that category is on.
-    pub fn call(&mut self, f: impl FnOnce() -> String) {
-        if self.callback.is_some() && self.categories.calls_on() {
-            let m = f();
-            self.emit(Severity::Ok, LOG_CALLS, &m);
-        }
+    fn calls_on(&self) -> bool {
+        self.callback.is_some() && self.categories.calls_on()
     }
 }
 

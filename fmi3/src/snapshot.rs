@@ -15,6 +15,7 @@ use crate::instance::{guard, Instance};
 use crate::state::{self, State};
 use fmi2::access::values_fit;
 use fmi2::instance::slice;
+use fmi2::logging::Emit;
 use fmi2::snapshot::{copy_serialized, decode, encode, CoreSnapshot, StateBoxes};
 use fmi2::Model;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
