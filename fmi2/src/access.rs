@@ -10,7 +10,7 @@
 //! Never: outputs, calculated parameters, the independent variable, constants
 //! (the FMU computes them).
 
-use crate::state::State;
+use crate::state::{MachineState, State};
 use model_description::{BaseType, Causality, Initial, ModelDescription, Type, Variability, Variable};
 
 use crate::model::Values;

@@ -14,7 +14,7 @@ use crate::ffi::*;
 use crate::instance::{c_strings, fnv1a, guard, instance, panic_message, retire, slice, slice_mut, Instance};
 use crate::logging::{cstring, log_without_instance, Emit, Logger};
 use crate::model::{Model, Severity, StepOutcome};
-use crate::state::{self, State};
+use crate::state::{self, MachineState, State};
 use model_description::{BaseType, Type, Variable};
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_int};

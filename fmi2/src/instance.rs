@@ -6,7 +6,7 @@ use crate::access;
 use crate::ffi::{fmi2Component, fmi2Status};
 use crate::logging::{Emit, Logger};
 use crate::model::{Log, Model, StepOutcome, Values};
-use crate::state::{Mask, State};
+use crate::state::{MachineState, Mask, State};
 use model_description::{BaseType, Causality, ModelDescription};
 use std::any::Any;
 use std::ffi::{CStr, CString};

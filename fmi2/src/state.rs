@@ -51,29 +51,6 @@ pub const ALL_STATES: [State; 10] = [
     State::Fatal,
 ];
 
-impl State {
-    /// The state's bit in a [`Mask`].
-    pub fn bit(self) -> u16 {
-        self as u16
-    }
-
-    /// The standard's name of the state, e.g. `"StepComplete"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            State::StartAndEnd => "StartAndEnd",
-            State::Instantiated => "Instantiated",
-            State::InitializationMode => "InitializationMode",
-            State::StepComplete => "StepComplete",
-            State::StepInProgress => "StepInProgress",
-            State::StepFailed => "StepFailed",
-            State::StepCanceled => "StepCanceled",
-            State::Terminated => "Terminated",
-            State::Error => "Error",
-            State::Fatal => "Fatal",
-        }
-    }
-}
-
 /// A state of an FMI state machine, for [`Mask`]: its bit, its name, and every state in the
 /// standard's order. The FMI 2.0 [`State`] and the FMI 3.0 one (crate `fmi3`) implement it.
 pub trait MachineState: Copy + 'static {
@@ -87,11 +64,25 @@ pub trait MachineState: Copy + 'static {
 
 impl MachineState for State {
     const ALL: &'static [State] = &ALL_STATES;
+
     fn bit(self) -> u16 {
-        State::bit(self)
+        self as u16
     }
+
+    /// The standard's name of the state, e.g. `"StepComplete"`.
     fn name(self) -> &'static str {
-        State::name(self)
+        match self {
+            State::StartAndEnd => "StartAndEnd",
+            State::Instantiated => "Instantiated",
+            State::InitializationMode => "InitializationMode",
+            State::StepComplete => "StepComplete",
+            State::StepInProgress => "StepInProgress",
+            State::StepFailed => "StepFailed",
+            State::StepCanceled => "StepCanceled",
+            State::Terminated => "Terminated",
+            State::Error => "Error",
+            State::Fatal => "Fatal",
+        }
     }
 }
 

@@ -14,7 +14,7 @@ use crate::layout::{type_name, Layout};
 use crate::logging::{log_without_instance, Logger};
 use fmi2::logging::Emit;
 use model_description::Fmi3Type;
-use crate::state::{self, Mask, State};
+use crate::state::{self, MachineState, Mask, State};
 use fmi2::access::may_set_named;
 use fmi2::instance::{c_strings, panic_message, slice, slice_mut};
 use fmi2::logging::cstring;

@@ -5,7 +5,7 @@ use crate::ffi::{fmi3Instance, fmi3Status};
 use crate::layout::Layout;
 use crate::logging::Logger;
 use fmi2::logging::Emit;
-use crate::state::{Mask, State};
+use crate::state::{MachineState, Mask, State};
 use fmi2::instance::{panic_message, Core};
 use fmi2::Model;
 use std::panic::{catch_unwind, AssertUnwindSafe};

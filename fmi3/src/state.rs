@@ -13,7 +13,7 @@
 //! the instance remembers that Terminated was entered by an error, for its messages.
 //! `fmi3FreeInstance` is accepted in Fatal too (never reached: refusing would only leak).
 
-use fmi2::state::MachineState;
+pub use fmi2::state::MachineState;
 use serde::{Deserialize, Serialize};
 
 /// One state of the FMI 3.0 co-simulation state machine.
@@ -57,27 +57,6 @@ pub const ALL_STATES: [State; 10] = [
 ];
 
 impl State {
-    /// The state's bit in a [`Mask`].
-    pub fn bit(self) -> u16 {
-        self as u16
-    }
-
-    /// The standard's name of the state, e.g. `"StepMode"`.
-    pub fn name(self) -> &'static str {
-        match self {
-            State::StartAndEnd => "StartAndEnd",
-            State::Instantiated => "Instantiated",
-            State::ConfigurationMode => "ConfigurationMode",
-            State::InitializationMode => "InitializationMode",
-            State::EventMode => "EventMode",
-            State::StepMode => "StepMode",
-            State::IntermediateUpdateMode => "IntermediateUpdateMode",
-            State::ReconfigurationMode => "ReconfigurationMode",
-            State::Terminated => "Terminated",
-            State::Fatal => "Fatal",
-        }
-    }
-
     /// The FMI 2.0 state whose set permissions ([`fmi2::access::may_set_named`]) this state
     /// has: Instantiated and InitializationMode as in FMI 2.0, StepMode as StepComplete
     /// (inputs and tunable parameters); no variable may be set in the others.
@@ -95,11 +74,25 @@ impl State {
 
 impl MachineState for State {
     const ALL: &'static [State] = &ALL_STATES;
+
     fn bit(self) -> u16 {
-        State::bit(self)
+        self as u16
     }
+
+    /// The standard's name of the state, e.g. `"StepMode"`.
     fn name(self) -> &'static str {
-        State::name(self)
+        match self {
+            State::StartAndEnd => "StartAndEnd",
+            State::Instantiated => "Instantiated",
+            State::ConfigurationMode => "ConfigurationMode",
+            State::InitializationMode => "InitializationMode",
+            State::EventMode => "EventMode",
+            State::StepMode => "StepMode",
+            State::IntermediateUpdateMode => "IntermediateUpdateMode",
+            State::ReconfigurationMode => "ReconfigurationMode",
+            State::Terminated => "Terminated",
+            State::Fatal => "Fatal",
+        }
     }
 }
 
