@@ -14,6 +14,35 @@
 //! TEST-ONLY (a real importer supplies a true variadic function).
 #![allow(clippy::missing_safety_doc)]
 
+/// `serialize` and `restore` (through [`StateFns`]) in an instance type whose `api` field is a
+/// symbol table with the six FMU-state functions, `$b` the byte type of its buffers.
+macro_rules! fmu_state_round_trips {
+    ($b:ty) => {
+        /// The FMU-state functions of the table.
+        fn state_fns(&self) -> $crate::StateFns<$b> {
+            let a = self.api;
+            $crate::StateFns {
+                get: a.get_fmu_state,
+                set: a.set_fmu_state,
+                free: a.free_fmu_state,
+                size: a.serialized_fmu_state_size,
+                serialize: a.serialize_fmu_state,
+                deserialize: a.deserialize_fmu_state,
+            }
+        }
+
+        /// The serialized FMU state of the instance now.
+        pub fn serialize(&self) -> Vec<u8> {
+            self.state_fns().serialize(self.c)
+        }
+
+        /// Restores a serialized FMU state (status of the deserialize or of the set).
+        pub fn restore(&self, bytes: &[u8]) -> St {
+            self.state_fns().restore(self.c, bytes)
+        }
+    };
+}
+
 pub mod v3;
 
 use fmi2::ffi::{fmi2CallbackFunctions, fmi2CallbackLogger};
@@ -103,6 +132,81 @@ pub fn lib_path(stem: &str) -> PathBuf {
     panic!("{file} not found in {dirs:?} (build with cargo test -p rdmv-robustness --release, or set RDMV_FMU_LIB_DIR)");
 }
 
+/// The FMU library `lib<stem>.so` ([`lib_path`]) loaded, with its path (both symbol tables
+/// load their libraries so).
+pub fn open_library(stem: &str) -> (PathBuf, libloading::Library) {
+    let path = lib_path(stem);
+    // SAFETY: our own FMU library; its initializers are Rust statics only
+    let lib = unsafe { libloading::Library::new(&path) }.unwrap_or_else(|e| panic!("loading {path:?}: {e}"));
+    (path, lib)
+}
+
+/// The symbol `name` (NUL-terminated) of `lib`, loaded from `path`; panics if it is missing.
+///
+/// # Safety
+/// `T` must be the symbol's type.
+pub unsafe fn symbol<T: Copy>(lib: &libloading::Library, path: &std::path::Path, name: &[u8]) -> T {
+    *lib.get::<T>(name).unwrap_or_else(|e| panic!("{path:?}: {e}"))
+}
+
+/// The text of a C string the FMU passed to a recorder (`"<NULL>"` for NULL).
+///
+/// # Safety
+/// `p` must be NULL or a NUL-terminated string.
+pub unsafe fn text(p: *const c_char) -> String {
+    if p.is_null() {
+        "<NULL>".to_string()
+    } else {
+        CStr::from_ptr(p).to_string_lossy().into_owned()
+    }
+}
+
+/// The records of a recorder from the `n`-th on.
+pub fn recs_since<R: Clone>(recs: &Mutex<Vec<R>>, n: usize) -> Vec<R> {
+    recs.lock().unwrap()[n..].to_vec()
+}
+
+/// The six FMU-state functions of a symbol table (the same in FMI 2.0 and 3.0; `B` the byte
+/// type of their serialized buffers), for the round trips both instance types make.
+pub struct StateFns<B> {
+    pub get: unsafe extern "C" fn(C, *mut *mut c_void) -> St,
+    pub set: unsafe extern "C" fn(C, *mut c_void) -> St,
+    pub free: unsafe extern "C" fn(C, *mut *mut c_void) -> St,
+    pub size: unsafe extern "C" fn(C, *mut c_void, *mut usize) -> St,
+    pub serialize: unsafe extern "C" fn(C, *mut c_void, *mut B, usize) -> St,
+    pub deserialize: unsafe extern "C" fn(C, *const B, usize, *mut *mut c_void) -> St,
+}
+
+impl<B> StateFns<B> {
+    /// The serialized FMU state of the instance `c` now.
+    pub fn serialize(&self, c: C) -> Vec<u8> {
+        unsafe {
+            let mut s: *mut c_void = std::ptr::null_mut();
+            assert_eq!((self.get)(c, &mut s), OK);
+            let mut n = 0usize;
+            assert_eq!((self.size)(c, s, &mut n), OK);
+            let mut buf = vec![0u8; n];
+            assert_eq!((self.serialize)(c, s, buf.as_mut_ptr() as *mut B, n), OK);
+            assert_eq!((self.free)(c, &mut s), OK);
+            buf
+        }
+    }
+
+    /// Restores a serialized FMU state into `c` (status of the deserialize or of the set).
+    pub fn restore(&self, c: C, bytes: &[u8]) -> St {
+        unsafe {
+            let mut s: *mut c_void = std::ptr::null_mut();
+            let st = (self.deserialize)(c, bytes.as_ptr() as *const B, bytes.len(), &mut s);
+            if st != OK {
+                return st;
+            }
+            let st = (self.set)(c, s);
+            assert_eq!((self.free)(c, &mut s), OK);
+            st
+        }
+    }
+}
+
 macro_rules! api {
     ($($field:ident : $sym:literal => fn($($a:ty),*) $(-> $r:ty)?;)*) => {
         /// The `fmi2*` functions of one loaded library. Statuses are read as `c_int`, so a
@@ -113,11 +217,9 @@ macro_rules! api {
         }
         impl Api {
             fn load(kind: Kind) -> Api {
-                let path = lib_path(kind.lib_stem());
-                // SAFETY: our own FMU library; its initializers are Rust statics only
-                let lib = unsafe { libloading::Library::new(&path) }.unwrap_or_else(|e| panic!("loading {path:?}: {e}"));
+                let (path, lib) = open_library(kind.lib_stem());
                 unsafe {
-                    $(let $field = *lib.get::<unsafe extern "C" fn($($a),*) $(-> $r)?>($sym).unwrap_or_else(|e| panic!("{path:?}: {e}"));)*
+                    $(let $field = symbol::<unsafe extern "C" fn($($a),*) $(-> $r)?>(&lib, &path, $sym);)*
                     Api { _lib: lib, $($field,)* }
                 }
             }
@@ -201,8 +303,7 @@ unsafe extern "C" fn recorder(
         if e.count_only.load(Relaxed) {
             return;
         }
-        let s = |p: *const c_char| if p.is_null() { "<NULL>".to_string() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
-        let rec = Rec { status, category: s(category), format: s(format), message: s(message) };
+        let rec = Rec { status, category: text(category), format: text(format), message: text(message) };
         let mut g = e.recs.lock().unwrap_or_else(|p| p.into_inner());
         g.push(rec);
     });
@@ -246,7 +347,7 @@ impl Inst {
     }
 
     pub fn recs_since(&self, n: usize) -> Vec<Rec> {
-        self.env.recs.lock().unwrap()[n..].to_vec()
+        recs_since(&self.env.recs, n)
     }
 
     pub fn take_log(&self) -> Vec<Rec> {
@@ -294,33 +395,7 @@ impl Inst {
         unsafe { (self.api.set_integer)(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
     }
 
-    /// The serialized FMU state of the instance now.
-    pub fn serialize(&self) -> Vec<u8> {
-        unsafe {
-            let mut s: *mut c_void = std::ptr::null_mut();
-            assert_eq!((self.api.get_fmu_state)(self.c, &mut s), OK);
-            let mut n = 0usize;
-            assert_eq!((self.api.serialized_fmu_state_size)(self.c, s, &mut n), OK);
-            let mut buf = vec![0u8; n];
-            assert_eq!((self.api.serialize_fmu_state)(self.c, s, buf.as_mut_ptr() as *mut c_char, n), OK);
-            assert_eq!((self.api.free_fmu_state)(self.c, &mut s), OK);
-            buf
-        }
-    }
-
-    /// Restores a serialized FMU state (status of the deserialize or of the set).
-    pub fn restore(&self, bytes: &[u8]) -> St {
-        unsafe {
-            let mut s: *mut c_void = std::ptr::null_mut();
-            let st = (self.api.deserialize_fmu_state)(self.c, bytes.as_ptr() as *const c_char, bytes.len(), &mut s);
-            if st != OK {
-                return st;
-            }
-            let st = (self.api.set_fmu_state)(self.c, s);
-            assert_eq!((self.api.free_fmu_state)(self.c, &mut s), OK);
-            st
-        }
-    }
+    fmu_state_round_trips!(c_char);
 }
 
 impl Drop for Inst {

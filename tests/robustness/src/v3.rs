@@ -5,7 +5,7 @@
 //! recording `logMessage` (not variadic in FMI 3.0: no ABI shim).
 #![allow(clippy::missing_safety_doc, clippy::type_complexity)]
 
-use crate::{lib_path, Kind, St, KINDS, OK, WARNING};
+use crate::{open_library, recs_since, symbol, text, Kind, St, KINDS, OK, WARNING};
 use model_description::{Fmi3Type, Fmi3Variable};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
@@ -63,11 +63,9 @@ macro_rules! api3 {
         pub const SYMBOLS3: &[&str] = &[$(unsafe { std::str::from_utf8_unchecked($sym.split_last().unwrap().1) }),*];
         impl Api3 {
             fn load(kind: Kind) -> Api3 {
-                let path = lib_path(kind.lib_stem3());
-                // SAFETY: our own FMU library; its initializers are Rust statics only
-                let lib = unsafe { libloading::Library::new(&path) }.unwrap_or_else(|e| panic!("loading {path:?}: {e}"));
+                let (path, lib) = open_library(kind.lib_stem3());
                 unsafe {
-                    $(let $field = *lib.get::<unsafe extern "C" fn($($a),*) $(-> $r)?>($sym).unwrap_or_else(|e| panic!("{path:?}: {e}"));)*
+                    $(let $field = symbol::<unsafe extern "C" fn($($a),*) $(-> $r)?>(&lib, &path, $sym);)*
                     Api3 { _lib: lib, $($field,)* }
                 }
             }
@@ -176,8 +174,7 @@ pub unsafe extern "C" fn recorder3(env: *mut c_void, status: St, category: *cons
             return;
         }
         let e = &*(env as *const Env3);
-        let s = |p: *const c_char| if p.is_null() { "<NULL>".to_string() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
-        e.recs.lock().unwrap_or_else(|p| p.into_inner()).push(Rec3 { status, category: s(category), message: s(message) });
+        e.recs.lock().unwrap_or_else(|p| p.into_inner()).push(Rec3 { status, category: text(category), message: text(message) });
     });
 }
 
@@ -231,7 +228,7 @@ impl Inst3 {
     }
 
     pub fn recs_since(&self, n: usize) -> Vec<Rec3> {
-        self.env.recs.lock().unwrap()[n..].to_vec()
+        recs_since(&self.env.recs, n)
     }
 
     /// Enter (no tolerance, no stop time) and exit initialization.
@@ -276,33 +273,7 @@ impl Inst3 {
         }
     }
 
-    /// The serialized FMU state of the instance now.
-    pub fn serialize(&self) -> Vec<u8> {
-        unsafe {
-            let mut s: *mut c_void = std::ptr::null_mut();
-            assert_eq!((self.api.get_fmu_state)(self.c, &mut s), OK);
-            let mut n = 0usize;
-            assert_eq!((self.api.serialized_fmu_state_size)(self.c, s, &mut n), OK);
-            let mut buf = vec![0u8; n];
-            assert_eq!((self.api.serialize_fmu_state)(self.c, s, buf.as_mut_ptr(), n), OK);
-            assert_eq!((self.api.free_fmu_state)(self.c, &mut s), OK);
-            buf
-        }
-    }
-
-    /// Restores a serialized FMU state (status of the deserialize or of the set).
-    pub fn restore(&self, bytes: &[u8]) -> St {
-        unsafe {
-            let mut s: *mut c_void = std::ptr::null_mut();
-            let st = (self.api.deserialize_fmu_state)(self.c, bytes.as_ptr(), bytes.len(), &mut s);
-            if st != OK {
-                return st;
-            }
-            let st = (self.api.set_fmu_state)(self.c, s);
-            assert_eq!((self.api.free_fmu_state)(self.c, &mut s), OK);
-            st
-        }
-    }
+    fmu_state_round_trips!(u8);
 }
 
 impl Drop for Inst3 {
