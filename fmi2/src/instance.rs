@@ -334,7 +334,7 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mu
 
 /// The `n` strings of a C array of C strings (e.g. the category names of SetDebugLogging),
 /// read lossily; a NULL array is refused unless `n == 0`, a NULL element always
-/// ("`what`[i] is NULL").
+/// (`"<what>[i] is NULL"`).
 ///
 /// # Safety
 /// A non-NULL `p` must point to `n` pointers, each NULL or to a NUL-terminated string.

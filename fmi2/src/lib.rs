@@ -130,6 +130,22 @@
 //! model and its description in a library crate that exports nothing, and expand
 //! [`export_fmi2!`] in a one-line cdylib crate beside it. The crate's README has the rules the
 //! layer enforces (states, set permissions, arguments, logging, FMU state).
+//!
+//! # What the FMI 3.0 layer (crate `fmi3`) builds on
+//!
+//! Besides the model contract, the pieces that are the same in both versions live here and
+//! both layers use them: the instance core [`instance::Core`] (values, model, times, dirty
+//! flag, the strings handed out; reset, time synchronization, refresh, the start and the
+//! exit of initialization, the step's argument check and the model's step with the
+//! non-finite-output rule), its FMU-state copy [`snapshot::CoreSnapshot`], the FMU-state boxes
+//! [`snapshot::StateBoxes`] and the serialized framing ([`snapshot::encode`],
+//! [`snapshot::decode`], [`snapshot::copy_serialized`]), the generic state set
+//! [`state::Mask`] over a [`state::MachineState`], the logger helpers [`logging::Emit`] and
+//! the log category switches [`logging::Categories`], the argument readers
+//! ([`instance::slice`], [`instance::slice_mut`], [`instance::c_strings`]) and the set
+//! permissions ([`access`]). What differs in meaning stays per version: the state machines
+//! and their masks, the instance's own fields and flags, the guard's messages, the status
+//! codes and logging rules, DoStep's outcomes and outputs, the C types and the symbols.
 #![warn(missing_docs)]
 
 pub mod access;

@@ -53,12 +53,72 @@ pub struct Record {
     pub well_formed: bool,
 }
 
-/// What a test passes as componentEnvironment to [`recording_logger`]: the records land here.
-#[derive(Default)]
-pub struct Env {
-    /// Every log call, in order.
-    pub recs: Mutex<Vec<Record>>,
+/// A recorded log call with a message (both layers' records), for [`Recorder::logged`].
+pub trait Message {
+    /// The message.
+    fn message(&self) -> &str;
 }
+
+impl Message for Record {
+    fn message(&self) -> &str {
+        &self.message
+    }
+}
+
+/// What a test passes as the environment pointer of a recording log callback: the records
+/// land here, in order. Both layers' test drivers use it, each with the record of its
+/// callback (FMI 2.0: [`Record`], FMI 3.0: `fmi3::testing::Record`).
+pub struct Recorder<R> {
+    /// Every log call, in order.
+    pub recs: Mutex<Vec<R>>,
+}
+
+impl<R> Default for Recorder<R> {
+    fn default() -> Self {
+        Recorder { recs: Mutex::new(Vec::new()) }
+    }
+}
+
+impl<R: Clone + Message> Recorder<R> {
+    /// Records one call (from the callback).
+    pub fn push(&self, rec: R) {
+        if let Ok(mut v) = self.recs.lock() {
+            v.push(rec);
+        }
+    }
+
+    /// Every log call so far.
+    pub fn logs(&self) -> Vec<R> {
+        self.recs.lock().map(|r| r.clone()).unwrap_or_default()
+    }
+
+    /// Forgets the log calls so far.
+    pub fn clear(&self) {
+        if let Ok(mut r) = self.recs.lock() {
+            r.clear();
+        }
+    }
+
+    /// Whether some message contains `text`.
+    pub fn logged(&self, text: &str) -> bool {
+        self.logs().iter().any(|r| r.message().contains(text))
+    }
+}
+
+/// The text of a C string a recorder was passed (empty for NULL).
+///
+/// # Safety
+/// `p` must be NULL or a NUL-terminated string.
+pub unsafe fn text(p: *const c_char) -> String {
+    if p.is_null() {
+        String::new()
+    } else {
+        CStr::from_ptr(p).to_string_lossy().into_owned()
+    }
+}
+
+/// What a test passes as componentEnvironment to [`recording_logger`]: the records land here.
+pub type Env = Recorder<Record>;
 
 unsafe extern "C" fn recorder(
     env: *mut c_void,
@@ -68,24 +128,21 @@ unsafe extern "C" fn recorder(
     format: *const c_char,
     message: *const c_char,
 ) {
-    let s = |p: *const c_char| if p.is_null() { String::new() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
     if env.is_null() {
         return;
     }
     let e = &*(env as *const Env);
     let rec = Record {
         status,
-        category: s(category),
-        message: s(message),
-        name: s(name),
+        category: text(category),
+        message: text(message),
+        name: text(name),
         name_ptr: name as usize,
         env: env as usize,
-        format: s(format),
-        well_formed: s(format) == "%s",
+        format: text(format),
+        well_formed: text(format) == "%s",
     };
-    if let Ok(mut v) = e.recs.lock() {
-        v.push(rec);
-    }
+    e.push(rec);
 }
 
 /// The recorder as the importer's logger type (test-only, see the module doc).
@@ -116,7 +173,7 @@ impl<M: Model> Driver<M> {
         let c = unsafe {
             api::instantiate::<M>(c"test".as_ptr(), 1, guid.as_ptr(), std::ptr::null(), &*functions, 0, logging_on as i32)
         };
-        let recs = env.recs.lock().map(|r| r.clone()).unwrap_or_default();
+        let recs = env.logs();
         if c.is_null() {
             return Err(recs);
         }
@@ -125,19 +182,17 @@ impl<M: Model> Driver<M> {
 
     /// Every log call so far.
     pub fn logs(&self) -> Vec<Record> {
-        self.env.recs.lock().map(|r| r.clone()).unwrap_or_default()
+        self.env.logs()
     }
 
     /// Forgets the log calls so far.
     pub fn clear_logs(&self) {
-        if let Ok(mut r) = self.env.recs.lock() {
-            r.clear();
-        }
+        self.env.clear()
     }
 
     /// Whether some message contains `text`.
     pub fn logged(&self, text: &str) -> bool {
-        self.logs().iter().any(|r| r.message.contains(text))
+        self.env.logged(text)
     }
 
     /// The value reference of `name` (panics if absent).

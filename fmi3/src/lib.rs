@@ -8,7 +8,11 @@
 //! names `elements` consecutive slots of `Values`), the set permissions of the fmi2 layer
 //! ([`fmi2::access`]) in the FMI 3.0 states, logging through the instance's `logMessage`
 //! ([`logging`]), FMU state get/set/serialize framed as in the fmi2 layer ([`snapshot`]) and
-//! panic containment ([`instance`]). All state lives in the instance (no globals).
+//! panic containment ([`instance`]). All state lives in the instance (no globals). What is the
+//! same in both versions is fmi2's and used here, not repeated: the instance core
+//! ([`fmi2::instance::Core`]), its FMU-state copy and boxes ([`fmi2::snapshot`]), the state set
+//! ([`fmi2::state::Mask`]), the logger helpers ([`fmi2::logging::Emit`]) and the argument
+//! readers (README, "What is shared with fmi2").
 //!
 //! An FMU crate that already expands `fmi2::export_fmi2!` in a one-line cdylib gets its FMI
 //! 3.0 library from a second one-line cdylib beside it:

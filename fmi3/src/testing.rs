@@ -19,6 +19,7 @@ use crate::api;
 use crate::ffi::*;
 use crate::layout::Layout;
 use crate::snapshot;
+use fmi2::testing::{text, Message, Recorder};
 use fmi2::Model;
 use std::ffi::{c_void, CStr, CString};
 use std::marker::PhantomData;
@@ -38,27 +39,26 @@ pub struct Record {
     pub env: usize,
 }
 
-/// What a test passes as instanceEnvironment to [`recorder`]: the records land here.
-#[derive(Default)]
-pub struct Env {
-    /// Every log call, in order.
-    pub recs: Mutex<Vec<Record>>,
+impl Message for Record {
+    fn message(&self) -> &str {
+        &self.message
+    }
 }
+
+/// What a test passes as instanceEnvironment to [`recorder`]: the records land here
+/// ([`fmi2::testing::Recorder`] of this layer's records).
+pub type Env = Recorder<Record>;
 
 /// The recording `logMessage` callback.
 ///
 /// # Safety
 /// `env` must be NULL (ignored) or point to an [`Env`]; the strings NULL or NUL-terminated.
 pub unsafe extern "C" fn recorder(env: *mut c_void, status: fmi3Status, category: fmi3String, message: fmi3String) {
-    let s = |p: *const c_char| if p.is_null() { String::new() } else { CStr::from_ptr(p).to_string_lossy().into_owned() };
     if env.is_null() {
         return;
     }
     let e = &*(env as *const Env);
-    let rec = Record { status, category: s(category), message: s(message), env: env as usize };
-    if let Ok(mut v) = e.recs.lock() {
-        v.push(rec);
-    }
+    e.push(Record { status, category: text(category), message: text(message), env: env as usize });
 }
 
 /// The output arguments of one `fmi3DoStep`, and its status.
@@ -118,7 +118,7 @@ impl<M: Model> Driver<M> {
                 None,
             )
         };
-        let recs = env.recs.lock().map(|r| r.clone()).unwrap_or_default();
+        let recs = env.logs();
         if c.is_null() {
             return Err(recs);
         }
@@ -127,19 +127,17 @@ impl<M: Model> Driver<M> {
 
     /// Every log call so far.
     pub fn logs(&self) -> Vec<Record> {
-        self.env.recs.lock().map(|r| r.clone()).unwrap_or_default()
+        self.env.logs()
     }
 
     /// Forgets the log calls so far.
     pub fn clear_logs(&self) {
-        if let Ok(mut r) = self.env.recs.lock() {
-            r.clear();
-        }
+        self.env.clear()
     }
 
     /// Whether some message contains `text`.
     pub fn logged(&self, text: &str) -> bool {
-        self.logs().iter().any(|r| r.message.contains(text))
+        self.env.logged(text)
     }
 
     /// The FMI 3.0 value reference of the FMI 3.0 variable `name` (panics if absent).
