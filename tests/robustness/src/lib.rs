@@ -33,12 +33,14 @@ macro_rules! fmu_state_round_trips {
 
         /// The serialized FMU state of the instance now.
         pub fn serialize(&self) -> Vec<u8> {
-            self.state_fns().serialize(self.c)
+            // SAFETY: the instance is live until it is dropped
+            unsafe { self.state_fns().serialize(self.c) }
         }
 
         /// Restores a serialized FMU state (status of the deserialize or of the set).
         pub fn restore(&self, bytes: &[u8]) -> St {
-            self.state_fns().restore(self.c, bytes)
+            // SAFETY: as above
+            unsafe { self.state_fns().restore(self.c, bytes) }
         }
     };
 }
@@ -179,7 +181,10 @@ pub struct StateFns<B> {
 
 impl<B> StateFns<B> {
     /// The serialized FMU state of the instance `c` now.
-    pub fn serialize(&self, c: C) -> Vec<u8> {
+    ///
+    /// # Safety
+    /// `c` must be a live instance of the library the functions come from.
+    pub unsafe fn serialize(&self, c: C) -> Vec<u8> {
         unsafe {
             let mut s: *mut c_void = std::ptr::null_mut();
             assert_eq!((self.get)(c, &mut s), OK);
@@ -193,7 +198,10 @@ impl<B> StateFns<B> {
     }
 
     /// Restores a serialized FMU state into `c` (status of the deserialize or of the set).
-    pub fn restore(&self, c: C, bytes: &[u8]) -> St {
+    ///
+    /// # Safety
+    /// As [`StateFns::serialize`].
+    pub unsafe fn restore(&self, c: C, bytes: &[u8]) -> St {
         unsafe {
             let mut s: *mut c_void = std::ptr::null_mut();
             let st = (self.deserialize)(c, bytes.as_ptr() as *const B, bytes.len(), &mut s);
