@@ -170,14 +170,14 @@ pub(crate) struct Snapshot<M> {
 
 // The serialized payload, field after field (format version 1): state, values, model,
 // start_time, time, last_successful_time, terminated, dirty.
-impl<M: Model> Serialize for Snapshot<M> {
+impl<M: Serialize> Serialize for Snapshot<M> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let c = &self.core;
         (self.state, &c.values, &c.model, c.start_time, c.time, c.last_successful_time, self.terminated, c.dirty).serialize(s)
     }
 }
 
-impl<'de, M: Model> Deserialize<'de> for Snapshot<M> {
+impl<'de, M: DeserializeOwned> Deserialize<'de> for Snapshot<M> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let (state, values, model, start_time, time, last_successful_time, terminated, dirty) = Deserialize::deserialize(d)?;
         let core = CoreSnapshot { values, model, start_time, time, last_successful_time, dirty };
@@ -344,4 +344,34 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
         boxes(inst).put(s, snap)?;
         Ok(fmi2Status::fmi2OK)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The payload as format version 1 wrote it: one flat struct.
+    #[derive(Serialize)]
+    struct FlatV1 {
+        state: State,
+        values: Values,
+        model: String,
+        start_time: f64,
+        time: f64,
+        last_successful_time: f64,
+        terminated: bool,
+        dirty: bool,
+    }
+
+    #[test]
+    fn the_payload_keeps_the_layout_of_format_version_1() {
+        let values = Values { real: vec![1.5, f64::MIN_POSITIVE], integer: vec![-3, 7], boolean: vec![true, false], string: vec!["a".into(), "".into()] };
+        let core = CoreSnapshot { values: values.clone(), model: "m".to_string(), start_time: 0.25, time: 1.0, last_successful_time: 0.75, dirty: false };
+        let snap = Snapshot { state: State::StepFailed, core, terminated: true };
+        let flat = FlatV1 { state: State::StepFailed, values, model: "m".to_string(), start_time: 0.25, time: 1.0, last_successful_time: 0.75, terminated: true, dirty: false };
+        let bytes = postcard::to_stdvec(&snap).unwrap();
+        assert_eq!(bytes, postcard::to_stdvec(&flat).unwrap());
+        let back: Snapshot<String> = postcard::from_bytes(&bytes).unwrap();
+        assert_eq!(postcard::to_stdvec(&back).unwrap(), bytes);
+    }
 }

@@ -38,7 +38,7 @@ pub(crate) struct Snapshot<M> {
 
 // The serialized payload, field after field (format version 1): state, values, model,
 // start_time, stop_time, time, last_successful_time, terminate_simulation, failed, dirty.
-impl<M: Model> Serialize for Snapshot<M> {
+impl<M: Serialize> Serialize for Snapshot<M> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let c = &self.core;
         (
@@ -57,7 +57,7 @@ impl<M: Model> Serialize for Snapshot<M> {
     }
 }
 
-impl<'de, M: Model> Deserialize<'de> for Snapshot<M> {
+impl<'de, M: serde::de::DeserializeOwned> Deserialize<'de> for Snapshot<M> {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let (state, values, model, start_time, stop_time, time, last_successful_time, terminate_simulation, failed, dirty) =
             Deserialize::deserialize(d)?;
@@ -167,4 +167,53 @@ pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi3Instance, buf: *const fmi3B
         boxes(inst).put(s, snap)?;
         Ok(fmi3Status::fmi3OK)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi2::Values;
+
+    /// The payload as format version 1 wrote it: one flat struct.
+    #[derive(Serialize)]
+    struct FlatV1 {
+        state: State,
+        values: Values,
+        model: String,
+        start_time: f64,
+        stop_time: Option<f64>,
+        time: f64,
+        last_successful_time: f64,
+        terminate_simulation: bool,
+        failed: bool,
+        dirty: bool,
+    }
+
+    #[test]
+    fn the_payload_keeps_the_layout_of_format_version_1() {
+        let values = Values { real: vec![1.5, -0.0], integer: vec![-3, 7], boolean: vec![true, false], string: vec!["a".into(), "".into()] };
+        let core = CoreSnapshot { values: values.clone(), model: "m".to_string(), start_time: 0.25, time: 1.0, last_successful_time: 0.75, dirty: true };
+        let snap = Snapshot { state: State::Terminated, core, stop_time: Some(9.0), terminate_simulation: true, failed: false };
+        let flat = FlatV1 {
+            state: State::Terminated,
+            values,
+            model: "m".to_string(),
+            start_time: 0.25,
+            stop_time: Some(9.0),
+            time: 1.0,
+            last_successful_time: 0.75,
+            terminate_simulation: true,
+            failed: false,
+            dirty: true,
+        };
+        let bytes = fmi2_postcard(&snap);
+        assert_eq!(bytes, fmi2_postcard(&flat));
+        let back: Snapshot<String> = decode(&MAGIC, FORMAT_VERSION, 7, &encode(&MAGIC, FORMAT_VERSION, 7, &snap).unwrap()).unwrap();
+        assert_eq!(fmi2_postcard(&back), bytes);
+    }
+
+    /// The payload bytes (fmi3 has no postcard of its own: the framing's payload).
+    fn fmi2_postcard<T: Serialize>(v: &T) -> Vec<u8> {
+        encode(&MAGIC, FORMAT_VERSION, 7, v).unwrap()[fmi2::snapshot::HEADER_LEN..].to_vec()
+    }
 }
