@@ -194,9 +194,9 @@ impl<M: Model> Instance<M> {
 
     /// Back to Instantiated with start values and a fresh model (fmi2Reset).
     pub(crate) fn reset(&mut self) {
+        self.core.reset();
         self.state = State::Instantiated;
         self.terminated = false;
-        self.core.reset();
     }
 
     /// Lets the model compute calculated values before a read in

@@ -51,11 +51,11 @@ impl<M: Model> Instance<M> {
 
     /// Back to Instantiated with start values and a fresh model (fmi3Reset).
     pub(crate) fn reset(&mut self) {
+        self.core.reset();
         self.state = State::Instantiated;
         self.stop_time = None;
         self.terminate_simulation = false;
         self.failed = false;
-        self.core.reset();
     }
 
     /// Lets the model compute calculated values before a read in initialization mode, if
