@@ -233,11 +233,19 @@ pub fn panic_message(p: &(dyn Any + Send)) -> String {
 /// `c` must be NULL or a pointer returned by our fmi2Instantiate for `M` and
 /// not yet freed.
 pub(crate) unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
-    if c.is_null() {
+    by_magic(c, INSTANCE_MAGIC)
+}
+
+/// The `T` behind a C pointer whose first word is `magic` (both layers' instances are
+/// `#[repr(C)]` with their magic first), or `None` for NULL or another first word.
+///
+/// # Safety
+/// `p` must be NULL or point to a readable word; if that word is `magic`, to a live `T`.
+pub unsafe fn by_magic<'a, T>(p: *mut std::os::raw::c_void, magic: u64) -> Option<&'a mut T> {
+    if p.is_null() {
         return None;
     }
-    let inst = &mut *(c as *mut Instance<M>);
-    (inst.magic == INSTANCE_MAGIC).then_some(inst)
+    (*(p as *const u64) == magic).then(|| &mut *(p as *mut T))
 }
 
 /// Runs `body` for the function `fname` on the instance behind `c`.

@@ -6,7 +6,7 @@ use crate::layout::Layout;
 use crate::logging::Logger;
 use fmi2::logging::Emit;
 use crate::state::{MachineState, Mask, State};
-use fmi2::instance::{panic_message, Core};
+use fmi2::instance::{by_magic, panic_message, Core};
 use fmi2::Model;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
@@ -82,11 +82,7 @@ impl<M: Model> Instance<M> {
 /// `c` must be NULL or a pointer returned by our fmi3InstantiateCoSimulation for `M` and not
 /// yet freed.
 pub(crate) unsafe fn instance<'a, M: Model>(c: fmi3Instance) -> Option<&'a mut Instance<M>> {
-    if c.is_null() {
-        return None;
-    }
-    let inst = &mut *(c as *mut Instance<M>);
-    (inst.magic == INSTANCE_MAGIC).then_some(inst)
+    by_magic(c, INSTANCE_MAGIC)
 }
 
 /// Runs `body` for the function `fname` on the instance behind `c`.
