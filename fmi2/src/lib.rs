@@ -142,10 +142,12 @@
 //! [`snapshot::decode`], [`snapshot::copy_serialized`]), the generic state set
 //! [`state::Mask`] over a [`state::MachineState`], the logger helpers [`logging::Emit`] and
 //! the log category switches [`logging::Categories`], the argument readers
-//! ([`instance::slice`], [`instance::slice_mut`], [`instance::c_strings`]) and the set
-//! permissions ([`access`]). What differs in meaning stays per version: the state machines
-//! and their masks, the instance's own fields and flags, the guard's messages, the status
-//! codes and logging rules, DoStep's outcomes and outputs, the C types and the symbols.
+//! ([`instance::slice`], [`instance::slice_mut`], [`instance::c_strings`]), the instance
+//! lookup by its first word ([`instance::by_magic`]), the set permissions ([`access`]) and,
+//! for tests, the recording store of the drivers' log callbacks ([`testing::Recorder`]).
+//! What differs in meaning stays per version: the state machines and their masks, the
+//! instance's own fields and flags, the guard's messages, the status codes and logging rules,
+//! DoStep's outcomes and outputs, the C types and the symbols.
 #![warn(missing_docs)]
 
 pub mod access;
