@@ -4,83 +4,75 @@
 
 use crate::access;
 use crate::ffi::{fmi2Component, fmi2Status};
-use crate::logging::Logger;
-use crate::model::{Model, Values};
-use crate::state::{Mask, State};
+use crate::logging::{Emit, Logger};
+use crate::model::{Log, Model, StepOutcome, Values};
+use crate::state::{MachineState, Mask, State};
 use model_description::{BaseType, Causality, ModelDescription};
 use std::any::Any;
-use std::ffi::CString;
+use std::ffi::{CStr, CString};
+use std::os::raw::c_char;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// First word of every live instance ("fmi2INST"): a cheap guard against a
 /// pointer that is not one of our instances (e.g. an fmi2FMUstate).
 pub(crate) const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"fmi2INST");
 
-/// What an `fmi2Component` points to.
-#[repr(C)]
-pub struct Instance<M: Model> {
-    magic: u64,
-    pub(crate) md: &'static ModelDescription,
-    /// Hash of the description's GUID, for the FMU-state header.
-    pub(crate) guid_hash: u64,
-    pub(crate) log: Logger,
-    pub(crate) state: State,
-    pub(crate) values: Values,
-    pub(crate) model: M,
-    pub(crate) start_time: f64,
+/// The part of an instance that is the same in every FMI version: the description, the
+/// values, the model, the times and the strings last handed out. The FMI 2.0 [`Instance`] and
+/// the FMI 3.0 one (crate `fmi3`) embed it beside their own state machine, logger and flags.
+pub struct Core<M: Model> {
+    /// The model's description.
+    pub md: &'static ModelDescription,
+    /// Every variable's current value.
+    pub values: Values,
+    /// The model.
+    pub model: M,
+    /// The start time of the experiment.
+    pub start_time: f64,
     /// The current communication point.
-    pub(crate) time: f64,
-    pub(crate) last_successful_time: f64,
-    /// fmi2Terminated status: a step ended with [`crate::StepOutcome::Terminate`] (the model,
-    /// or the layer on a non-finite output, says the simulation cannot continue). Cleared by
-    /// fmi2Reset; saved and restored with the FMU state.
-    pub(crate) terminated: bool,
+    pub time: f64,
+    /// The end of the last step that was taken.
+    pub last_successful_time: f64,
     /// Parameters/inputs changed since the last `Model::calculate`.
-    pub(crate) dirty: bool,
-    /// The strings last returned by fmi2GetString, alive until its next call.
-    pub(crate) strings: Vec<CString>,
+    pub dirty: bool,
+    /// The strings last returned by the String getter, alive until its next call.
+    pub strings: Vec<CString>,
 }
 
-impl<M: Model> Instance<M> {
-    pub(crate) fn new(log: Logger, guid_hash: u64) -> Self {
+impl<M: Model> Core<M> {
+    /// Start values, a fresh model, time 0, the independent variable synchronized.
+    pub fn new() -> Self {
         let md = M::description();
         let values = access::start_values(md);
         let model = M::new(&values);
-        let mut inst = Instance {
-            magic: INSTANCE_MAGIC,
+        let mut core = Core {
             md,
-            guid_hash,
-            log,
-            state: State::Instantiated,
             values,
             model,
             start_time: 0.0,
             time: 0.0,
             last_successful_time: 0.0,
-            terminated: false,
             dirty: true,
             strings: Vec::new(),
         };
-        inst.sync_time();
-        inst
+        core.sync_time();
+        core
     }
 
-    /// Back to Instantiated with start values and a fresh model (fmi2Reset).
-    pub(crate) fn reset(&mut self) {
+    /// Back to start values, a fresh model and time 0 (the Reset functions).
+    pub fn reset(&mut self) {
         self.values = access::start_values(self.md);
         self.model = M::new(&self.values);
-        self.state = State::Instantiated;
         self.start_time = 0.0;
         self.time = 0.0;
         self.last_successful_time = 0.0;
-        self.terminated = false;
         self.dirty = true;
         self.strings.clear();
         self.sync_time();
     }
 
     /// Writes the current time into the independent variable, if any.
-    pub(crate) fn sync_time(&mut self) {
+    pub fn sync_time(&mut self) {
         for (i, v) in self.md.variables.iter().enumerate() {
             if v.causality == Causality::Independent && v.base_type() == BaseType::Real {
                 self.values.real[i] = self.time;
@@ -88,12 +80,130 @@ impl<M: Model> Instance<M> {
         }
     }
 
+    /// The experiment starts at `t0` (finite, checked by the caller): start time, current
+    /// communication point and last successful time.
+    pub fn start_at(&mut self, t0: f64) {
+        self.start_time = t0;
+        self.time = t0;
+        self.last_successful_time = t0;
+        self.sync_time();
+    }
+
+    /// [`Model::exit_initialization`] at the start time; the instance then steps from there.
+    pub fn exit_initialization(&mut self, log: &mut dyn Log) -> Result<(), String> {
+        let t0 = self.start_time;
+        self.model.exit_initialization(&mut self.values, t0, log)?;
+        self.time = t0;
+        self.last_successful_time = t0;
+        self.dirty = false;
+        self.sync_time();
+        Ok(())
+    }
+
+    /// Checks a step's arguments: `h` positive and finite, `current` the last communication
+    /// point (within [`crate::api::COMMUNICATION_POINT_RTOL`]).
+    pub fn check_step(&self, current: f64, h: f64) -> Result<(), String> {
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(format!("communicationStepSize = {h} must be positive and finite"));
+        }
+        let tol = crate::api::COMMUNICATION_POINT_RTOL * (1.0 + self.time.abs());
+        if !current.is_finite() || (current - self.time).abs() > tol {
+            return Err(format!(
+                "currentCommunicationPoint = {current:.17} but the last communication point is {:.17}: \
+                 steps must follow each other",
+                self.time
+            ));
+        }
+        Ok(())
+    }
+
+    /// The model's step from `current` by `h` (time is not advanced: see [`Core::advance`]).
+    /// A done step whose Real outputs come out non-finite is turned into
+    /// [`StepOutcome::Terminate`] with the Real values as before the step, so a master never
+    /// reads a NaN.
+    pub fn step(&mut self, current: f64, h: f64, log: &mut dyn Log) -> StepOutcome {
+        let reals_before = self.values.real.clone();
+        let outcome = self.model.do_step(&mut self.values, current, h, log);
+        match outcome {
+            StepOutcome::Ok | StepOutcome::Warning => match self.non_finite_output() {
+                Some(name) => {
+                    self.values.real = reals_before;
+                    StepOutcome::Terminate(format!(
+                        "the model produced a non-finite output \"{name}\" (the outputs keep their values of t = {current})"
+                    ))
+                }
+                None => outcome,
+            },
+            other => other,
+        }
+    }
+
+    /// A step to `t` was taken: the new communication point and last successful time.
+    pub fn advance(&mut self, t: f64) {
+        self.time = t;
+        self.last_successful_time = t;
+        self.sync_time();
+    }
+
+    /// The name of the first Real output that is NaN or infinite, if any.
+    fn non_finite_output(&self) -> Option<&'static str> {
+        let md = self.md;
+        md.variables.iter().enumerate().find_map(|(i, v)| {
+            (v.causality == Causality::Output && v.base_type() == BaseType::Real && !self.values.real[i].is_finite())
+                .then_some(v.name.as_str())
+        })
+    }
+
+    /// Lets the model compute calculated values, if anything changed since (before a read in
+    /// initialization mode: the caller checks the state).
+    pub fn refresh(&mut self, log: &mut dyn Log) -> Result<(), String> {
+        if self.dirty {
+            self.model.calculate(&mut self.values, log)?;
+            self.dirty = false;
+        }
+        Ok(())
+    }
+}
+
+impl<M: Model> Default for Core<M> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// What an `fmi2Component` points to.
+#[repr(C)]
+pub struct Instance<M: Model> {
+    magic: u64,
+    /// Hash of the description's GUID, for the FMU-state header.
+    pub(crate) guid_hash: u64,
+    pub(crate) log: Logger,
+    pub(crate) state: State,
+    /// Values, model, times, strings (the version-independent part).
+    pub(crate) core: Core<M>,
+    /// fmi2Terminated status: a step ended with [`crate::StepOutcome::Terminate`] (the model,
+    /// or the layer on a non-finite output, says the simulation cannot continue). Cleared by
+    /// fmi2Reset; saved and restored with the FMU state.
+    pub(crate) terminated: bool,
+}
+
+impl<M: Model> Instance<M> {
+    pub(crate) fn new(log: Logger, guid_hash: u64) -> Self {
+        Instance { magic: INSTANCE_MAGIC, guid_hash, log, state: State::Instantiated, core: Core::new(), terminated: false }
+    }
+
+    /// Back to Instantiated with start values and a fresh model (fmi2Reset).
+    pub(crate) fn reset(&mut self) {
+        self.core.reset();
+        self.state = State::Instantiated;
+        self.terminated = false;
+    }
+
     /// Lets the model compute calculated values before a read in
     /// initialization mode, if anything changed since.
     pub(crate) fn refresh(&mut self) -> Result<(), String> {
-        if self.state == State::InitializationMode && self.dirty {
-            self.model.calculate(&mut self.values, &mut self.log)?;
-            self.dirty = false;
+        if self.state == State::InitializationMode {
+            self.core.refresh(&mut self.log)?;
         }
         Ok(())
     }
@@ -123,11 +233,19 @@ pub fn panic_message(p: &(dyn Any + Send)) -> String {
 /// `c` must be NULL or a pointer returned by our fmi2Instantiate for `M` and
 /// not yet freed.
 pub(crate) unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
-    if c.is_null() {
+    by_magic(c, INSTANCE_MAGIC)
+}
+
+/// The `T` behind a C pointer whose first word is `magic` (both layers' instances are
+/// `#[repr(C)]` with their magic first), or `None` for NULL or another first word.
+///
+/// # Safety
+/// `p` must be NULL or point to a readable word; if that word is `magic`, to a live `T`.
+pub unsafe fn by_magic<'a, T>(p: *mut std::os::raw::c_void, magic: u64) -> Option<&'a mut T> {
+    if p.is_null() {
         return None;
     }
-    let inst = &mut *(c as *mut Instance<M>);
-    (inst.magic == INSTANCE_MAGIC).then_some(inst)
+    (*(p as *const u64) == magic).then(|| &mut *(p as *mut T))
 }
 
 /// Runs `body` for the function `fname` on the instance behind `c`.
@@ -220,6 +338,24 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mu
     } else {
         Ok(std::slice::from_raw_parts_mut(p, n))
     }
+}
+
+/// The `n` strings of a C array of C strings (e.g. the category names of SetDebugLogging),
+/// read lossily; a NULL array is refused unless `n == 0`, a NULL element always
+/// (`"<what>[i] is NULL"`).
+///
+/// # Safety
+/// A non-NULL `p` must point to `n` pointers, each NULL or to a NUL-terminated string.
+pub unsafe fn c_strings(p: *const *const c_char, n: usize, what: &str) -> Result<Vec<String>, String> {
+    let ptrs = slice(p, n, what)?;
+    let mut names = Vec::with_capacity(n);
+    for (i, p) in ptrs.iter().enumerate() {
+        if p.is_null() {
+            return Err(format!("{what}[{i}] is NULL"));
+        }
+        names.push(CStr::from_ptr(*p).to_string_lossy().into_owned());
+    }
+    Ok(names)
 }
 
 /// 64-bit FNV-1a: a stable hash (same in every process and Rust version) for
