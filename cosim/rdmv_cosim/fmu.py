@@ -91,8 +91,7 @@ class Description:
 
     def size(self, name: str) -> int:
         """The number of values of `name`: its array's element count (FMI 3.0), else 1."""
-        dims = getattr(self.variable(name), "dimensions", None) or []
-        return int(np.prod([int(d.start) for d in dims])) if dims else 1
+        return element_count(self.variable(name))
 
     def elements(self, name: str) -> list[str]:
         """The column names of `name`'s values: `name` for a scalar, `name[1]`, ... for an array."""
@@ -176,14 +175,19 @@ def access_type(v, fmi: int) -> str:
     return base_type(v)
 
 
+def element_count(v) -> int:
+    """How many values variable `v` holds: the product of an FMI 3.0 array's dimensions, else 1."""
+    dims = getattr(v, "dimensions", None) or []
+    return int(np.prod([int(d.start) for d in dims])) if dims else 1
+
+
 def convert(v, value):
     """`value` (a Python value or the text of a command line) as the type of
     variable `v`: float for Real, int for Integer and Enumeration (a named value's
     name accepted, `named_values`), bool for Boolean, str for String; for an FMI 3.0
     array, a list of its element count (from a list or a text `1,2,3`). Raises CosimError."""
-    dims = getattr(v, "dimensions", None) or []
-    if dims:
-        n = int(np.prod([int(d.start) for d in dims]))
+    if getattr(v, "dimensions", None):
+        n = element_count(v)
         items = value.replace(",", " ").split() if isinstance(value, str) else list(np.ravel(value))
         if len(items) != n:
             raise CosimError(f"variable '{v.name}' is an array of {n}: cannot use {value!r} "

@@ -115,21 +115,12 @@ impl ModelDescription {
         let mut out = Vec::with_capacity(n);
         let mut i = 0;
         while i < n {
-            let mut end = i + 1;
             if let Some((base, 1)) = indexed(&self.variables[i].name) {
-                while end < n
-                    && indexed(&self.variables[end].name) == Some((base, end - i + 1))
-                    && self.same_array_attributes(i, end)
-                {
-                    end += 1;
-                }
-                // the whole run or none of it: a run whose elements differ stays scalars
-                let run_end = (i + 1..n).find(|&j| indexed(&self.variables[j].name) != Some((base, j - i + 1))).unwrap_or(n);
-                let rest_elsewhere = self.variables[..i].iter().chain(&self.variables[run_end..]).any(|v| indexed(&v.name).is_some_and(|(b, _)| b == base));
-                if end != run_end || end - i < 2 || rest_elsewhere {
-                    end = i + 1;
-                }
-                if end > i + 1 {
+                // the run base[1], base[2], ... from i, taken whole or not at all: one whose
+                // elements differ, or whose base names another variable too, stays scalars
+                let end = (i + 1..n).find(|&j| indexed(&self.variables[j].name) != Some((base, j - i + 1))).unwrap_or(n);
+                let elsewhere = self.variables[..i].iter().chain(&self.variables[end..]).any(|v| indexed(&v.name).is_some_and(|(b, _)| b == base));
+                if end - i >= 2 && !elsewhere && (i + 1..end).all(|j| self.same_array_attributes(i, j)) {
                     out.push(Fmi3Variable { name: base.to_string(), value_reference: i as u32, ty: self.fmi3_type(i), elements: i..end, dims: Some(end - i) });
                     i = end;
                     continue;
