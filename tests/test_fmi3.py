@@ -112,12 +112,6 @@ class Fmu3:
     def vr(self, name):
         return self.vars[name].valueReference
 
-    def set(self, name, value):
-        v = self.vars[name]
-        setter = {"Float64": self.fmu.setFloat64, "Int32": self.fmu.setInt32,
-                  "Enumeration": self.fmu.setInt64, "Boolean": self.fmu.setBoolean}[v.type]
-        setter([v.valueReference], list(value) if isinstance(value, (list, tuple)) else [value])
-
     def close(self):
         try:
             self.fmu.terminate()
