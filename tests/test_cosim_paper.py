@@ -17,8 +17,9 @@ Quantified readings of the paper's words (Fig. 7, Section 4.4):
   surfaces nor doubles its sinkage). The MPC's Jacobi run is printed beside its
   Gauss-Seidel run and only has to stay finite there.
 - Issue 11 (`test_issue11_*`): the targets of the issue's table on seeds 1-5, under
-  Gauss-Seidel and Jacobi (the runner sets input_delay = 1); the two targets not reached
-  are strict xfails with the figures reached (CONTROLLER.md, "Issue 11 evidence").
+  Gauss-Seidel and Jacobi (the runner sets input_delay = 1); the one target not reached
+  (the MPC's sinkage max, by 7 um) is a strict xfail with the figure reached
+  (CONTROLLER.md, "Issue 11 evidence").
 """
 import os
 import subprocess
@@ -173,8 +174,8 @@ def test_jacobi_master_stays_stable(table, capsys):
 # a range (lo, hi) bounds the value from both sides
 ISSUE11 = {
     "lmpc_gs": ("lmpc", "gauss-seidel", {"path_avg": 0.01, "path_max": 0.02, "sinkage_avg": 0.01,
-                                          "sinkage_max": 0.02, "sync_avg": 0.005}),
-    # sinkage max: 0.0376-0.040009 m on the plastic soil closure (issue 10), at the target's edge:
+                                          "sinkage_max": 0.02, "sync_avg": 0.005, "sync_max": 0.012}),
+    # sinkage max: 0.0374-0.04007 m on the plastic soil closure (issue 10), at the target's edge:
     # here 0.045 guards against a regression; the target 0.04 is the strict xfail
     # test_issue11_mpc_gauss_seidel_sinkage_max below
     "mpc_gs": ("mpc", "gauss-seidel", {"path_avg": (0.03, 0.3), "path_max": 0.6, "sinkage_avg": 0.02,
@@ -194,7 +195,7 @@ def _misses(m, bounds):
     return out
 
 
-@pytest.mark.parametrize("which", [w for w in ISSUE11 if w != "lmpc_jacobi"])
+@pytest.mark.parametrize("which", list(ISSUE11))
 def test_issue11_figures(table, capsys, which):
     c, master, bounds = ISSUE11[which]
     lines = [f"issue 11, {c} {master}, OcdRan, 150 s (bounds {bounds})"]
@@ -203,10 +204,8 @@ def test_issue11_figures(table, capsys, which):
         m = table[(c, "OcdRan", s, master)]
         lines.append(f"  seed {s}: {fmt(m)}")
         failures += [f"seed {s} {x}" for x in _misses(m, bounds)]
-        if c == "mpc":  # MPC/LMPC path average >= 3x (Jacobi: where the LMPC meets its targets)
+        if c == "mpc":  # MPC/LMPC path average >= 3x under both masters
             l_ = table[("lmpc", "OcdRan", s, master)]
-            if master == "jacobi" and _misses(l_, ISSUE11["lmpc_jacobi"][2]):
-                continue
             if not m["path_avg"] >= MPC_RATIO * l_["path_avg"]:
                 failures.append(f"seed {s} path ratio {m['path_avg'] / l_['path_avg']:.2f} < {MPC_RATIO}")
     if which == "mpc_gs":
@@ -217,51 +216,14 @@ def test_issue11_figures(table, capsys, which):
     assert not failures, "; ".join(failures)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 11 target not reached: LMPC Gauss-Seidel sync max "
-                   "0.0087-0.0148 m over seeds 1-5 (seed 3: 0.0148) against 0.012 m; the HROV's "
-                   "rate-limited sway mode (CONTROLLER.md, issue 11 evidence)")
-def test_issue11_lmpc_gauss_seidel_sync_max(table):
-    worst = max(gs(table, "lmpc", "OcdRan", s)["sync_max"] for s in SEEDS)
-    assert worst <= 0.012, worst
-
-
-@pytest.mark.xfail(strict=True, reason="issue 11 target not reached by 9 um: MPC Gauss-Seidel sinkage "
-                   "max 0.0376-0.040009 m over seeds 1-5 against 0.04 m: at t = 7.0-7.3 s (seed 1) the "
+@pytest.mark.xfail(strict=True, reason="issue 11 target not reached by 7 um: MPC Gauss-Seidel sinkage "
+                   "max 0.0374-0.04007 m over seeds 1-5 against 0.04 m: at t = 7.0-7.3 s (seed 1) the "
                    "nominal MPC's heave lifts the MRT off the seabed (sinkage -9e-6 m), where e_z = dz_r "
                    "= 0.04 m is the most it can be; the paper's MPC reaches 0.04 too (Table 8)")
 def test_issue11_mpc_gauss_seidel_sinkage_max(table, capsys):
     worst = max(gs(table, "mpc", "OcdRan", s)["sinkage_max"] for s in SEEDS)
     show(capsys, f"issue 11, mpc gauss-seidel, OcdRan seeds 1-5: sinkage max {worst:.6f} m (target 0.04)")
     assert worst <= 0.04, worst
-
-
-def test_issue11_lmpc_jacobi_reached(table, capsys):
-    """The LMPC under Jacobi: every target on 4 of seeds 1-5; one seed (seed 2 at the default
-    qp.tol 1e-9) leaves the path for a while (TN2 at its bound, the HROV's sway mode:
-    CONTROLLER.md, issue 11 evidence)."""
-    bounds = ISSUE11["lmpc_jacobi"][2]
-    rows = {s: table[("lmpc", "OcdRan", s, "jacobi")] for s in SEEDS}
-    show(capsys, "issue 11, lmpc jacobi, OcdRan, 150 s (bounds %s)\n" % bounds
-         + "\n".join(f"  seed {s}: {fmt(m)}" for s, m in rows.items()))
-    ok = [s for s, m in rows.items() if not _misses(m, bounds)]
-    assert len(ok) >= 4, ok
-
-
-@pytest.mark.xfail(strict=True, reason="issue 11: the LMPC's Jacobi excursion is not bounded: at "
-                   "qp.tol 1e-7 seed 3 reached path 0.049/0.43 m, at the default 1e-9 seed 2 reaches "
-                   "0.65/3.0 m (sway mode with FY2, FY3, TN2 at their bounds; CONTROLLER.md)")
-def test_issue11_lmpc_jacobi_worst_seed_within_0_06_0_5(table):
-    rows = [table[("lmpc", "OcdRan", s, "jacobi")] for s in SEEDS]
-    assert max(m["path_avg"] for m in rows) <= 0.06 and max(m["path_max"] for m in rows) <= 0.5
-
-
-@pytest.mark.xfail(strict=True, reason="issue 11 target not reached: LMPC Jacobi, seed 2 path "
-                   "0.6496/3.0024, sinkage 0.0255/0.1123, sync 0.1376/0.3528 m at qp.tol 1e-9 (seeds 1, "
-                   "3, 4, 5 meet them; CONTROLLER.md, issue 11 evidence)")
-def test_issue11_lmpc_jacobi_every_seed(table):
-    bounds = ISSUE11["lmpc_jacobi"][2]
-    misses = {s: _misses(table[("lmpc", "OcdRan", s, "jacobi")], bounds) for s in SEEDS}
-    assert not any(misses.values()), misses
 
 
 def test_same_run_twice_is_identical_and_equals_the_batch(table):

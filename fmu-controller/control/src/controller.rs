@@ -258,7 +258,13 @@ impl Controller {
 
     fn build_cache(&self) -> Cache {
         let p = &self.params;
-        let dmpc1 = PlanarDmpc::new(p.n_l, p.t_l, p.q_l1, p.p_l1, p.r_l1, p.dnu1_max, p.qp_max_iter, p.qp_tol).with_backend(p.backend());
+        let (mut q1, mut p1) = (p.q_l1.to_vec(), p.p_l1.to_vec());
+        if p.dmpc_mrt_sway > 0.0 {
+            // the MRT's sway speed (reference 0), in units of the surge weights (eq. 41, our reading)
+            q1.push(p.dmpc_mrt_sway * p.q_l1[3]);
+            p1.push(p.dmpc_mrt_sway * p.p_l1[3]);
+        }
+        let dmpc1 = PlanarDmpc::with_outputs(p.n_l, p.t_l, q1, p1, p.r_l1, p.dnu1_max, p.qp_max_iter, p.qp_tol).with_backend(p.backend());
         let (mut q3, mut p3) = (p.q_l3.to_vec(), p.p_l3.to_vec());
         if p.dmpc_sync_sway {
             // the sway synchronization speed weighted as the surge one (eq. 42, our reading)
@@ -421,12 +427,14 @@ impl Controller {
         let chi1: Chi = [pose1[0], pose1[1], pose1[2], nu1[0], nu1[1], nu1[2]];
         let rp = self.reference.at(t_plan);
         let psi_off = chi1[2] - wrap_angle(chi1[2] - rp.psi) - rp.psi; // multiple of 2 pi
-        let refs1: Vec<[f64; 4]> = (1..=p.n_l)
+        let ny1 = if p.dmpc_mrt_sway > 0.0 { 5 } else { 4 };
+        let refs1: Vec<[f64; 5]> = (1..=p.n_l)
             .map(|i| {
                 let r = self.reference.at(t_plan + i as f64 * p.t_l);
-                [r.x, r.y, r.psi + psi_off, r.u]
+                [r.x, r.y, r.psi + psi_off, r.u, 0.0]
             })
             .collect();
+        let refs1: Vec<&[f64]> = refs1.iter().map(|r| &r[..ny1]).collect();
         let (plan1, sol1) = cache.dmpc1.solve(&chi1, &refs1);
         let plan1 = accept(Ocp::Dmpc1, plan1, &sol1, true, &mut out, &mut warn, &mut self.state.fallbacks)
             .unwrap_or_else(|| shifted_increments(self.state.plan1.as_deref(), p.n_l, &p.dnu1_max));

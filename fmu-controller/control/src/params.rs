@@ -151,6 +151,7 @@ pub const CONTROL_PARAMS: &[Param] = &[
     // readings of issue 11 (DMPC speed state, sway synchronization, delay compensation)
     p("dmpc.speed_state1", "-", "1", 2.0, Domain::integer(0, 2), "speed state of OCP 43's model (eq. 36): 0 the measured speed nu1(k), virtual law nu1_bar = U1*(0) + nu1(k) (eq. 45 read literally); 1 the DMPC's own last virtual law, nu1_bar(k) = nu1_bar(k-1) + U1*(0|k), the pose measured; 2 as 1, the last law held within dmpc.speed_band*dnu1_max of the measured speed (anti-windup when the inner loop cannot follow)", "our reading of eqs. 36/45 (CONTROLLER.md, issue 11)"),
     p("dmpc.speed_state3", "-", "1", 0.0, Domain::integer(0, 2), "speed state of OCP 44's model (eq. 36), as dmpc.speed_state1 for the HROV: 0 measured nu3(k); 1 the last virtual law nu3_bar(k-1); 2 the last law held within dmpc.speed_band*dnu3_max of nu3(k)", "our reading of eqs. 36/45 (CONTROLLER.md, issue 11)"),
+    p("dmpc.mrt_sway", "-", "1", 0.25, Domain::NON_NEGATIVE, "weight of the MRT's sway speed v1 in cost 41 (reference 0: the path's tangent velocity has no sway component), stage and terminal, in units of the surge weights Q_l1[4], P_l1[4] (0.25: 76.25, 88.75 s2/m2); 0: e_eta1 = (e_x1, e_y1, e_psi1, e_u1) as printed, the DMPC then integrates the sway speed undamped", "our choice (issue 11: it damps the 2-3 s sway limit cycle; every weight 0.02-0.5 holds the Jacobi loop on seeds 1-20, 0.25 mid-range, CONTROLLER.md)"),
     p("dmpc.sync_sway", "-", "1", 0.0, Domain::Boolean, "1: cost 42 also tracks the MRT's velocity on the HROV's sway axis, e_v3 = v3 - v3r, weighted as the surge term (Q_l3[4], P_l3[4]); 0: e_eta3 = (e_x3, e_y3, e_psi3, e_u3) as printed", "our reading of eq. 42 (synchronization of the HROV's velocity with the MRT's); off: it raised the sync error (CONTROLLER.md)"),
     p("delay.predict", "-", "1", 3.0, Domain::integer(0, 3), "with input_delay = 1, what plans from the state predicted at the instant of application t + T (the input applied meanwhile known): 3 both; 1 the LMPCs only (X2, X3 by eq. 52 with f_hat, or eq. 78's nominal g for the MPC; eq. 46 at the predicted delta); 2 the DMPC only (poses by eq. 36 at the measured speeds, references at t + T); 0 neither", "our choice (the standard one-sample-delay treatment in MPC, issue 11)"),
     p("dmpc.speed_band", "-", "1", 6.0, Domain::NON_NEGATIVE, "dmpc.speed_state 2: the band, in DMPC increments (dnu1_max, dnu3_max per step, eq. 35), within which the last virtual law is held of the measured speed; 6 = N_l at Table 4's horizon, the change the DMPC may plan over one horizon", "our choice (CONTROLLER.md, issue 11: no band holds every seed, master and plant option; 6 lets the MPC's law run ahead of its biased inner loop)"),
@@ -351,6 +352,7 @@ control_params! {
     diag_warn_growth: f64 = "diag.warn_growth",
     dmpc_speed_state1: u32 = "dmpc.speed_state1",
     dmpc_speed_state3: u32 = "dmpc.speed_state3",
+    dmpc_mrt_sway: f64 = "dmpc.mrt_sway",
     dmpc_sync_sway: bool = "dmpc.sync_sway",
     delay_predict: u32 = "delay.predict",
     dmpc_speed_band: f64 = "dmpc.speed_band",

@@ -118,7 +118,7 @@ fn issue11_targets_gauss_seidel_and_jacobi() {
         runs.push(r);
     }
     // the backends against each other (printed; the 1e-4 m agreement is asserted on the
-    // Gauss-Seidel paper scenario above: the Jacobi LMPC loop is near its stability margin)
+    // Gauss-Seidel paper scenario above)
     for ((what, a), (_, b)) in runs[0].iter().zip(&runs[1]) {
         println!("{what}: largest difference clarabel - active set {:.2e} m", largest_difference(a, b));
     }
@@ -186,25 +186,14 @@ fn issue11(backend: QpBackend) -> (Vec<String>, Vec<(String, Metrics)>) {
         check(format!("seed {seed}: MPC Jacobi path {:?} <= 0.3/0.8", mj.path), mj.path.0 <= 0.3 && mj.path.1 <= 0.8, &mut failures);
         check(format!("seed {seed}: Jacobi fallbacks {} {}", lj.fallbacks, mj.fallbacks), lj.fallbacks == 0 && mj.fallbacks == 0, &mut failures);
     }
-    // targets not reached (issue 11, reported): the bound reached is asserted
-    if worst_sync_max > 0.012 {
-        gaps.push(format!("LMPC GS sync max {worst_sync_max:.4} (target 0.012)"));
-    }
+    // the one target not reached (issue 11, reported): the bound reached is asserted
     println!("issue 11 gaps: {gaps:#?}");
-    check(format!("LMPC GS sync max {worst_sync_max} <= 0.016 (reached)"), worst_sync_max <= 0.016, &mut failures);
+    check(format!("LMPC GS sync max {worst_sync_max} <= 0.012"), worst_sync_max <= 0.012, &mut failures);
     check(format!("MPC GS sinkage max {worst_mpc_sink} <= 0.045 (reached; target 0.04)"), worst_mpc_sink <= 0.045, &mut failures);
-    // reached: clarabel 4 of 5 (at qp.tol 1e-9 and at 1e-11, seed 2 leaves); the active set's
-    // exact solutions 2 of 5 (seeds 1-3 leave for a while): the same QPs (along the active set's
-    // seed 1, 2, 4 runs, U(0) within 1e-5 N (OCP 55) and 1e-3 N (OCP 58) of clarabel at 1e-11),
-    // the loop near its stability margin amplifies the differences (CONTROLLER.md, "QP backends")
-    let reached = if backend == QpBackend::Clarabel { 4 } else { 2 };
-    check(format!("LMPC Jacobi: {lmpc_jac_ok} of 5 seeds meet every target (reached: {reached})"), lmpc_jac_ok >= reached, &mut failures);
-    // the worst seed's excursion is not bounded: at qp.tol 1e-7 seed 3 reached 0.049/0.43 m, at
-    // 1e-9 seed 2 reaches 0.65/3.0 m (the sway mode grows with FY2, FY3 and TN2 at their bounds,
-    // CONTROLLER.md): a gap, printed, not a bound this loop is known to hold
-    if worst_lmpc_jac.0 > 0.01 || worst_lmpc_jac.1 > 0.03 {
-        println!("NOT REACHED: LMPC Jacobi worst seed path {worst_lmpc_jac:?} (target 0.01/0.03)");
-    }
+    // every seed under both backends since the MRT's sway speed entered cost 41 (dmpc.mrt_sway;
+    // before, 4 of 5 with clarabel and 2 of 5 with the active set: the sway limit cycle)
+    check(format!("LMPC Jacobi: {lmpc_jac_ok} of 5 seeds meet every target"), lmpc_jac_ok == 5, &mut failures);
+    check(format!("LMPC Jacobi worst seed path {worst_lmpc_jac:?} <= 0.01/0.03"), worst_lmpc_jac.0 <= 0.01 && worst_lmpc_jac.1 <= 0.03, &mut failures);
     (failures, runs)
 }
 

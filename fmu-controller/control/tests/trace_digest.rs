@@ -10,18 +10,18 @@ use rdmv_control::qp::QpBackend;
 use rdmv_control::{ControlParams, Variant};
 use rdmv_plant::Case;
 
-/// (variant, Jacobi, QP backend, digest). clarabel's set at the merge of issue 11's readings
-/// (dmpc.speed_band = 6, qp.tol 1e-9, the plastic soil of issue 10), before issue 12's redesign;
-/// the active set's (`qp.backend = 1`) after issue 14's speed work, which left both unchanged.
+/// (variant, Jacobi, QP backend, digest). Set when the MRT's sway speed entered cost 41
+/// (`dmpc.mrt_sway = 0.25`, issue 11: it damps the sway limit cycle), on issue 11's other readings
+/// (dmpc.speed_band = 6, qp.tol 1e-9, the plastic soil of issue 10) and issue 14's QP code.
 const DIGESTS: &[(Variant, bool, QpBackend, u64)] = &[
-    (Variant::Lmpc, false, QpBackend::Clarabel, 0x4802f87547db5ab3),
-    (Variant::Mpc, false, QpBackend::Clarabel, 0x7c01e50545a83bb7),
-    (Variant::Lmpc, true, QpBackend::Clarabel, 0xe72e2a732b6ac5a7),
-    (Variant::Mpc, true, QpBackend::Clarabel, 0x6f073ff4528e83cf),
-    (Variant::Lmpc, false, QpBackend::ActiveSet, 0xee6fdde82500b870),
-    (Variant::Mpc, false, QpBackend::ActiveSet, 0x9e3e6ef56a94966c),
-    (Variant::Lmpc, true, QpBackend::ActiveSet, 0x965115c7ea34fb0a),
-    (Variant::Mpc, true, QpBackend::ActiveSet, 0x7d425053d980d225),
+    (Variant::Lmpc, false, QpBackend::Clarabel, 0x159e0258ffe90081),
+    (Variant::Mpc, false, QpBackend::Clarabel, 0x13bd154892ce268a),
+    (Variant::Lmpc, true, QpBackend::Clarabel, 0xc44694388378089d),
+    (Variant::Mpc, true, QpBackend::Clarabel, 0x858ece0febb5e0b2),
+    (Variant::Lmpc, false, QpBackend::ActiveSet, 0xd60d28a253c8b5c9),
+    (Variant::Mpc, false, QpBackend::ActiveSet, 0x070fcc77953d39c0),
+    (Variant::Lmpc, true, QpBackend::ActiveSet, 0x25ddf30f9b720644),
+    (Variant::Mpc, true, QpBackend::ActiveSet, 0x6e04b3cfbd9cfe21),
 ];
 
 #[test]
