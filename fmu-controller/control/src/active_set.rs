@@ -41,7 +41,7 @@ use nalgebra::{DMatrix, DVector};
 use std::time::Instant;
 
 /// Status codes of `qp::status_code` used here.
-const SOLVED: i32 = 1;
+pub(crate) const SOLVED: i32 = 1;
 const PRIMAL_INFEASIBLE: i32 = 2;
 const MAX_ITERATIONS: i32 = 7;
 const NUMERICAL_ERROR: i32 = 9;

@@ -168,8 +168,13 @@ impl Lmpc {
         g.view_mut((2 * nv, 0), (ninc, nv)).copy_from(&d_all.rows(nu, ninc));
         g.view_mut((2 * nv + ninc, 0), (ninc, nv)).copy_from(&(-d_all.rows(nu, ninc)));
         // H is constant: its own nonzeros are the pattern (with the diagonal A, B of eqs. 28-29
-        // the input channels decouple, H is block diagonal per channel after permutation)
-        let qp = Qp::new(spec.backend, nv, &g, Some(&h), &h, spec.max_iter, spec.tol);
+        // the input channels decouple, H is block diagonal per channel after permutation). The
+        // active set then solves the OCP as nu independent QPs, one per channel j over the
+        // variables U(i)_j = x[i nu + j] (G's rows each bound one channel), when H and G show it;
+        // clarabel solves the whole QP
+        let channels: Vec<Vec<usize>> = (0..nu).map(|j| (0..n).map(|i| i * nu + j).collect()).collect();
+        let split = if spec.backend == QpBackend::ActiveSet { Qp::split(nv, &g, &h, &channels, spec.max_iter, spec.tol) } else { None };
+        let qp = split.unwrap_or_else(|| Qp::new(spec.backend, nv, &g, Some(&h), &h, spec.max_iter, spec.tol));
         Self { spec, r_eff, cd, h, d_pen, pen_rows, g, qp, work: LinearWork::default() }
     }
 
@@ -498,6 +503,9 @@ mod tests {
             let sel = |rows: &[usize], nx| DMatrix::from_fn(rows.len(), nx, |i, j| if rows[i] == j { 1.0 } else { 0.0 });
             let l2 = Lmpc::new(LmpcSpec::trov(&p, dm(&|i, j| a2[(i, j)], 4, 4), dm(&|i, j| b2[(i, j)], 4, 3), sel(&[0, 1, 3], 4)));
             let l3 = Lmpc::new(LmpcSpec::hrov(&p, dm(&|i, j| a3[(i, j)], 5, 5), dm(&|i, j| b3[(i, j)], 5, 4), sel(&[0, 1, 2, 4], 5)));
+            // the active set solves OCP 55/58 per input channel, clarabel the whole QP
+            let split = backend == crate::qp::QpBackend::ActiveSet;
+            assert_eq!((l2.qp.blocks(), l3.qp.blocks()), if split { (3, 4) } else { (1, 1) }, "{backend:?}");
             for k in 0..20 {
                 let s = k as f64;
                 let x2 = [1.0 + 0.01 * s, -0.02 * s, 0.003 - 1e-4 * s, 0.1 * (0.3 * s).sin()];

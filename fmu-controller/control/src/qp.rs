@@ -7,12 +7,15 @@
 //! - [`ActiveSetQp`](crate::active_set::ActiveSetQp): the dual active-set method of Goldfarb and
 //!   Idnani (1983), warm-started from the previous solve's active set, which the caller keeps in
 //!   its serialized state ([`QpSolver::warm_start`]) so that a restored controller continues
-//!   bit for bit.
+//!   bit for bit;
+//! - [`SplitQp`]: the active set on a QP that is independent QPs over disjoint blocks of
+//!   variables (H block diagonal, each row of G in one block: the LMPC's input channels), one
+//!   [`ActiveSetQp`](crate::active_set::ActiveSetQp) per block, each with its own warm start.
 //!
-//! [`Qp`] is the one the OCPs hold. Both report the same [`QpSolution`] (x, the duals z >= 0 of
+//! [`Qp`] is the one the OCPs hold. All report the same [`QpSolution`] (x, the duals z >= 0 of
 //! `G x <= h`, s = h - G x, a status code of [`status_code`], time, iterations).
 
-use crate::active_set::ActiveSetQp;
+use crate::active_set::{ActiveSetQp, SOLVED};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{DMatrix, DVector};
@@ -163,6 +166,7 @@ pub struct Qp {
 enum QpImpl {
     Clarabel { qp: Box<DenseQp>, canonical_h: DMatrix<f64> },
     ActiveSet(Box<ActiveSetQp>),
+    Split(Box<SplitQp>),
 }
 
 impl Qp {
@@ -179,9 +183,23 @@ impl Qp {
         Self { solver, g: Arc::new(g.clone()) }
     }
 
+    /// The active set's QP solved as the independent QPs of `blocks` ([`SplitQp::new`]; None if coupled).
+    pub fn split(n: usize, g: &DMatrix<f64>, h: &DMatrix<f64>, blocks: &[Vec<usize>], max_iter: u32, tol: f64) -> Option<Self> {
+        let split = SplitQp::new(n, g, h, blocks, max_iter, tol)?;
+        Some(Self { solver: QpImpl::Split(Box::new(split)), g: Arc::new(g.clone()) })
+    }
+
     /// The constant constraint matrix G.
     pub fn g(&self) -> &DMatrix<f64> {
         &self.g
+    }
+
+    /// How many independent QPs a solve is: the blocks of a [`SplitQp`], else 1.
+    pub fn blocks(&self) -> usize {
+        match &self.solver {
+            QpImpl::Split(qp) => qp.blocks.len(),
+            _ => 1,
+        }
     }
 }
 
@@ -190,6 +208,7 @@ impl QpSolver for Qp {
         match &self.solver {
             QpImpl::Clarabel { qp, .. } => qp.n(),
             QpImpl::ActiveSet(qp) => qp.n(),
+            QpImpl::Split(qp) => qp.n(),
         }
     }
 
@@ -197,6 +216,7 @@ impl QpSolver for Qp {
         match &self.solver {
             QpImpl::Clarabel { qp, .. } => qp.m(),
             QpImpl::ActiveSet(qp) => qp.m(),
+            QpImpl::Split(qp) => qp.m(),
         }
     }
 
@@ -204,6 +224,7 @@ impl QpSolver for Qp {
         let sol = match &mut self.solver {
             QpImpl::Clarabel { qp, canonical_h } => qp.solve(canonical_h, h, q, hb),
             QpImpl::ActiveSet(qp) => qp.solve(h, q, hb),
+            QpImpl::Split(qp) => qp.solve(h, q, hb),
         };
         if RECORDING.with(|r| r.get()) {
             let rec = RecordedQp { h: h.clone(), q: q.clone(), g: self.g.clone(), hb: hb.clone(), solution: sol.clone(), backend: self.backend() };
@@ -216,20 +237,173 @@ impl QpSolver for Qp {
         match &self.solver {
             QpImpl::Clarabel { .. } => &[],
             QpImpl::ActiveSet(qp) => qp.warm_start(),
+            QpImpl::Split(qp) => qp.warm_start(),
         }
     }
 
     fn set_warm_start(&mut self, rows: &[u16]) {
-        if let QpImpl::ActiveSet(qp) = &mut self.solver {
-            qp.set_warm_start(rows);
+        match &mut self.solver {
+            QpImpl::Clarabel { .. } => {}
+            QpImpl::ActiveSet(qp) => qp.set_warm_start(rows),
+            QpImpl::Split(qp) => qp.set_warm_start(rows),
         }
     }
 
     fn backend(&self) -> QpBackend {
         match &self.solver {
             QpImpl::Clarabel { .. } => QpBackend::Clarabel,
-            QpImpl::ActiveSet(_) => QpBackend::ActiveSet,
+            QpImpl::ActiveSet(_) | QpImpl::Split(_) => QpBackend::ActiveSet,
         }
+    }
+}
+
+/// The active set on a QP that decouples over disjoint blocks of variables (H zero between blocks,
+/// each row of G in one block): one [`ActiveSetQp`] per block, each with its own warm start.
+pub struct SplitQp {
+    n: usize,
+    m: usize,
+    blocks: Vec<Block>,
+    /// Block of each variable, and (block, row within the block) of each row of G.
+    var_block: Vec<usize>,
+    row_block: Vec<(usize, usize)>,
+    /// The blocks' warm starts as rows of G: block 0's (in its order), then block 1's, ...
+    warm: Vec<u16>,
+}
+
+/// One block of a [`SplitQp`]: its variables and rows in the whole QP, its solver, its H, q, h.
+struct Block {
+    vars: Vec<usize>,
+    rows: Vec<usize>,
+    qp: ActiveSetQp,
+    h: DMatrix<f64>,
+    q: DVector<f64>,
+    hb: DVector<f64>,
+}
+
+impl SplitQp {
+    /// The QP split into `blocks` (a partition of 0..n, >= 2 blocks); None unless `h` is exactly 0
+    /// between blocks and every row of G has its nonzeros (at least one) in one block.
+    pub fn new(n: usize, g: &DMatrix<f64>, h: &DMatrix<f64>, blocks: &[Vec<usize>], max_iter: u32, tol: f64) -> Option<Self> {
+        if blocks.len() < 2 || g.ncols() != n || h.shape() != (n, n) {
+            return None;
+        }
+        let mut var_block = vec![usize::MAX; n];
+        for (b, vars) in blocks.iter().enumerate() {
+            for &v in vars {
+                if v >= n || var_block[v] != usize::MAX {
+                    return None;
+                }
+                var_block[v] = b;
+            }
+        }
+        if var_block.contains(&usize::MAX) || (0..n).any(|c| (0..n).any(|r| var_block[r] != var_block[c] && h[(r, c)] != 0.0)) {
+            return None;
+        }
+        let m = g.nrows();
+        let mut rows: Vec<Vec<usize>> = vec![Vec::new(); blocks.len()];
+        let mut row_block = Vec::with_capacity(m);
+        for i in 0..m {
+            let mut touched = (0..n).filter(|&c| g[(i, c)] != 0.0).map(|c| var_block[c]);
+            let b = touched.next()?;
+            if touched.any(|o| o != b) {
+                return None;
+            }
+            row_block.push((b, rows[b].len()));
+            rows[b].push(i);
+        }
+        let blocks = blocks
+            .iter()
+            .zip(rows)
+            .map(|(vars, rows)| {
+                let gb = DMatrix::from_fn(rows.len(), vars.len(), |r, c| g[(rows[r], vars[c])]);
+                let (nb, mb) = (vars.len(), rows.len());
+                Block { qp: ActiveSetQp::new(nb, &gb, max_iter, tol), vars: vars.clone(), rows, h: DMatrix::zeros(nb, nb), q: DVector::zeros(nb), hb: DVector::zeros(mb) }
+            })
+            .collect();
+        Some(Self { n, m, blocks, var_block, row_block, warm: Vec::new() })
+    }
+
+    /// The whole QP's warm start: the blocks' active rows as rows of G, block after block.
+    fn merge_warm(&mut self) {
+        self.warm.clear();
+        for b in &self.blocks {
+            self.warm.extend(b.qp.warm_start().iter().map(|&r| b.rows[r as usize] as u16));
+        }
+    }
+}
+
+impl QpSolver for SplitQp {
+    fn n(&self) -> usize {
+        self.n
+    }
+
+    fn m(&self) -> usize {
+        self.m
+    }
+
+    /// Each block on its part of H, q, h, merged: x, z, s in the whole QP's order, the first status
+    /// not Solved, iterations summed, the total time; an H coupling blocks is STATUS_SETUP_ERROR.
+    fn solve(&mut self, h: &DMatrix<f64>, q: &DVector<f64>, hb: &DVector<f64>) -> QpSolution {
+        let t0 = Instant::now();
+        let (n, m) = (self.n, self.m);
+        let mut sol = QpSolution { x: vec![0.0; n], z: vec![0.0; m], s: vec![0.0; m], status: SOLVED, seconds: 0.0, iterations: 0 };
+        let hs = h.as_slice();
+        let coupled = || (0..n).any(|c| hs[c * n..(c + 1) * n].iter().zip(&self.var_block).any(|(v, &b)| b != self.var_block[c] && *v != 0.0));
+        if h.shape() != (n, n) || q.len() != n || hb.len() != m || coupled() {
+            sol.status = STATUS_SETUP_ERROR;
+        } else {
+            for b in &mut self.blocks {
+                for (c, &vc) in b.vars.iter().enumerate() {
+                    for (r, &vr) in b.vars.iter().enumerate() {
+                        b.h[(r, c)] = h[(vr, vc)];
+                    }
+                    b.q[c] = q[vc];
+                }
+                for (r, &i) in b.rows.iter().enumerate() {
+                    b.hb[r] = hb[i];
+                }
+                let s = b.qp.solve(&b.h, &b.q, &b.hb);
+                for (c, &vc) in b.vars.iter().enumerate() {
+                    sol.x[vc] = s.x[c];
+                }
+                for (r, &i) in b.rows.iter().enumerate() {
+                    sol.z[i] = s.z[r];
+                    sol.s[i] = s.s[r];
+                }
+                sol.iterations += s.iterations;
+                if sol.status == SOLVED {
+                    sol.status = s.status;
+                }
+            }
+            self.merge_warm();
+        }
+        if sol.status != SOLVED {
+            // as the whole QP's active set reports a failure: no point, no duals
+            sol.x.iter_mut().chain(&mut sol.z).chain(&mut sol.s).for_each(|v| *v = 0.0);
+        }
+        sol.seconds = t0.elapsed().as_secs_f64();
+        sol
+    }
+
+    fn warm_start(&self) -> &[u16] {
+        &self.warm
+    }
+
+    /// Each block gets its own rows of `rows`, in their order (the inverse of `warm_start`).
+    fn set_warm_start(&mut self, rows: &[u16]) {
+        let mut per: Vec<Vec<u16>> = vec![Vec::new(); self.blocks.len()];
+        for &i in rows.iter().filter(|&&i| (i as usize) < self.m) {
+            let (b, r) = self.row_block[i as usize];
+            per[b].push(r as u16);
+        }
+        for (b, w) in self.blocks.iter_mut().zip(&per) {
+            b.qp.set_warm_start(w);
+        }
+        self.merge_warm();
+    }
+
+    fn backend(&self) -> QpBackend {
+        QpBackend::ActiveSet
     }
 }
 
@@ -421,5 +595,91 @@ mod tests {
         assert_eq!(sparse.solve(&h, &h2, &q, &hb).status, STATUS_SETUP_ERROR);
         // and recovers on a valid H
         assert_eq!(sparse.solve(&h, &h, &q, &hb).x, c.x);
+    }
+
+    /// A stage-major QP of `nu` decoupled channels over `n` stages (channel j: x[i nu + j]):
+    /// H block diagonal per channel, G the box and increment rows; and a uniform draw in [-1, 1).
+    fn channel_qp(nu: usize, n: usize, seed: &mut u64) -> (DMatrix<f64>, DMatrix<f64>) {
+        let nv = nu * n;
+        let mut h = DMatrix::zeros(nv, nv);
+        for j in 0..nu {
+            let f = DMatrix::from_fn(n, n, |_, _| draw(seed));
+            let b = &f * f.transpose() + DMatrix::identity(n, n) * 0.5;
+            for (a, c) in (0..n).flat_map(|a| (0..n).map(move |c| (a, c))) {
+                h[(a * nu + j, c * nu + j)] = b[(a, c)];
+            }
+        }
+        let ninc = nv - nu;
+        let mut g = DMatrix::zeros(2 * nv + 2 * ninc, nv);
+        for k in 0..nv {
+            g[(k, k)] = 1.0;
+            g[(nv + k, k)] = -1.0;
+        }
+        for k in nu..nv {
+            for (r, sg) in [(2 * nv + k - nu, 1.0), (2 * nv + ninc + k - nu, -1.0)] {
+                g[(r, k)] = sg;
+                g[(r, k - nu)] = -sg;
+            }
+        }
+        (h, g)
+    }
+
+    fn draw(seed: &mut u64) -> f64 {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (*seed >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+
+    /// On decoupled channels the split active set gives the whole QP's solution along a warm-started
+    /// sequence (here bit for bit: the whole QP's steps each touch one channel and add exact zeros
+    /// elsewhere), and a split QP restored from `warm_start` continues bit for bit.
+    #[test]
+    fn split_active_set_solves_like_the_whole_qp_and_restores_its_warm_start() {
+        let (nu, n) = (3, 6);
+        let mut seed = 7;
+        let (h, g) = channel_qp(nu, n, &mut seed);
+        let channels: Vec<Vec<usize>> = (0..nu).map(|j| (0..n).map(|i| i * nu + j).collect()).collect();
+        let mut whole = Qp::new(QpBackend::ActiveSet, nu * n, &g, None, &h, 200, 1e-9);
+        let mut split = Qp::split(nu * n, &g, &h, &channels, 200, 1e-9).expect("decoupled");
+        assert_eq!((split.blocks(), whole.blocks(), split.backend()), (nu, 1, QpBackend::ActiveSet));
+        let mut restored: Option<Qp> = None;
+        let mut active = 0;
+        for k in 0..40 {
+            let q = DVector::from_fn(nu * n, |_, _| 8.0 * draw(&mut seed));
+            let hb = DVector::from_fn(g.nrows(), |_, _| 0.5 + 0.4 * draw(&mut seed));
+            let (a, b) = (whole.solve(&h, &q, &hb), split.solve(&h, &q, &hb));
+            assert_eq!((a.status, b.status), (1, 1), "{k}");
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!((bits(&a.x), bits(&a.z), bits(&a.s)), (bits(&b.x), bits(&b.z), bits(&b.s)), "{k}");
+            let mut wa = whole.warm_start().to_vec();
+            let mut wb = split.warm_start().to_vec();
+            active += wb.len();
+            wa.sort();
+            wb.sort();
+            assert_eq!(wa, wb, "{k}: the same active rows");
+            if let Some(r) = &mut restored {
+                let c = r.solve(&h, &q, &hb);
+                assert_eq!((bits(&c.x), c.iterations, r.warm_start()), (bits(&b.x), b.iterations, split.warm_start()), "{k}");
+            }
+            if k == 10 {
+                let mut r = Qp::split(nu * n, &g, &h, &channels, 200, 1e-9).unwrap();
+                r.set_warm_start(split.warm_start());
+                assert_eq!(r.warm_start(), split.warm_start());
+                restored = Some(r);
+            }
+        }
+        assert!(active > 40, "constraints active: {active}");
+        // coupled: an H entry or a row of G across channels, or no partition
+        let mut hc = h.clone();
+        hc[(0, 1)] = 1e-3;
+        hc[(1, 0)] = 1e-3;
+        assert!(Qp::split(nu * n, &g, &hc, &channels, 200, 1e-9).is_none());
+        let mut gc = g.clone();
+        gc[(0, 1)] = 1.0;
+        assert!(Qp::split(nu * n, &gc, &h, &channels, 200, 1e-9).is_none());
+        assert!(Qp::split(nu * n, &g, &h, &channels[..2], 200, 1e-9).is_none());
+        // a solve's H that couples them is refused
+        let q = DVector::zeros(nu * n);
+        let hb = DVector::from_element(g.nrows(), 1.0);
+        assert_eq!(split.solve(&hc, &q, &hb).status, STATUS_SETUP_ERROR);
     }
 }

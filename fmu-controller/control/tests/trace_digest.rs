@@ -13,6 +13,9 @@ use rdmv_plant::Case;
 /// (variant, Jacobi, QP backend, digest). Set when the MRT's sway speed entered cost 41
 /// (`dmpc.mrt_sway = 0.25`, issue 11: it damps the sway limit cycle), on issue 11's other readings
 /// (dmpc.speed_band = 6, qp.tol 1e-9, the plastic soil of issue 10) and issue 14's QP code.
+/// Issue 14's per-channel active set for OCP 55/58 (`SplitQp`) left the ActiveSet digests as they
+/// were: on the block-diagonal QP each Goldfarb-Idnani step of the whole QP moves one channel and
+/// adds exact zeros elsewhere, so the channels' own QPs give the same bits.
 const DIGESTS: &[(Variant, bool, QpBackend, u64)] = &[
     (Variant::Lmpc, false, QpBackend::Clarabel, 0x159e0258ffe90081),
     (Variant::Mpc, false, QpBackend::Clarabel, 0x13bd154892ce268a),
