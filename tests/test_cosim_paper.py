@@ -17,9 +17,8 @@ Quantified readings of the paper's words (Fig. 7, Section 4.4):
   surfaces nor doubles its sinkage). The MPC's Jacobi run is printed beside its
   Gauss-Seidel run and only has to stay finite there.
 - Issue 11 (`test_issue11_*`): the targets of the issue's table on seeds 1-5, under
-  Gauss-Seidel and Jacobi (the runner sets input_delay = 1); the one target not reached
-  (the MPC's sinkage max, by 7 um) is a strict xfail with the figure reached
-  (CONTROLLER.md, "Issue 11 evidence").
+  Gauss-Seidel and Jacobi (the runner sets input_delay = 1) (CONTROLLER.md, "Issue 11
+  evidence").
 """
 import os
 import subprocess
@@ -175,11 +174,10 @@ def test_jacobi_master_stays_stable(table, capsys):
 ISSUE11 = {
     "lmpc_gs": ("lmpc", "gauss-seidel", {"path_avg": 0.01, "path_max": 0.02, "sinkage_avg": 0.01,
                                           "sinkage_max": 0.02, "sync_avg": 0.005, "sync_max": 0.012}),
-    # sinkage max: 0.0374-0.04007 m on the plastic soil closure (issue 10), at the target's edge:
-    # here 0.045 guards against a regression; the target 0.04 is the strict xfail
-    # test_issue11_mpc_gauss_seidel_sinkage_max below
+    # sinkage max: 0.0374-0.04007 m with the HROV's z reference at the link vertical; <= 0.04
+    # since ref.z_link (eq. 2 at the measured link angles, CONTROLLER.md)
     "mpc_gs": ("mpc", "gauss-seidel", {"path_avg": (0.03, 0.3), "path_max": 0.6, "sinkage_avg": 0.02,
-                                        "sinkage_max": 0.045, "sync_avg": 0.2, "sync_max": 0.5}),
+                                        "sinkage_max": 0.04, "sync_avg": 0.2, "sync_max": 0.5}),
     "lmpc_jacobi": ("lmpc", "jacobi", {"path_avg": 0.01, "path_max": 0.03, "sinkage_avg": 0.01,
                                         "sinkage_max": 0.02, "sync_avg": 0.01, "sync_max": 0.03}),
     "mpc_jacobi": ("mpc", "jacobi", {"path_avg": 0.3, "path_max": 0.8}),
@@ -214,16 +212,6 @@ def test_issue11_figures(table, capsys, which):
         failures += [f"NoOcdRan {x}" for x in _misses(m, {"path_avg": 0.1, "path_max": 0.3})]
     show(capsys, "\n".join(lines))
     assert not failures, "; ".join(failures)
-
-
-@pytest.mark.xfail(strict=True, reason="issue 11 target not reached by 7 um: MPC Gauss-Seidel sinkage "
-                   "max 0.0374-0.04007 m over seeds 1-5 against 0.04 m: at t = 7.0-7.3 s (seed 1) the "
-                   "nominal MPC's heave lifts the MRT off the seabed (sinkage -9e-6 m), where e_z = dz_r "
-                   "= 0.04 m is the most it can be; the paper's MPC reaches 0.04 too (Table 8)")
-def test_issue11_mpc_gauss_seidel_sinkage_max(table, capsys):
-    worst = max(gs(table, "mpc", "OcdRan", s)["sinkage_max"] for s in SEEDS)
-    show(capsys, f"issue 11, mpc gauss-seidel, OcdRan seeds 1-5: sinkage max {worst:.6f} m (target 0.04)")
-    assert worst <= 0.04, worst
 
 
 def test_same_run_twice_is_identical_and_equals_the_batch(table):
@@ -289,5 +277,9 @@ def test_sinkage_beside_table_8_under_both_soil_closures(table, capsys):
     show(capsys, "\n".join(lines))
     assert not failures, "; ".join(failures)
     # the closure is the plant's: under the elastic one the soil spring holds the MPC's sinkage
-    # too, under the plastic one the MPC's heave control shows (Table 8's comparison means something)
-    assert gs(table, "mpc", "OcdRan", 1)["sinkage_avg"] > 3 * elastic["mpc"]["sinkage_avg"]
+    # too, under the plastic one the MPC's heave control shows (Table 8's comparison means
+    # something). Since ref.z_link (eq. 2 at the measured link angles) the MPC holds the average
+    # itself (plastic 0.0055 -> 0.0019 m against elastic 0.0010 m: 5.6x -> 1.9x), so the
+    # closure shows in the excursions: plastic max 0.025-0.033 m against elastic 0.0055 m
+    p, e = gs(table, "mpc", "OcdRan", 1), elastic["mpc"]
+    assert p["sinkage_avg"] > e["sinkage_avg"] and p["sinkage_max"] > 3 * e["sinkage_max"], (p, e)

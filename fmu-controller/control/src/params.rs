@@ -131,6 +131,7 @@ pub const CONTROL_PARAMS: &[Param] = &[
     p("ref.speed", "u_r", "m/s", 1.0, Domain::ANY, "speed of x_r = speed*t (eq. 77)", "eq. 77"),
     p("ref.u_from_path", "-", "1", 1.0, Domain::Boolean, "1: u_r = |d(x_r, y_r)/dt| (fits the path); 0: u_r = ref.speed as printed", "our reading (NOTES: u_r = 1 alone leaves ~0.3 m path error)"),
     p("ref.dz_r", "dz_r", "m", 0.04, Domain::NON_NEGATIVE, "reference body sinkage of the MRT (eq. 77); z_r = L1 + h - dz_r (Section 3.1)", "eq. 77"),
+    p("ref.z_link", "-", "1", 1.0, Domain::Boolean, "1: the HROV's z reference by eq. 2 at the measured link angles, z_r = L1 cos(theta) cos(phi) + h - dz_r (the sinkage dz_r whatever the link's tilt); 0: the link vertical, z_r = L1 + h - dz_r", "our reading of Section 3.3 ('transformed into the HROV's reference z based on Eq. 2')"),
     // guards and solver
     p("u1_min", "-", "m/s", 0.05, Domain::POSITIVE, "guard of eq. 46: |u1_bar| below this is replaced by this (with its sign)", "our choice"),
     p("delta_max", "-", "rad", 0.5, Domain::POSITIVE, "clamp of delta_bar from eq. 46", "our choice"),
@@ -334,6 +335,7 @@ control_params! {
     ref_speed: f64 = "ref.speed",
     ref_u_from_path: bool = "ref.u_from_path",
     ref_sinkage: f64 = "ref.dz_r",
+    ref_z_link: bool = "ref.z_link",
     u1_min: f64 = "u1_min",
     delta_max: f64 = "delta_max",
     dmpc_share_mrt_plan: bool = "dmpc.share_mrt_plan",

@@ -161,9 +161,6 @@ fn issue11(backend: QpBackend) -> (Vec<String>, Vec<(String, Metrics)>) {
         worst_sync_max = worst_sync_max.max(l.sync.1);
         check(format!("seed {seed}: MPC GS path {:?} in 0.03-0.3 / <= 0.6", m.path), (0.03..=0.3).contains(&m.path.0) && m.path.1 <= 0.6, &mut failures);
         check(format!("seed {seed}: MPC GS sinkage avg {} <= 0.02", m.sink.0), m.sink.0 <= 0.02, &mut failures);
-        if m.sink.1 > 0.04 {
-            gaps.push(format!("seed {seed}: MPC GS sinkage max {:.5} (target 0.04)", m.sink.1));
-        }
         worst_mpc_sink = worst_mpc_sink.max(m.sink.1);
         check(format!("seed {seed}: MPC GS sync {:?} <= 0.2/0.5", m.sync), m.sync.0 <= 0.2 && m.sync.1 <= 0.5, &mut failures);
         check(format!("seed {seed}: GS MPC/LMPC path avg {} >= 3", m.path.0 / l.path.0), m.path.0 >= 3.0 * l.path.0, &mut failures);
@@ -186,10 +183,10 @@ fn issue11(backend: QpBackend) -> (Vec<String>, Vec<(String, Metrics)>) {
         check(format!("seed {seed}: MPC Jacobi path {:?} <= 0.3/0.8", mj.path), mj.path.0 <= 0.3 && mj.path.1 <= 0.8, &mut failures);
         check(format!("seed {seed}: Jacobi fallbacks {} {}", lj.fallbacks, mj.fallbacks), lj.fallbacks == 0 && mj.fallbacks == 0, &mut failures);
     }
-    // the one target not reached (issue 11, reported): the bound reached is asserted
     println!("issue 11 gaps: {gaps:#?}");
     check(format!("LMPC GS sync max {worst_sync_max} <= 0.012"), worst_sync_max <= 0.012, &mut failures);
-    check(format!("MPC GS sinkage max {worst_mpc_sink} <= 0.045 (reached; target 0.04)"), worst_mpc_sink <= 0.045, &mut failures);
+    // since ref.z_link (eq. 2 at the measured link angles); before, 0.0374-0.04007 m
+    check(format!("MPC GS sinkage max {worst_mpc_sink} <= 0.04"), worst_mpc_sink <= 0.04, &mut failures);
     // every seed under both backends since the MRT's sway speed entered cost 41 (dmpc.mrt_sway;
     // before, 4 of 5 with clarabel and 2 of 5 with the active set: the sway limit cycle)
     check(format!("LMPC Jacobi: {lmpc_jac_ok} of 5 seeds meet every target"), lmpc_jac_ok == 5, &mut failures);

@@ -10,21 +10,22 @@ use rdmv_control::qp::QpBackend;
 use rdmv_control::{ControlParams, Variant};
 use rdmv_plant::Case;
 
-/// (variant, Jacobi, QP backend, digest). Set when the MRT's sway speed entered cost 41
+/// (variant, Jacobi, QP backend, digest). Set when the HROV's z reference took eq. 2 at the
+/// measured link angles (`ref.z_link = 1`, issue 11), after the MRT's sway speed entered cost 41
 /// (`dmpc.mrt_sway = 0.25`, issue 11: it damps the sway limit cycle), on issue 11's other readings
 /// (dmpc.speed_band = 6, qp.tol 1e-9, the plastic soil of issue 10) and issue 14's QP code.
 /// Issue 14's per-channel active set for OCP 55/58 (`SplitQp`) left the ActiveSet digests as they
 /// were: on the block-diagonal QP each Goldfarb-Idnani step of the whole QP moves one channel and
 /// adds exact zeros elsewhere, so the channels' own QPs give the same bits.
 const DIGESTS: &[(Variant, bool, QpBackend, u64)] = &[
-    (Variant::Lmpc, false, QpBackend::Clarabel, 0x159e0258ffe90081),
-    (Variant::Mpc, false, QpBackend::Clarabel, 0x13bd154892ce268a),
-    (Variant::Lmpc, true, QpBackend::Clarabel, 0xc44694388378089d),
-    (Variant::Mpc, true, QpBackend::Clarabel, 0x858ece0febb5e0b2),
-    (Variant::Lmpc, false, QpBackend::ActiveSet, 0xd60d28a253c8b5c9),
-    (Variant::Mpc, false, QpBackend::ActiveSet, 0x070fcc77953d39c0),
-    (Variant::Lmpc, true, QpBackend::ActiveSet, 0x25ddf30f9b720644),
-    (Variant::Mpc, true, QpBackend::ActiveSet, 0x6e04b3cfbd9cfe21),
+    (Variant::Lmpc, false, QpBackend::Clarabel, 0xaf21380b86be3525),
+    (Variant::Mpc, false, QpBackend::Clarabel, 0x9354b8e2c3ab85d2),
+    (Variant::Lmpc, true, QpBackend::Clarabel, 0x63da04ef376523c7),
+    (Variant::Mpc, true, QpBackend::Clarabel, 0x11317656d4e4a754),
+    (Variant::Lmpc, false, QpBackend::ActiveSet, 0xb51d2f83ee28983c),
+    (Variant::Mpc, false, QpBackend::ActiveSet, 0xf0ec35534a5bfd9e),
+    (Variant::Lmpc, true, QpBackend::ActiveSet, 0x60802252a24106d4),
+    (Variant::Mpc, true, QpBackend::ActiveSet, 0x43cdba7464dc04a7),
 ];
 
 #[test]
