@@ -19,7 +19,7 @@ pub const DIAGNOSTICS: &[(&str, &str, &str)] = &[
     ("ref.y", "m", "reference y_r (eq. 77)"),
     ("ref.psi", "rad", "reference psi_r (eq. 77)"),
     ("ref.sinkage", "m", "reference sinkage dz_r (eq. 77)"),
-    ("ref.z", "m", "HROV height reference z_r = L1 + h - dz_r (Section 3.1)"),
+    ("ref.z", "m", "HROV height reference OCP 58 tracked at the last sample: z_r = L1 cos(theta) cos(phi) + h - dz_r at the measured link angles (eq. 2, ref.z_link = 1), or L1 + h - dz_r"),
     ("nu1_bar[1]", "m/s", "MRT virtual surge speed u1_bar (eq. 45)"),
     ("nu1_bar[2]", "m/s", "MRT virtual sway speed v1_bar (eq. 45)"),
     ("nu1_bar[3]", "rad/s", "MRT virtual yaw rate w1_bar (eq. 45)"),

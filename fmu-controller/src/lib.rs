@@ -97,12 +97,12 @@ fn write_reference(ctrl: &Controller, t: f64, values: &mut Values) {
     }
 }
 
-fn write_output(out: &Output, z_ref: f64, samples: i32, values: &mut Values) {
+fn write_output(out: &Output, samples: i32, values: &mut Values) {
     let v = vrs();
     for (vr, x) in v.tau.iter().zip(out.tau2.iter().chain(&out.tau3)) {
         values.real[*vr] = *x;
     }
-    let reals = [out.ref_x, out.ref_y, out.ref_psi, out.ref_sinkage, z_ref]
+    let reals = [out.ref_x, out.ref_y, out.ref_psi, out.ref_sinkage, out.ref_z]
         .into_iter()
         .chain(out.nu1_bar)
         .chain(out.nu2_bar)
@@ -182,7 +182,7 @@ impl<S: Spec> SampledModel for RdmvController<S> {
                 if log.enabled(Severity::Ok, "logSolver") {
                     log.log(Severity::Ok, "logSolver", &format!("t = {t}: statuses {:?}, solve times {:?} s", out.status, out.solve_time));
                 }
-                write_output(&out, ctrl.z_ref(), samples, values);
+                write_output(&out, samples, values);
                 outcome
             }
             Err(e) => StepOutcome::Error(format!("control sample at t = {t} refused: {e}")),

@@ -23,6 +23,9 @@ pub struct Output {
     pub ref_y: f64,
     pub ref_psi: f64,
     pub ref_sinkage: f64,
+    /// The HROV's height reference OCP 58 tracked (link vertical, or eq. 2 at the measured link
+    /// angles with `ref.z_link`).
+    pub ref_z: f64,
     /// MRT virtual speed law (u1, v1, w1) (eq. 45).
     pub nu1_bar: [f64; 3],
     /// TROV virtual law (u2, v2, delta) (eq. 46).
@@ -313,6 +316,7 @@ impl Controller {
             self.state.tau3_last = Some(tau3);
             return Ok(Output {
                 tau3,
+                ref_z: self.z_ref(),
                 warnings: vec!["first measurement all zero (a Jacobi master's unset connectors): sample skipped, the initial trim output".into()],
                 ..Output::default()
             });
@@ -477,8 +481,12 @@ impl Controller {
         let (tau2, refined2) = lmpc_sample(Ocp::Lmpc2, &mut cache.lmpc2, per_stage.then_some(&self.state.learner2), sqp, [&x2, &f2, &nu2_bar, &tau2_last], [&p.tau2_min, &p.tau2_max, &p.dtau2_max], &mut self.state.plan2, &mut out, &mut warn, &mut self.state.fallbacks);
         if let Some((n, f0)) = refined2 { (out.resolves[0], out.f_hat2) = (n, f0.try_into().expect("f_hat2 has 4 rows")); }
         // z reference (eq. 2): the link vertical, or (ref.z_link) at the measured link angles
-        let z_r = if p.ref_z_link { self.z_ref() - self.plant.l1 * (1.0 - m.link_theta.cos() * m.link_phi.cos()) } else { self.z_ref() };
-        let y3 = [nu3_bar[0], nu3_bar[1], nu3_bar[2], z_r];
+        out.ref_z = if p.ref_z_link {
+            self.reference.z_ref_tilted(self.plant.l1, self.plant.h, m.link_theta, m.link_phi)
+        } else {
+            self.z_ref()
+        };
+        let y3 = [nu3_bar[0], nu3_bar[1], nu3_bar[2], out.ref_z];
         let (tau3, refined3) = lmpc_sample(Ocp::Lmpc3, &mut cache.lmpc3, per_stage.then_some(&self.state.learner3), sqp, [&x3, &f3, &y3, &tau3_last], [&p.tau3_min, &p.tau3_max, &p.dtau3_max], &mut self.state.plan3, &mut out, &mut warn, &mut self.state.fallbacks);
         if let Some((n, f0)) = refined3 { (out.resolves[1], out.f_hat3) = (n, f0.try_into().expect("f_hat3 has 5 rows")); }
 

@@ -41,6 +41,11 @@ impl Reference {
     pub fn z_ref(&self, l1: f64, h: f64) -> f64 {
         l1 + h - self.sinkage
     }
+
+    /// Eq. 2 at the link angles: z_r = L1 cos(theta) cos(phi) + h - dz_r (`ref.z_link = 1`).
+    pub fn z_ref_tilted(&self, l1: f64, h: f64, theta: f64, phi: f64) -> f64 {
+        self.z_ref(l1, h) - l1 * (1.0 - theta.cos() * phi.cos())
+    }
 }
 
 /// Wrap an angle to (-pi, pi].
