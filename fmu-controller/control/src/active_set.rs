@@ -50,6 +50,12 @@ const NUMERICAL_ERROR: i32 = 9;
 /// `J' n` outside the working set's columns is below this fraction of `|J' n|`.
 const DEPENDENT: f64 = 1e-10;
 
+/// Whether two slices are equal bit for bit (one pass without early exit, which vectorizes: the
+/// check runs on every solve with an unchanged H).
+pub(crate) fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).fold(0u64, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits())) == 0
+}
+
 /// The Goldfarb-Idnani solver of one QP shape (n variables, the constant m x n matrix G).
 #[derive(Clone, Debug)]
 pub struct ActiveSetQp {
@@ -67,9 +73,8 @@ pub struct ActiveSetQp {
     h_last: Vec<f64>,
     linv_t: Vec<f64>,
     factor_ok: bool,
-    /// Working storage of the factorization: L (row-major) and one column of L^-1.
+    /// Working storage of the factorization: L (column-major, lower).
     l: Vec<f64>,
-    col: Vec<f64>,
     /// The H given to the last factorization, as given (column-major).
     h_raw: Vec<f64>,
     /// Per row, the violation accepted in this solve (`-tol (|g_i| + |h_i|)`); J' q.
@@ -125,7 +130,6 @@ impl ActiveSetQp {
             linv_t: vec![0.0; n * n],
             factor_ok: false,
             l: vec![0.0; n * n],
-            col: vec![0.0; n],
             h_raw: Vec::new(),
             thr: Vec::with_capacity(m),
             jq: vec![0.0; n],
@@ -170,7 +174,7 @@ impl ActiveSetQp {
         // column-major: h[(i, j)] = hs[i + j n]; the symmetrized H is kept row-major, at i n + j
         let hs = h.as_slice();
         // the very H of the last factorization (the LMPC's constant H): one contiguous compare
-        let raw_same = self.h_raw.len() == hs.len() && self.h_raw.iter().zip(hs).all(|(a, b)| a.to_bits() == b.to_bits());
+        let raw_same = same_bits(&self.h_raw, hs);
         if self.factor_ok && raw_same {
             return true;
         }
@@ -190,51 +194,61 @@ impl ActiveSetQp {
         for i in 0..n {
             self.h_last.extend((0..n).map(|j| 0.5 * (hs[i + j * n] + hs[j + i * n])));
         }
-        // L lower, kept row-major (l[i n + k] = L[i, k]) so that the inner sums over k are
-        // contiguous; the sums are those of the column-major formulation, in the same order
+        // Every entry below is the sum of the textbook (left-looking) formulas, term by term in
+        // ascending k from its own starting value, L[i, j] = (H[i, j] - sum_k<j L[i, k] L[j, k])
+        // / L[j, j] and (L^-1)[i, c] = -(sum_c<=k<i L[i, k] (L^-1)[k, c]) / L[i, i]; the loops
+        // are ordered so that the innermost one runs over independent entries (an axpy the
+        // compiler vectorizes) instead of along one sum: the same operations in the same order
+        // per entry, so the same bits, several times faster.
+        //
+        // Cholesky, right-looking on the lower triangle kept column-major (l[j n + i] = H[i, j],
+        // overwritten by L[i, j]): column k is finished, then subtracted from the columns after it.
         let l = &mut self.l;
-        let dmax = (0..n).fold(0.0f64, |a, i| a.max(self.h_last[i * n + i].abs()));
-        for jc in 0..n {
-            let mut dj = self.h_last[jc * n + jc];
-            let lj = &l[jc * n..jc * n + jc];
-            for &v in lj {
-                dj -= v * v;
-            }
-            // strictly positive definite, with a margin for rounding (relative to H's diagonal)
-            if !(dj.is_finite() && dj > 1e-14 * dmax.max(f64::MIN_POSITIVE)) {
-                return false;
-            }
-            let ljj = dj.sqrt();
-            l[jc * n + jc] = ljj;
-            for i in jc + 1..n {
-                let mut v = self.h_last[i * n + jc];
-                let (lo, hi) = l.split_at(i * n);
-                let (lj, li) = (&lo[jc * n..jc * n + jc], &hi[..jc]);
-                for (a, b) in li.iter().zip(lj) {
-                    v -= a * b;
-                }
-                l[i * n + jc] = v / ljj;
+        let hl = &self.h_last;
+        let dmax = (0..n).fold(0.0f64, |a, i| a.max(hl[i * n + i].abs()));
+        for j in 0..n {
+            for i in j..n {
+                l[j * n + i] = hl[i * n + j];
             }
         }
-        // L^-1 (lower) column by column by forward substitution, stored transposed: J0 = L^-T
-        // is upper triangular, J0[i, c] = (L^-1)[c, i]
-        self.linv_t.iter_mut().for_each(|v| *v = 0.0);
-        let col = &mut self.col;
-        for c in 0..n {
-            // solve L y = e_c; y_i = 0 for i < c
-            col.iter_mut().for_each(|v| *v = 0.0);
-            col[c] = 1.0 / l[c * n + c];
-            for i in c + 1..n {
-                let mut v = 0.0;
-                for (a, b) in l[i * n + c..i * n + i].iter().zip(&col[c..i]) {
-                    v -= a * b;
+        for k in 0..n {
+            let dk = l[k * n + k];
+            // strictly positive definite, with a margin for rounding (relative to H's diagonal)
+            if !(dk.is_finite() && dk > 1e-14 * dmax.max(f64::MIN_POSITIVE)) {
+                return false;
+            }
+            let lkk = dk.sqrt();
+            l[k * n + k] = lkk;
+            for v in &mut l[k * n + k + 1..(k + 1) * n] {
+                *v /= lkk;
+            }
+            let (head, tail) = l.split_at_mut((k + 1) * n);
+            let colk = &head[k * n..];
+            for j in k + 1..n {
+                let ljk = colk[j];
+                let cj = &mut tail[(j - k - 1) * n + j..(j - k) * n];
+                for (v, lik) in cj.iter_mut().zip(&colk[j..]) {
+                    *v -= lik * ljk;
                 }
-                col[i] = v / l[i * n + i];
             }
-            // (L^-1)[i, c] = col[i] -> J0[c, i]
-            for i in c..n {
-                self.linv_t[c + i * n] = col[i];
+        }
+        // L^-1 by rows, stored as J0 = L^-T (upper triangular, column-major): J0's column i,
+        // linv_t[i n..], is L^-1's row i, the combination of the rows before it
+        for i in 0..n {
+            let (prev, cur) = self.linv_t.split_at_mut(i * n);
+            let v = &mut cur[..n];
+            v.iter_mut().for_each(|x| *x = 0.0);
+            for k in 0..i {
+                let lik = l[k * n + i];
+                for (vc, x) in v[..=k].iter_mut().zip(&prev[k * n..k * n + k + 1]) {
+                    *vc -= lik * x;
+                }
             }
+            let d = l[i * n + i];
+            for vc in &mut v[..i] {
+                *vc /= d;
+            }
+            v[i] = 1.0 / d;
         }
         if self.linv_t.iter().any(|v| !v.is_finite()) {
             return false;

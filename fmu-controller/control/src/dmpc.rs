@@ -111,11 +111,17 @@ impl PlanarDmpc {
         me
     }
 
-    /// The same OCP solved by `backend` (`qp.backend`; `new` gives clarabel).
+    /// The same OCP solved by `backend` (`qp.backend`; `new` gives clarabel). The active set
+    /// solves it as two QPs: the yaw increments dw decouple from (du, dv) in H at every heading
+    /// (eq. 38: psi and r are moved by w alone, x, y, u, v by u and v alone) and the bounds are
+    /// per variable, so the (du, dv) block (2N variables, refactorized per sample: it depends on
+    /// psi) and the dw block (N, constant: factorized once) are independent QPs.
     pub fn with_backend(mut self, backend: QpBackend) -> Self {
         if backend != self.qp.backend() {
-            let g = self.qp.g().clone();
-            self.qp = Qp::new(backend, 3 * self.n, &g, Some(&self.pattern), &self.canonical_h, self.max_iter, self.tol);
+            let (g, nv) = (self.qp.g().clone(), 3 * self.n);
+            let blocks = [(0..nv).filter(|i| i % 3 != 2).collect::<Vec<_>>(), (0..nv).filter(|i| i % 3 == 2).collect()];
+            let split = if backend == QpBackend::ActiveSet { Qp::split(nv, &g, &self.pattern, &blocks, self.max_iter, self.tol) } else { None };
+            self.qp = split.unwrap_or_else(|| Qp::new(backend, nv, &g, Some(&self.pattern), &self.canonical_h, self.max_iter, self.tol));
         }
         self
     }
@@ -379,6 +385,32 @@ pub fn trov_virtual_law(nu1_bar: &[f64; 3], delta: f64, l2: f64, u1_min: f64, de
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The active set solves OCP 43/44 as the (du, dv) and dw QPs, with the whole QP's solution.
+    #[test]
+    fn active_set_splits_yaw_from_surge_and_sway() {
+        let (q, p) = (vec![44.0, 112.0, 1595.0, 305.0, 76.25], vec![440.0, 1120.0, 159.0, 30.5, 88.75]);
+        let mut split = PlanarDmpc::with_outputs(6, 0.05, q.clone(), p.clone(), [25.0, 40.0, 9.0], [0.002, 0.002, 0.003], 100, 1e-9).with_backend(QpBackend::ActiveSet);
+        assert_eq!(split.qp.blocks(), 2);
+        let mut whole = PlanarDmpc::with_outputs(6, 0.05, q, p, [25.0, 40.0, 9.0], [0.002, 0.002, 0.003], 100, 1e-9);
+        let g = whole.qp.g().clone();
+        whole.qp = Qp::new(QpBackend::ActiveSet, 18, &g, None, &whole.canonical_h, 100, 1e-9);
+        let mut active = 0;
+        for k in 0..30 {
+            let psi = -2.9 + 0.2 * k as f64;
+            let chi = [0.1 * k as f64, 0.3, psi, 0.2, 0.01, -0.02];
+            // references far enough ahead that some increments sit at their bounds
+            let refs: Vec<[f64; 5]> = (1..=6).map(|i| [chi[0] + 0.02 * i as f64 * (1 + k % 3) as f64, 0.3 - 0.01 * i as f64, psi + 0.004 * i as f64, 0.25, 0.0]).collect();
+            let (a, sa) = split.solve(&chi, &refs);
+            let (b, sb) = whole.solve(&chi, &refs);
+            assert_eq!((sa.status, sb.status), (1, 1));
+            active += sa.z.iter().filter(|z| **z > 0.0).count();
+            for (x, y) in a.iter().flatten().zip(b.iter().flatten()) {
+                assert!((x - y).abs() <= 1e-12, "heading {psi}: {x} vs {y}");
+            }
+        }
+        assert!(active > 0, "no bound was active: the test would not check the working sets");
+    }
 
     /// The per-sample condensing gives the generic path's H and q bit for bit (4 and 5 tracked
     /// outputs, headings around the circle, horizons 1..12), and `kinematic_step` nalgebra's

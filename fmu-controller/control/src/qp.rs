@@ -263,11 +263,15 @@ pub struct SplitQp {
     n: usize,
     m: usize,
     blocks: Vec<Block>,
-    /// Block of each variable, and (block, row within the block) of each row of G.
-    var_block: Vec<usize>,
+    /// (block, row within the block) of each row of G.
     row_block: Vec<(usize, usize)>,
     /// The blocks' warm starts as rows of G: block 0's (in its order), then block 1's, ...
     warm: Vec<u16>,
+    /// The H last checked and copied into the blocks (column-major; empty: none yet): the
+    /// LMPC's H is constant, so a solve with the same H (bit for bit) skips both.
+    h_last: Vec<f64>,
+    /// The entries of H (column-major index) between two blocks: each must be 0.
+    cross: Vec<usize>,
 }
 
 /// One block of a [`SplitQp`]: its variables and rows in the whole QP, its solver, its H, q, h.
@@ -320,7 +324,8 @@ impl SplitQp {
                 Block { qp: ActiveSetQp::new(nb, &gb, max_iter, tol), vars: vars.clone(), rows, h: DMatrix::zeros(nb, nb), q: DVector::zeros(nb), hb: DVector::zeros(mb) }
             })
             .collect();
-        Some(Self { n, m, blocks, var_block, row_block, warm: Vec::new() })
+        let cross = (0..n * n).filter(|k| var_block[k % n] != var_block[k / n]).collect();
+        Some(Self { n, m, blocks, row_block, warm: Vec::new(), h_last: Vec::new(), cross })
     }
 
     /// The whole QP's warm start: the blocks' active rows as rows of G, block after block.
@@ -348,15 +353,24 @@ impl QpSolver for SplitQp {
         let (n, m) = (self.n, self.m);
         let mut sol = QpSolution { x: vec![0.0; n], z: vec![0.0; m], s: vec![0.0; m], status: SOLVED, seconds: 0.0, iterations: 0 };
         let hs = h.as_slice();
-        let coupled = || (0..n).any(|c| hs[c * n..(c + 1) * n].iter().zip(&self.var_block).any(|(v, &b)| b != self.var_block[c] && *v != 0.0));
-        if h.shape() != (n, n) || q.len() != n || hb.len() != m || coupled() {
+        let same_h = crate::active_set::same_bits(&self.h_last, hs);
+        let coupled = || self.cross.iter().any(|&k| hs[k] != 0.0);
+        if h.shape() != (n, n) || q.len() != n || hb.len() != m || (!same_h && coupled()) {
             sol.status = STATUS_SETUP_ERROR;
         } else {
+            if !same_h {
+                for b in &mut self.blocks {
+                    for (c, &vc) in b.vars.iter().enumerate() {
+                        for (r, &vr) in b.vars.iter().enumerate() {
+                            b.h[(r, c)] = h[(vr, vc)];
+                        }
+                    }
+                }
+                self.h_last.clear();
+                self.h_last.extend_from_slice(hs);
+            }
             for b in &mut self.blocks {
                 for (c, &vc) in b.vars.iter().enumerate() {
-                    for (r, &vr) in b.vars.iter().enumerate() {
-                        b.h[(r, c)] = h[(vr, vc)];
-                    }
                     b.q[c] = q[vc];
                 }
                 for (r, &i) in b.rows.iter().enumerate() {
