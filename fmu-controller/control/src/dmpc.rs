@@ -64,12 +64,11 @@ pub fn tracked_c(ny: usize) -> DMatrix<f64> {
 /// One DMPC OCP (43 or 44): min sum_{i<N} |e(i)|_Q^2 + |U(i)|_R^2 + |e(N)|_P^2, |U(i)| <= U_max (eq. 35).
 /// `q`, `p` have one weight per tracked output: 4 for (x, y, psi, u) as printed, 5 with the sway speed.
 pub struct PlanarDmpc {
-    pub n: usize,
-    pub t: f64,
-    pub q: Vec<f64>,
-    pub p: Vec<f64>,
-    pub r: [f64; 3],
-    pub u_max: [f64; 3],
+    n: usize,
+    t: f64,
+    q: Vec<f64>,
+    p: Vec<f64>,
+    r: [f64; 3],
     qp: Qp,
     canonical_h: DMatrix<f64>,
     /// H's structural pattern over every heading (clarabel's sparsity).
@@ -96,8 +95,8 @@ impl PlanarDmpc {
         g.view_mut((nv, 0), (nv, nv)).copy_from(&(-DMatrix::<f64>::identity(nv, nv)));
         let hb = DVector::from_fn(2 * nv, |i, _| u_max[i % 3]);
         let qp = Qp::new(QpBackend::Clarabel, nv, &g, None, &DMatrix::identity(nv, nv), max_iter, tol);
-        let work = Condensing::new(n, q.len());
-        let mut me = Self { n, t, q, p, r, u_max, qp, canonical_h: DMatrix::zeros(0, 0), pattern: DMatrix::zeros(0, 0), hb, max_iter, tol, work };
+        let work = Condensing::new(n, t, &q, &p, &r);
+        let mut me = Self { n, t, q, p, r, qp, canonical_h: DMatrix::zeros(0, 0), pattern: DMatrix::zeros(0, 0), hb, max_iter, tol, work };
         me.canonical_h = me.hessian(0.0).0;
         // H's structural pattern over every heading (Remark 1: H depends on psi through J(psi));
         // the entries are trigonometric polynomials in psi, so their union of nonzeros over a few
@@ -185,7 +184,7 @@ impl PlanarDmpc {
     /// and the raw solution.
     pub fn solve<R: AsRef<[f64]>>(&mut self, chi0: &Chi, refs: &[R]) -> (Vec<[f64; 3]>, QpSolution) {
         assert_eq!(refs.len(), self.n);
-        self.work.cost(self.t, &self.q, &self.p, &self.r, chi0, refs);
+        self.work.cost(chi0, refs);
         let sol = self.qp.solve(&self.work.h, &self.work.qv, &self.hb);
         let plan = (0..self.n).map(|i| [sol.x[3 * i], sol.x[3 * i + 1], sol.x[3 * i + 2]]).collect();
         (plan, sol)
@@ -193,177 +192,139 @@ impl PlanarDmpc {
 
     /// The QP data of the last call's shape, for tests: (H, q, G, h) at chi0/refs.
     pub fn qp_data<R: AsRef<[f64]>>(&self, chi0: &Chi, refs: &[R]) -> (DMatrix<f64>, DVector<f64>, DMatrix<f64>, DVector<f64>) {
-        let mut w = Condensing::new(self.n, self.ny());
-        w.cost(self.t, &self.q, &self.p, &self.r, chi0, refs);
+        let mut w = Condensing::new(self.n, self.t, &self.q, &self.p, &self.r);
+        w.cost(chi0, refs);
         (w.h, w.qv, self.qp.g().clone(), self.hb.clone())
     }
 }
 
-/// The per-sample condensing of OCP 43/44 (Remark 1: A, B of eq. 37 depend on the measured psi
-/// through J(psi), eq. 38, so H and q are rebuilt at every sample), without allocation and
-/// without the generic `condense`'s unused offset maps: with A = [I, T J; 0, I] and
-/// B = [T J; I], A^k = [I, P_k; 0, I] with P_k = P_(k-1) + T J, so the blocks of Phi (C A^i)
-/// and of Gamma (C A^k B) are rows of I, T J and P_k. They are computed with the floating-point
-/// operations of `condense`, in the same order (every product in them is by 0 or 1, hence
-/// exact), and H = 2 (Gamma' W Gamma + R) with the same dense product: H and q are bit for bit
-/// those of the generic path (tested), so the closed loop is unchanged.
+/// The per-sample condensing of OCP 43/44 in closed form. Remark 1: A, B of eq. 37 depend on
+/// the measured psi through J(psi) of eq. 38, so H and q change at every sample; but they do so
+/// only through c = cos psi and s = sin psi. With A = [I, T J; 0, I], B = [T J; I] we have
+/// A^k = [I, k T J; 0, I], so Gamma's block C A^k B = C [(k+1) T J; I] and Phi's C A^i are
+/// linear in J = J0 + c Jc + s Js (J0 = e3 e3', Jc = diag(1, 1, 0), Js the rotation generator):
+/// Gamma = Gamma0 + c GammaC + s GammaS, and
+///
+///   H = 2 (Gamma' W Gamma + R) = K0 + c Kc + s Ks + c^2 Kcc + s^2 Kss + c s Kcs,
+///   q = 2 Gamma' W (Phi x0 - r) = 2 (Gamma0' + c GammaC' + s GammaS') W (Phi x0 - r),
+///
+/// with the K (and the three Gammas) built once, at construction; Phi x0 is x0's positions
+/// plus i T J nu0 at stage i, nu0 at the speeds. Per sample that is a few weighted sums of
+/// constant matrices instead of the product Gamma' W Gamma (tested against the generic
+/// `condense` path to rounding). (Kc, Ks are 0 here, the psi and speed rows of Gamma0 being
+/// apart from the x, y rows of GammaC, GammaS; they are kept for generality only if nonzero.)
 struct Condensing {
     n: usize,
     ny: usize,
-    /// Gamma ((ny N) x (3 N)), W Gamma, Gamma' and H (3N x 3N).
-    gamma: DMatrix<f64>,
-    wg: DMatrix<f64>,
-    gamma_t: DMatrix<f64>,
-    h: DMatrix<f64>,
-    /// Rows of Phi = C A^i, i = 1..N (ny rows each, 6 columns), and the blocks C A^k B,
-    /// k = 0..N-1, of Gamma (ny used rows each).
-    phi: Vec<[f64; 6]>,
-    cb: Vec<[[f64; 3]; 5]>,
-    /// The stacked weights W (diagonal) and the weighted free-response error W (Phi x0 - r).
+    t: f64,
+    /// The stacked weights W (diagonal, ny N: stages 1..N-1 `q`, stage N `p`).
     w: Vec<f64>,
-    e0: Vec<f64>,
+    /// The nonzero terms of H: (which coefficient of (1, c, s, c^2, s^2, c s), its K).
+    k: Vec<(usize, Vec<f64>)>,
+    /// [Gamma0, GammaC, GammaS] side by side ((ny N) x (9 N), column-major).
+    gammas: Vec<f64>,
+    /// H (3N x 3N), q, the weighted free-response error W (Phi x0 - r), Gammas' W e0.
+    h: DMatrix<f64>,
     qv: DVector<f64>,
-}
-
-/// Row-major 6 x 6 product as the matrix product of `condense` computes A^k = A A^(k-1): each
-/// entry summed over l = 0..5 in order from +0 (every product is exact here, one factor being 0
-/// or 1, so the fused multiply-adds of that product equal these sums).
-fn mul6_exact(a: &[[f64; 6]; 6], p: &[[f64; 6]; 6]) -> [[f64; 6]; 6] {
-    core::array::from_fn(|i| {
-        core::array::from_fn(|j| {
-            let mut acc = 0.0;
-            for l in 0..6 {
-                acc += a[i][l] * p[l][j];
-            }
-            acc
-        })
-    })
+    e0: Vec<f64>,
+    g3: Vec<f64>,
 }
 
 impl Condensing {
-    fn new(n: usize, ny: usize) -> Self {
+    fn new(n: usize, t: f64, q: &[f64], p: &[f64], r: &[f64; 3]) -> Self {
+        let ny = q.len();
         let (nr, nv) = (ny * n, 3 * n);
-        Self {
-            n,
-            ny,
-            gamma: DMatrix::zeros(nr, nv),
-            wg: DMatrix::zeros(nr, nv),
-            gamma_t: DMatrix::zeros(nv, nr),
-            h: DMatrix::zeros(nv, nv),
-            phi: vec![[0.0; 6]; nr],
-            cb: vec![[[0.0; 3]; 5]; n],
-            w: vec![0.0; nr],
-            e0: vec![0.0; nr],
-            qv: DVector::zeros(nv),
+        // J0, Jc, Js of eq. 38 (J = J0 + cos psi Jc + sin psi Js), row-major
+        let jparts: [[[f64; 3]; 3]; 3] =
+            [[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 1.0]], [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0]], [[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]]];
+        let gam: Vec<DMatrix<f64>> = (0..3)
+            .map(|part| {
+                let mut g = DMatrix::zeros(nr, nv);
+                for j in 0..n {
+                    for i in j..n {
+                        // block (i, j): C A^(i-j) B = C [(i-j+1) T J; I]
+                        let f = (i - j + 1) as f64 * t;
+                        for rr in 0..ny {
+                            for m in 0..3 {
+                                g[(i * ny + rr, 3 * j + m)] = if rr < 3 {
+                                    f * jparts[part][rr][m]
+                                } else if part == 0 && rr - 3 == m {
+                                    1.0
+                                } else {
+                                    0.0
+                                };
+                            }
+                        }
+                    }
+                }
+                g
+            })
+            .collect();
+        let w: Vec<f64> = (0..n).flat_map(|i| if i + 1 == n { p.to_vec() } else { q.to_vec() }).collect();
+        // A' W B
+        let atwb = |a: &DMatrix<f64>, b: &DMatrix<f64>| {
+            let mut wb = b.clone();
+            for (i, mut row) in wb.row_iter_mut().enumerate() {
+                row *= w[i];
+            }
+            a.transpose() * wb
+        };
+        let mut rdiag = DMatrix::zeros(nv, nv);
+        for i in 0..nv {
+            rdiag[(i, i)] = r[i % 3];
         }
+        let (g0, gc, gs) = (&gam[0], &gam[1], &gam[2]);
+        let terms = [
+            (atwb(g0, g0) + rdiag) * 2.0,
+            (atwb(g0, gc) + atwb(gc, g0)) * 2.0,
+            (atwb(g0, gs) + atwb(gs, g0)) * 2.0,
+            atwb(gc, gc) * 2.0,
+            atwb(gs, gs) * 2.0,
+            (atwb(gc, gs) + atwb(gs, gc)) * 2.0,
+        ];
+        let k = terms
+            .into_iter()
+            .enumerate()
+            .filter(|(i, m)| *i == 0 || m.iter().any(|v| *v != 0.0))
+            // exactly symmetric, so that H is
+            .map(|(i, m)| (i, ((&m + m.transpose()) * 0.5).as_slice().to_vec()))
+            .collect();
+        let mut gammas = Vec::with_capacity(3 * nr * nv);
+        for g in &gam {
+            gammas.extend_from_slice(g.as_slice());
+        }
+        Self { n, ny, t, w, k, gammas, h: DMatrix::zeros(nv, nv), qv: DVector::zeros(nv), e0: vec![0.0; nr], g3: vec![0.0; 3 * nv] }
     }
 
-    /// H and q (in `h`, `qv`) of eq. 41/42 at chi0, linearized at its psi, for refs; the weights
-    /// `q` (stages 1..N-1), `p` (stage N) and `r` as in `PlanarDmpc`.
-    fn cost<R: AsRef<[f64]>>(&mut self, t: f64, q: &[f64], p: &[f64], r: &[f64; 3], chi0: &Chi, refs: &[R]) {
-        let (n, ny) = (self.n, self.ny);
-        let (a, b) = kinematic_ab_fixed(chi0[2], t);
-        // C selects the first ny states: C A^k is A^k's first ny rows, and (C A^k) B is summed as
-        // a matrix-vector product per column (nalgebra's order: l = 0 first, then l = 1..5 added)
-        let cab = |ca: &[[f64; 6]; 6], out: &mut [[f64; 3]; 5]| {
-            for rr in 0..ny {
-                for m in 0..3 {
-                    let mut v = ca[rr][0] * b[0][m];
-                    for l in 1..6 {
-                        v = ca[rr][l] * b[l][m] + v;
-                    }
-                    out[rr][m] = v;
-                }
-            }
-        };
-        // C A^k by the same matrix-vector order: entry (rr, j) = sum_l C[rr, l] A^k[l, j], with
-        // C[rr, l] = 1 at l = rr and 0 elsewhere (kept: the signs of the zeros are nalgebra's)
-        let ca = |ak: &[[f64; 6]; 6]| -> [[f64; 6]; 6] {
-            let mut o = [[0.0; 6]; 6];
-            for rr in 0..ny {
-                for j in 0..6 {
-                    let c = |l: usize| if l == rr { 1.0 } else { 0.0 };
-                    let mut v = c(0) * ak[0][j];
-                    for l in 1..6 {
-                        v = c(l) * ak[l][j] + v;
-                    }
-                    o[rr][j] = v;
-                }
-            }
-            o
-        };
-        let mut ak = [[0.0; 6]; 6];
-        for (i, row) in ak.iter_mut().enumerate() {
-            row[i] = 1.0;
-        }
-        for k in 0..n {
-            // CB_k = (C A^k) B, then A^(k+1) and Phi's block k+1 = C A^(k+1)
-            let cak = ca(&ak);
-            cab(&cak, &mut self.cb[k]);
-            ak = mul6_exact(&a, &ak);
-            let cak1 = ca(&ak);
-            for rr in 0..ny {
-                self.phi[k * ny + rr] = cak1[rr];
-            }
-        }
-        let cbs = &self.cb;
-        // Gamma: block (i, j) = CB_(i-j) for j <= i (rows y(i+1)); the blocks above stay the
-        // zeros of `new`. Column-major: Gamma[(r, c)] = g[r + c nr]
-        let nr = ny * n;
-        let g = self.gamma.as_mut_slice();
-        for j in 0..n {
-            for m in 0..3 {
-                let col = &mut g[(3 * j + m) * nr..(3 * j + m + 1) * nr];
-                for i in j..n {
-                    for rr in 0..ny {
-                        col[i * ny + rr] = cbs[i - j][rr][m];
-                    }
-                }
-            }
-        }
-        for i in 0..n {
-            let wi = if i + 1 == n { p } else { q };
-            self.w[i * ny..(i + 1) * ny].copy_from_slice(&wi[..ny]);
-        }
-        // H = 2 (Gamma' W Gamma + R): W Gamma by rows (its zero blocks stay zero: the product
-        // below sums from +0, where the sign of a zero term cannot show), then the same dense
-        // product as `gtwg`
-        let (g, wg) = (self.gamma.as_slice(), self.wg.as_mut_slice());
-        for j in 0..n {
-            for c in 3 * j..3 * (j + 1) {
-                let (gc, wc) = (&g[c * nr..(c + 1) * nr], &mut wg[c * nr..(c + 1) * nr]);
-                let lo = j * ny;
-                for ((o, a), w) in wc[lo..].iter_mut().zip(&gc[lo..]).zip(&self.w[lo..]) {
-                    *o = a * w;
-                }
-            }
-        }
-        // Gamma' (3N x nr, column-major): Gamma'[(c, r)] = gt[c + r 3N] = g[r + c nr]
-        let nv = 3 * n;
-        let gt = self.gamma_t.as_mut_slice();
-        for (c, gc) in g.chunks_exact(nr).enumerate() {
-            for (rr, v) in gc.iter().enumerate() {
-                gt[c + rr * nv] = *v;
-            }
-        }
-        self.h.gemm(1.0, &self.gamma_t, &self.wg, 0.0);
+    /// H and q (in `h`, `qv`) of eq. 41/42 at chi0, linearized at its psi, for refs.
+    fn cost<R: AsRef<[f64]>>(&mut self, chi0: &Chi, refs: &[R]) {
+        let (n, ny, nv) = (self.n, self.ny, 3 * self.n);
+        let (s, c) = chi0[2].sin_cos();
+        let coef = [1.0, c, s, c * c, s * s, c * s];
         let hs = self.h.as_mut_slice();
-        for i in 0..nv {
-            hs[i + i * nv] += r[i % 3];
-        }
-        hs.iter_mut().for_each(|v| *v *= 2.0);
-        // q = 2 Gamma' W (Phi x0 - r): matrix-vector products summed in nalgebra's order
-        for rr in 0..nr {
-            let ph = &self.phi[rr];
-            let mut v = ph[0] * chi0[0];
-            for l in 1..6 {
-                v = ph[l] * chi0[l] + v;
+        for (first, (i, km)) in self.k.iter().enumerate() {
+            let a = coef[*i];
+            if first == 0 {
+                hs.iter_mut().zip(km).for_each(|(h, k)| *h = a * k);
+            } else {
+                hs.iter_mut().zip(km).for_each(|(h, k)| *h += a * k);
             }
-            let e = v - refs[rr / ny].as_ref()[rr % ny];
-            self.e0[rr] = e * self.w[rr];
         }
-        crate::condense::tr_mul_vec(self.gamma.as_slice(), nr, &self.e0, self.qv.as_mut_slice());
-        self.qv.as_mut_slice().iter_mut().for_each(|v| *v *= 2.0);
+        // Phi x0 at stage i (1..N): positions x0 + i T J nu0, speeds nu0
+        let (u, v, r) = (chi0[3], chi0[4], chi0[5]);
+        let jn = [c * u - s * v, s * u + c * v, r];
+        for i in 0..n {
+            let f = (i + 1) as f64 * self.t;
+            let rf = refs[i].as_ref();
+            for rr in 0..ny {
+                let y = if rr < 3 { chi0[rr] + f * jn[rr] } else { chi0[rr] };
+                self.e0[i * ny + rr] = (y - rf[rr]) * self.w[i * ny + rr];
+            }
+        }
+        crate::condense::tr_mul_vec(&self.gammas, ny * n, &self.e0, &mut self.g3);
+        for (j, q) in self.qv.as_mut_slice().iter_mut().enumerate() {
+            *q = 2.0 * (self.g3[j] + c * self.g3[nv + j] + s * self.g3[2 * nv + j]);
+        }
     }
 }
 
@@ -412,11 +373,11 @@ mod tests {
         assert!(active > 0, "no bound was active: the test would not check the working sets");
     }
 
-    /// The per-sample condensing gives the generic path's H and q bit for bit (4 and 5 tracked
-    /// outputs, headings around the circle, horizons 1..12), and `kinematic_step` nalgebra's
-    /// A chi + B U.
+    /// The per-sample condensing (closed form in cos psi, sin psi) gives the generic path's H and
+    /// q to rounding (4 and 5 tracked outputs, headings around the circle, horizons 1..12), and
+    /// `kinematic_step` nalgebra's A chi + B U bit for bit.
     #[test]
-    fn per_sample_condensing_is_the_generic_one_bit_for_bit() {
+    fn per_sample_condensing_is_the_generic_one() {
         for (ny, n) in [(4, 6), (5, 6), (4, 1), (5, 3), (4, 12)] {
             let q: Vec<f64> = [44.0, 112.0, 1595.0, 305.0, 305.0][..ny].to_vec();
             let p: Vec<f64> = [440.0, 1120.0, 159.0, 30.5, 7.0][..ny].to_vec();
@@ -426,11 +387,13 @@ mod tests {
                 let chi = [0.3 * k as f64, -1.7 + 0.01 * k as f64, psi, 1.0 + 1e-3 * k as f64, -0.02, 0.004 * k as f64 - 0.05];
                 let refs: Vec<[f64; 5]> = (1..=n).map(|i| [chi[0] + 0.05 * i as f64, chi[1] - 0.01 * i as f64, psi + 0.001 * i as f64, 1.01, 0.003]).collect();
                 let (h0, q0) = d.cost_reference(&chi, &refs);
-                d.work.cost(d.t, &d.q, &d.p, &d.r, &chi, &refs);
-                let bits = |m: &[f64]| m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
-                assert_eq!(bits(h0.as_slice()), bits(d.work.h.as_slice()), "H, ny {ny} n {n} psi {psi}");
-                assert_eq!(bits(q0.as_slice()), bits(d.work.qv.as_slice()), "q, ny {ny} n {n} psi {psi}");
+                d.work.cost(&chi, &refs);
+                let (dh, dq) = ((&h0 - &d.work.h).amax(), (&q0 - &d.work.qv).amax());
+                assert!(dh <= 1e-13 * h0.amax(), "H, ny {ny} n {n} psi {psi}: {dh:e}");
+                assert!(dq <= 1e-12 * q0.amax(), "q, ny {ny} n {n} psi {psi}: {dq:e} of {:e}", q0.amax());
+                assert_eq!(d.work.h, d.work.h.transpose(), "H exactly symmetric");
                 let du = [1e-3, -2e-3, 5e-4];
+                let bits = |m: &[f64]| m.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
                 let (a, b) = kinematic_ab(psi, 0.05);
                 let y = a * DVector::from_row_slice(&chi) + b * DVector::from_row_slice(&du);
                 assert_eq!(bits(y.as_slice()), bits(&kinematic_step(&chi, &du, psi, 0.05)), "kinematic_step");

@@ -16,16 +16,19 @@ use rdmv_plant::Case;
 /// (dmpc.speed_band = 6, qp.tol 1e-9, the plastic soil of issue 10) and issue 14's QP code.
 /// Issue 14's per-channel active set for OCP 55/58 (`SplitQp`) left the ActiveSet digests as they
 /// were: on the block-diagonal QP each Goldfarb-Idnani step of the whole QP moves one channel and
-/// adds exact zeros elsewhere, so the channels' own QPs give the same bits.
+/// adds exact zeros elsewhere, so the channels' own QPs give the same bits; so did the split of
+/// OCP 43/44 into its (du, dv) and dw QPs. Updated when the DMPC's H and q took their closed form
+/// in cos psi, sin psi (issue 14: the same matrices to rounding, 1e-13 relative; with the active
+/// set every issue-11 figure of seeds 1-5, LMPC and MPC, equal to 4 digits under both masters).
 const DIGESTS: &[(Variant, bool, QpBackend, u64)] = &[
-    (Variant::Lmpc, false, QpBackend::Clarabel, 0xaf21380b86be3525),
-    (Variant::Mpc, false, QpBackend::Clarabel, 0x9354b8e2c3ab85d2),
-    (Variant::Lmpc, true, QpBackend::Clarabel, 0x63da04ef376523c7),
-    (Variant::Mpc, true, QpBackend::Clarabel, 0x11317656d4e4a754),
-    (Variant::Lmpc, false, QpBackend::ActiveSet, 0xb51d2f83ee28983c),
-    (Variant::Mpc, false, QpBackend::ActiveSet, 0xf0ec35534a5bfd9e),
-    (Variant::Lmpc, true, QpBackend::ActiveSet, 0x60802252a24106d4),
-    (Variant::Mpc, true, QpBackend::ActiveSet, 0x43cdba7464dc04a7),
+    (Variant::Lmpc, false, QpBackend::Clarabel, 0xdb7108c9f955656f),
+    (Variant::Mpc, false, QpBackend::Clarabel, 0xfecc274eaf9328f8),
+    (Variant::Lmpc, true, QpBackend::Clarabel, 0x7dc5d3b9b5a59105),
+    (Variant::Mpc, true, QpBackend::Clarabel, 0xd7a592e9f59b0c8d),
+    (Variant::Lmpc, false, QpBackend::ActiveSet, 0x9cf7940b986a6eb6),
+    (Variant::Mpc, false, QpBackend::ActiveSet, 0x74869e42b5336360),
+    (Variant::Lmpc, true, QpBackend::ActiveSet, 0x184a7ad6ca357da4),
+    (Variant::Mpc, true, QpBackend::ActiveSet, 0x86caf00d083d713c),
 ];
 
 #[test]
