@@ -414,25 +414,46 @@ impl ActiveSetQp {
     /// Solve with H (strictly positive definite), q, h.
     pub fn solve(&mut self, h: &DMatrix<f64>, q: &DVector<f64>, hb: &DVector<f64>) -> QpSolution {
         let t0 = Instant::now();
+        let (status, iterations) = self.run(h, q, hb);
         let (n, m) = (self.n, self.m);
-        let out = |me: &Self, status: i32, iterations: u32, t0: Instant| {
-            let mut z = vec![0.0; m];
-            if status == SOLVED {
-                for (k, &i) in me.active.iter().enumerate() {
-                    z[i] = me.u[k].max(0.0);
-                }
-            }
-            let x = if status == SOLVED { me.x.clone() } else { vec![0.0; n] };
-            let s = if status == SOLVED { me.s.clone() } else { vec![0.0; m] };
-            QpSolution { x, z, s, status, seconds: t0.elapsed().as_secs_f64(), iterations }
-        };
+        let mut sol = QpSolution { x: vec![0.0; n], z: vec![0.0; m], s: vec![0.0; m], status, seconds: 0.0, iterations };
+        if status == SOLVED {
+            sol.x.copy_from_slice(&self.x);
+            sol.s.copy_from_slice(&self.s);
+            self.for_each_dual(|i, z| sol.z[i] = z);
+        }
+        sol.seconds = t0.elapsed().as_secs_f64();
+        sol
+    }
+
+    /// The primal point of the last `run` (meaningful when it returned Solved).
+    pub(crate) fn x(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// The slacks h - G x of the last `run` (when Solved).
+    pub(crate) fn slacks(&self) -> &[f64] {
+        &self.s
+    }
+
+    /// The nonzero duals of the last `run` (when Solved): f(row, z_row) for each working-set row.
+    pub(crate) fn for_each_dual(&self, mut f: impl FnMut(usize, f64)) {
+        for (k, &i) in self.active.iter().enumerate() {
+            f(i, self.u[k].max(0.0));
+        }
+    }
+
+    /// The method on H, q, h, its result left in the solver (`x`, `slacks`, `for_each_dual`):
+    /// (status, working-set changes).
+    pub(crate) fn run(&mut self, h: &DMatrix<f64>, q: &DVector<f64>, hb: &DVector<f64>) -> (i32, u32) {
+        let (n, m) = (self.n, self.m);
         if h.shape() != (n, n) || q.len() != n || hb.len() != m {
             self.warm.clear();
-            return out(self, STATUS_SETUP_ERROR, 0, t0);
+            return (STATUS_SETUP_ERROR, 0);
         }
         if !q.as_slice().iter().chain(hb.as_slice()).all(|v| v.is_finite()) || !self.factorize(h) {
             self.warm.clear();
-            return out(self, NUMERICAL_ERROR, 0, t0);
+            return (NUMERICAL_ERROR, 0);
         }
         let (q, hb) = (q.as_slice(), hb.as_slice());
         // the accepted violation of each row, -tol (|g_i| + |h_i|), for this solve's h
@@ -467,7 +488,7 @@ impl ActiveSetQp {
             }
             if iterations >= self.max_iter {
                 self.warm.clear();
-                return out(self, MAX_ITERATIONS, iterations, t0);
+                return (MAX_ITERATIONS, iterations);
             }
             self.drop(k);
             iterations += 1;
@@ -492,11 +513,11 @@ impl ActiveSetQp {
             if p == usize::MAX {
                 if !self.x.iter().all(|v| v.is_finite()) {
                     self.warm.clear();
-                    return out(self, NUMERICAL_ERROR, iterations, t0);
+                    return (NUMERICAL_ERROR, iterations);
                 }
                 self.warm.clear();
                 self.warm.extend(self.active.iter().map(|&i| i as u16));
-                return out(self, SOLVED, iterations, t0);
+                return (SOLVED, iterations);
             }
             let mut sp = self.s[p];
             let mut up = 0.0;
@@ -504,7 +525,7 @@ impl ActiveSetQp {
             loop {
                 if iterations >= self.max_iter {
                     self.warm.clear();
-                    return out(self, MAX_ITERATIONS, iterations, t0);
+                    return (MAX_ITERATIONS, iterations);
                 }
                 let na = self.active.len();
                 self.j_t_normal(p);
@@ -542,7 +563,7 @@ impl ActiveSetQp {
                 let t2 = if self.dependent() { f64::INFINITY } else { -sp / self.d[na..].iter().map(|v| v * v).sum::<f64>() };
                 if !t1.is_finite() && !t2.is_finite() {
                     self.warm.clear();
-                    return out(self, PRIMAL_INFEASIBLE, iterations, t0);
+                    return (PRIMAL_INFEASIBLE, iterations);
                 }
                 iterations += 1;
                 if !t2.is_finite() {

@@ -376,18 +376,22 @@ impl QpSolver for SplitQp {
                 for (r, &i) in b.rows.iter().enumerate() {
                     b.hb[r] = hb[i];
                 }
-                let s = b.qp.solve(&b.h, &b.q, &b.hb);
-                for (c, &vc) in b.vars.iter().enumerate() {
-                    sol.x[vc] = s.x[c];
+                let (status, iterations) = b.qp.run(&b.h, &b.q, &b.hb);
+                sol.iterations += iterations;
+                if status != SOLVED {
+                    if sol.status == SOLVED {
+                        sol.status = status;
+                    }
+                    continue;
                 }
-                for (r, &i) in b.rows.iter().enumerate() {
-                    sol.z[i] = s.z[r];
-                    sol.s[i] = s.s[r];
+                for (&vc, x) in b.vars.iter().zip(b.qp.x()) {
+                    sol.x[vc] = *x;
                 }
-                sol.iterations += s.iterations;
-                if sol.status == SOLVED {
-                    sol.status = s.status;
+                for (&i, s) in b.rows.iter().zip(b.qp.slacks()) {
+                    sol.s[i] = *s;
                 }
+                let rows = &b.rows;
+                b.qp.for_each_dual(|r, z| sol.z[rows[r]] = z);
             }
             self.merge_warm();
         }
