@@ -122,6 +122,8 @@ def solve_general(h, q, hb, g):
 
 def main():
     path = sys.argv[1] if len(sys.argv) > 1 else "target/bench/qps.bin"
+    # each formulation timed `passes` times, the least disturbed pass (smallest internal median) kept
+    passes = int(sys.argv[2]) if len(sys.argv) > 2 else 3
     g, qps = read(path)
     ours = {}
     try:
@@ -131,8 +133,8 @@ def main():
     except FileNotFoundError:
         pass
     print(f"DAQP {getattr(daqp, '__version__', '?')}, numpy {np.__version__}; {sum(len(v) for v in qps.values())} QPs from {path}")
-    print("| OCP | n x m | DAQP general wall / internal | DAQP native wall / internal | DAQP native warm wall / internal | ours: warm / cold / fresh / clarabel | ours warm / DAQP native warm internal | ours fresh / DAQP native internal | DAQP iterations median | max x diff (rel) |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+    print("| OCP | n x m | DAQP general wall / internal | DAQP native wall / internal | DAQP native warm wall / internal | ours: warm / cold / fresh / whole QP warm / clarabel | ours warm / DAQP native warm internal | ours whole QP warm / DAQP native warm internal | ours fresh / DAQP native internal | DAQP iterations median | max x diff (rel) |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for i in range(4):
         m, n = g[i].shape
         form = native_form(g[i])
@@ -140,8 +142,11 @@ def main():
         dx = 0.0
         its = []
         for kind in ("general", "native", "warm"):
+          best = None
+          for _ in range(passes):
             wall, internal = [], []
             sense = None
+            its = [] if kind == "native" else its
             for h, q, hb, x, _, _ in qps[i]:
                 t0 = time.perf_counter()
                 if kind == "general":
@@ -157,13 +162,16 @@ def main():
                     # the next call starts from this active set (sense 1: active inequality)
                     sense = (np.abs(np.asarray(info["lam"])) > 0).astype(np.int32)
                 dx = max(dx, float(np.max(np.abs(np.asarray(xd) - x)) / (1.0 + np.max(np.abs(x)))))
-            res[kind] = (np.median(wall) * 1e6, np.median(internal) * 1e6)
-        o = [ours.get((OCPS[i], mode)) for mode in ("warm", "cold", "fresh", "clarabel")]
+            cur = (np.median(wall) * 1e6, np.median(internal) * 1e6)
+            best = cur if best is None or cur[1] < best[1] else best
+          res[kind] = best
+        o = [ours.get((OCPS[i], mode)) for mode in ("warm", "cold", "fresh", "whole", "clarabel")]
         ostr = " / ".join(f"{v:.1f}" if v is not None else "-" for v in o) + " us"
         ratio_w = f"{o[0] / res['warm'][1]:.2f}x" if o[0] else "-"
         ratio_f = f"{o[2] / res['native'][1]:.2f}x" if o[2] else "-"
+        ratio_h = f"{o[3] / res['warm'][1]:.2f}x" if o[3] else "-"
         print(f"| {OCPS[i]} | {n} x {m} | {res['general'][0]:.1f} / {res['general'][1]:.1f} us | {res['native'][0]:.1f} / {res['native'][1]:.1f} us | "
-              f"{res['warm'][0]:.1f} / {res['warm'][1]:.1f} us | {ostr} | {ratio_w} | {ratio_f} | {np.median(its):.0f} | {dx:.1e} |")
+              f"{res['warm'][0]:.1f} / {res['warm'][1]:.1f} us | {ostr} | {ratio_w} | {ratio_h} | {ratio_f} | {np.median(its):.0f} | {dx:.1e} |")
 
 
 if __name__ == "__main__":

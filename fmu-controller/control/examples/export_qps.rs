@@ -1,13 +1,17 @@
 //! Export the QPs of a closed-loop run (LMPC, OcdRan, seed 1) for the DAQP comparison of issue
 //! 14 (`benches/daqp_compare.py`), and time both QP backends on them.
 //!
-//! Usage: `export_qps [out.bin] [duration_s] [qp.backend]` (defaults target/bench/qps.bin,
-//! 60 s, 1): the run uses `qp.backend` (the QPs are the same up to the backends' accuracy); the
+//! Usage: `export_qps [out.bin] [duration_s] [qp.backend] [passes]` (defaults
+//! target/bench/qps.bin, 60 s, 1, 3; each replay is made `passes` times and its smallest median
+//! kept: the machine's speed varies with its neighbours' load): the run uses `qp.backend` (the QPs are the same up to the backends' accuracy); the
 //! file holds each OCP's G once and per sample H, q, h, our x, solve time and iterations. Then
 //! every recorded QP is re-solved, per OCP and backend: clarabel (built once per OCP, H's
 //! pattern, as in the controller), the active set warm-started from the previous sample's
 //! active set as it was (no shift: the controller's OCPs 55/58 shift it by one stage), cold (no warm start, H's factorization cached), and fresh
-//! (a new solver per QP: G's rows and H's Cholesky each time, what a one-shot call does).
+//! (a new solver per QP: G's rows and H's Cholesky each time, what a one-shot call does). The
+//! active set splits each QP into its independent blocks as the controller does (`Qp::new` on
+//! H's pattern: OCP 43/44 (du, dv) and dw, OCP 55/58 per input channel); "whole" is the active
+//! set warm-started on the whole QP, not split (the method alone, as DAQP sees the QP).
 //! Medians go to stdout and to `out.bin.rust.csv` (read by the Python script).
 //!
 //! Format (little endian): b"RDMVQP01", then records: tag u8 1 = G: ocp u32, n u32, m u32,
@@ -39,6 +43,7 @@ fn main() {
     let out = args.first().cloned().unwrap_or_else(|| format!("{}/../../target/bench/qps.bin", env!("CARGO_MANIFEST_DIR")));
     let duration: f64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(60.0);
     let backend = QpBackend::from_code(args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1)).expect("qp.backend 0 or 1");
+    let passes: usize = args.get(3).and_then(|s| s.parse().ok()).filter(|&p| p > 0).unwrap_or(3);
     let pp = PlantParams::default();
     let cp = ControlParams::defaults(Variant::Lmpc).with_backend(backend);
     let mut plant = Plant::new(pp.clone(), Case::OcdRan, 1, &Initial::from_params(&pp)).unwrap();
@@ -91,8 +96,8 @@ fn main() {
     println!("{} QPs of {duration} s (qp.backend {}, LMPC, OcdRan seed 1) written to {out} ({} bytes)", 4 * qps[0].len(), backend.name(), f.len());
     // re-solve: per OCP and mode, median seconds and iterations
     let mut csv = String::from("ocp,mode,median_us,median_iterations,max_iterations,max_x_diff\n");
-    println!("| OCP | n x m | in the run ({}; iterations median / max) | clarabel | active set, warm | active set, cold | active set, fresh | iterations warm / cold (median, max) |", backend.name());
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("| OCP | n x m | in the run ({}; iterations median / max) | clarabel | active set, warm | active set, cold | active set, fresh | active set, whole QP warm | iterations warm / cold (median, max) |", backend.name());
+    println!("|---|---|---|---|---|---|---|---|---|");
     for (i, list) in qps.iter().enumerate() {
         let g = list[0].g.as_ref().clone();
         let (m, n) = g.shape();
@@ -102,27 +107,35 @@ fn main() {
         let run_itmax = list.iter().map(|q| q.solution.iterations).max().unwrap_or(0);
         let mut cells = Vec::new();
         let mut its = Vec::new();
-        for mode in ["clarabel", "warm", "cold", "fresh"] {
+        for mode in ["clarabel", "warm", "cold", "fresh", "whole"] {
             let b = if mode == "clarabel" { QpBackend::Clarabel } else { QpBackend::ActiveSet };
-            let mut qp = Qp::new(b, n, &g, Some(&pattern), &list[0].h, cp.qp_max_iter, cp.qp_tol);
-            let (mut t, mut it, mut dx) = (Vec::new(), Vec::new(), 0.0f64);
-            for q in list {
-                if mode == "cold" {
-                    qp.set_warm_start(&[]);
+            // "whole": the same QP not split into its blocks (no pattern given)
+            let pat = if mode == "whole" { None } else { Some(&pattern) };
+            // `passes` replays, each from a new solver; the least disturbed pass's median counts
+            let (mut tm, mut it, mut dx) = (f64::INFINITY, Vec::new(), 0.0f64);
+            for _ in 0..passes {
+                let mut qp = Qp::new(b, n, &g, pat, &list[0].h, cp.qp_max_iter, cp.qp_tol);
+                let mut t = Vec::new();
+                it.clear();
+                for q in list {
+                    if mode == "cold" {
+                        qp.set_warm_start(&[]);
+                    }
+                    if mode == "fresh" {
+                        qp = Qp::new(b, n, &g, Some(&pattern), &q.h, cp.qp_max_iter, cp.qp_tol);
+                    }
+                    let t0 = Instant::now();
+                    let s = qp.solve(&q.h, &q.q, &q.hb);
+                    t.push(t0.elapsed().as_secs_f64());
+                    assert_eq!(s.status, 1, "{} {mode}: status {}", OCPS[i], s.status);
+                    it.push(s.iterations as f64);
+                    let xs = 1.0 + q.solution.x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+                    dx = dx.max(s.x.iter().zip(&q.solution.x).fold(0.0f64, |a, (u, v)| a.max((u - v).abs())) / xs);
                 }
-                if mode == "fresh" {
-                    qp = Qp::new(b, n, &g, None, &q.h, cp.qp_max_iter, cp.qp_tol);
-                }
-                let t0 = Instant::now();
-                let s = qp.solve(&q.h, &q.q, &q.hb);
-                t.push(t0.elapsed().as_secs_f64());
-                assert_eq!(s.status, 1, "{} {mode}: status {}", OCPS[i], s.status);
-                it.push(s.iterations as f64);
-                let xs = 1.0 + q.solution.x.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-                dx = dx.max(s.x.iter().zip(&q.solution.x).fold(0.0f64, |a, (u, v)| a.max((u - v).abs())) / xs);
+                tm = tm.min(median(t));
             }
             let itmax = it.iter().cloned().fold(0.0, f64::max);
-            let (tm, im) = (median(t), median(it));
+            let im = median(it);
             csv.push_str(&format!("{},{mode},{:.3},{im},{itmax},{dx:e}\n", OCPS[i], tm * 1e6));
             cells.push(format!("{:.1} us", tm * 1e6));
             if mode == "warm" || mode == "cold" {

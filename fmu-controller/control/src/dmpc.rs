@@ -111,16 +111,15 @@ impl PlanarDmpc {
     }
 
     /// The same OCP solved by `backend` (`qp.backend`; `new` gives clarabel). The active set
-    /// solves it as two QPs: the yaw increments dw decouple from (du, dv) in H at every heading
-    /// (eq. 38: psi and r are moved by w alone, x, y, u, v by u and v alone) and the bounds are
-    /// per variable, so the (du, dv) block (2N variables, refactorized per sample: it depends on
-    /// psi) and the dw block (N, constant: factorized once) are independent QPs.
+    /// solves it as two QPs (`Qp::new` finds them in H's pattern): the yaw increments dw
+    /// decouple from (du, dv) in H at every heading (eq. 38: psi and r are moved by w alone, x,
+    /// y, u, v by u and v alone) and the bounds are per variable, so the (du, dv) block (2N
+    /// variables, refactorized per sample: it depends on psi) and the dw block (N, constant:
+    /// factorized once) are independent QPs.
     pub fn with_backend(mut self, backend: QpBackend) -> Self {
         if backend != self.qp.backend() {
-            let (g, nv) = (self.qp.g().clone(), 3 * self.n);
-            let blocks = [(0..nv).filter(|i| i % 3 != 2).collect::<Vec<_>>(), (0..nv).filter(|i| i % 3 == 2).collect()];
-            let split = if backend == QpBackend::ActiveSet { Qp::split(nv, &g, &self.pattern, &blocks, self.max_iter, self.tol) } else { None };
-            self.qp = split.unwrap_or_else(|| Qp::new(backend, nv, &g, Some(&self.pattern), &self.canonical_h, self.max_iter, self.tol));
+            let g = self.qp.g().clone();
+            self.qp = Qp::new(backend, 3 * self.n, &g, Some(&self.pattern), &self.canonical_h, self.max_iter, self.tol);
         }
         self
     }

@@ -171,10 +171,8 @@ impl Lmpc {
         // the input channels decouple, H is block diagonal per channel after permutation). The
         // active set then solves the OCP as nu independent QPs, one per channel j over the
         // variables U(i)_j = x[i nu + j] (G's rows each bound one channel), when H and G show it;
-        // clarabel solves the whole QP
-        let channels: Vec<Vec<usize>> = (0..nu).map(|j| (0..n).map(|i| i * nu + j).collect()).collect();
-        let split = if spec.backend == QpBackend::ActiveSet { Qp::split(nv, &g, &h, &channels, spec.max_iter, spec.tol) } else { None };
-        let qp = split.unwrap_or_else(|| Qp::new(spec.backend, nv, &g, Some(&h), &h, spec.max_iter, spec.tol));
+        // clarabel solves the whole QP (`Qp::new` finds the channels from H's and G's pattern)
+        let qp = Qp::new(spec.backend, nv, &g, Some(&h), &h, spec.max_iter, spec.tol);
         Self { spec, r_eff, cd, h, d_pen, pen_rows, g, qp, work: LinearWork::default() }
     }
 

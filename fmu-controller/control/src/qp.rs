@@ -178,7 +178,15 @@ impl Qp {
     pub fn new(backend: QpBackend, n: usize, g: &DMatrix<f64>, pattern: Option<&DMatrix<f64>>, canonical_h: &DMatrix<f64>, max_iter: u32, tol: f64) -> Self {
         let solver = match backend {
             QpBackend::Clarabel => QpImpl::Clarabel { qp: Box::new(DenseQp::with_pattern(n, g, pattern, max_iter, tol)), canonical_h: canonical_h.clone() },
-            QpBackend::ActiveSet => QpImpl::ActiveSet(Box::new(ActiveSetQp::new(n, g, max_iter, tol))),
+            QpBackend::ActiveSet => {
+                // a QP whose variables fall into groups that neither H (its pattern) nor a row of G
+                // couples is that many independent QPs: the active set solves them apart (SplitQp)
+                let blocks = pattern.map(|p| independent_blocks(g, p)).unwrap_or_default();
+                match (blocks.len() >= 2).then(|| SplitQp::new(n, g, pattern.unwrap_or(canonical_h), &blocks, max_iter, tol)).flatten() {
+                    Some(split) => QpImpl::Split(Box::new(split)),
+                    None => QpImpl::ActiveSet(Box::new(ActiveSetQp::new(n, g, max_iter, tol))),
+                }
+            }
         };
         Self { solver, g: Arc::new(g.clone()) }
     }
@@ -255,6 +263,59 @@ impl QpSolver for Qp {
             QpImpl::ActiveSet(_) | QpImpl::Split(_) => QpBackend::ActiveSet,
         }
     }
+}
+
+/// The groups of variables that neither a nonzero of `pattern` (H's) nor a row of G couples: the
+/// connected components of the graph joining i, j when pattern[(i, j)] != 0 or one row of G has
+/// both; each sorted, in the order of their smallest variable (one group: nothing to split).
+pub fn independent_blocks(g: &DMatrix<f64>, pattern: &DMatrix<f64>) -> Vec<Vec<usize>> {
+    let n = pattern.ncols();
+    if pattern.nrows() != n || g.ncols() != n {
+        return Vec::new();
+    }
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    let mut join = |a: usize, b: usize| {
+        let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+        if ra != rb {
+            parent[ra.max(rb)] = ra.min(rb);
+        }
+    };
+    for c in 0..n {
+        for r in 0..n {
+            if pattern[(r, c)] != 0.0 {
+                join(r, c);
+            }
+        }
+    }
+    for row in g.row_iter() {
+        let mut first = None;
+        for (c, v) in row.iter().enumerate() {
+            if *v != 0.0 {
+                match first {
+                    None => first = Some(c),
+                    Some(f) => join(f, c),
+                }
+            }
+        }
+    }
+    let mut blocks: Vec<Vec<usize>> = Vec::new();
+    let mut index = vec![usize::MAX; n];
+    for i in 0..n {
+        let r = root(&mut parent, i);
+        if index[r] == usize::MAX {
+            index[r] = blocks.len();
+            blocks.push(Vec::new());
+        }
+        blocks[index[r]].push(i);
+    }
+    blocks
 }
 
 /// The active set on a QP that decouples over disjoint blocks of variables (H zero between blocks,
@@ -699,5 +760,17 @@ mod tests {
         let q = DVector::zeros(nu * n);
         let hb = DVector::from_element(g.nrows(), 1.0);
         assert_eq!(split.solve(&hc, &q, &hb).status, STATUS_SETUP_ERROR);
+        // Qp::new finds the channels in the pattern (and G), and no split where they couple
+        assert_eq!(independent_blocks(&g, &h), channels);
+        assert_eq!(Qp::new(QpBackend::ActiveSet, nu * n, &g, Some(&h), &h, 200, 1e-9).blocks(), nu);
+        assert_eq!(independent_blocks(&g, &hc).len(), nu - 1);
+        assert_eq!(independent_blocks(&gc, &h).len(), nu - 1);
+        // channels 0-1 coupled by H, 1-2 by a row of G: one QP
+        let mut g12 = g.clone();
+        let row1 = (0..g.nrows()).find(|&r| g[(r, 1)] != 0.0).unwrap();
+        g12[(row1, 2)] = 1.0;
+        assert_eq!(independent_blocks(&g12, &hc).len(), 1);
+        assert_eq!(Qp::new(QpBackend::ActiveSet, nu * n, &g12, Some(&hc), &hc, 200, 1e-9).blocks(), 1);
+        assert_eq!(Qp::new(QpBackend::Clarabel, nu * n, &g, Some(&h), &h, 200, 1e-9).blocks(), 1);
     }
 }
