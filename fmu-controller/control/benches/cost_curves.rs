@@ -6,7 +6,8 @@
 //!
 //! `cargo bench -p rdmv-control --bench cost_curves` prints the tables, an ASCII log-log plot
 //! and writes `target/bench/cost_curves.csv` (for `benches/plot_cost_curves.py`).
-//! RDMV_COST_SAMPLES sets the measured samples per point (default 300).
+//! RDMV_COST_SAMPLES sets the measured samples per point (default 300), RDMV_COST_RUNS the
+//! measurements per point (default 3; the one with the smallest step median is kept).
 
 use rdmv_control::qp::QpBackend;
 use rdmv_control::{ControlParams, Controller, Measured, Variant};
@@ -100,6 +101,7 @@ fn ascii_plot(title: &str, series: &[(char, &[f64], Vec<f64>)]) -> String {
 fn main() {
     // cargo bench passes --bench; nothing else is read from the command line
     let samples: usize = std::env::var("RDMV_COST_SAMPLES").ok().and_then(|s| s.parse().ok()).unwrap_or(300);
+    let runs: usize = std::env::var("RDMV_COST_RUNS").ok().and_then(|s| s.parse().ok()).filter(|&r| r > 0).unwrap_or(3);
     let base = ControlParams::defaults(Variant::Lmpc);
     let mut csv = String::from("sweep,value,backend,step_s,dmpc_qp_s,lmpc_qp_s,rest_s,fallbacks\n");
     let sweeps: [(&str, Vec<usize>); 3] = [
@@ -109,7 +111,7 @@ fn main() {
     ];
     let mut summary = Vec::new();
     for (sweep, values) in &sweeps {
-        println!("=== step time vs {sweep} (LMPC, OcdRan seed 1, {samples} samples per point, thread CPU medians)");
+        println!("=== step time vs {sweep} (LMPC, OcdRan seed 1, {samples} samples per point, thread CPU medians, least disturbed of {runs} runs)");
         println!("| {sweep} | backend | step (ms) | OCP 43+44 QPs (ms) | OCP 55+58 QPs (ms) | rest of the step (ms) | fallbacks |");
         println!("|---|---|---|---|---|---|---|");
         let mut plot = Vec::new();
@@ -127,7 +129,9 @@ fn main() {
                 }
                 // the KI window fills first; then a few samples more before measuring
                 let warmup = if *sweep == "N_ki" { v + 50 } else { 100 };
-                let pt = measure(p, warmup, samples);
+                // the least disturbed of `runs` measurements (this machine's speed swings with its
+                // neighbours' load): the one with the smallest step median
+                let pt = (0..runs).map(|_| measure(p.clone(), warmup, samples)).min_by(|a, b| a.step.total_cmp(&b.step)).unwrap();
                 println!("| {v} | {} | {:.4} | {:.4} | {:.4} | {:.4} | {} |", backend.name(), pt.step * 1e3, pt.dmpc_qp * 1e3, pt.lmpc_qp * 1e3, pt.rest * 1e3, pt.fallbacks);
                 let _ = writeln!(csv, "{sweep},{v},{},{:e},{:e},{:e},{:e},{}", backend.name(), pt.step, pt.dmpc_qp, pt.lmpc_qp, pt.rest, pt.fallbacks);
                 pts.push(pt);
