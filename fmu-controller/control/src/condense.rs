@@ -47,11 +47,16 @@ pub fn condense(a: &DMatrix<f64>, b: &DMatrix<f64>, c: &DMatrix<f64>, n: usize) 
 
 /// Gamma' W Gamma for a diagonal W given as a vector.
 pub fn gtwg(g: &DMatrix<f64>, w: &[f64]) -> DMatrix<f64> {
-    let mut wg = g.clone();
-    for (i, mut row) in wg.row_iter_mut().enumerate() {
+    atwb(g, g, w)
+}
+
+/// A' W B for a diagonal W given as a vector (`gtwg` is A = B).
+pub fn atwb(a: &DMatrix<f64>, b: &DMatrix<f64>, w: &[f64]) -> DMatrix<f64> {
+    let mut wb = b.clone();
+    for (i, mut row) in wb.row_iter_mut().enumerate() {
         row *= w[i];
     }
-    g.transpose() * wg
+    a.transpose() * wb
 }
 
 /// out[c] = sum_r m[r, c] x[r] (M' x) for a column-major M with `nr` rows, each sum in

@@ -1,7 +1,7 @@
 //! The DMPC (Section 3.1): one planar kinematic OCP per body, OCP 43 (MRT, cost 41) and
 //! OCP 44 (HROV, cost 42), each condensed into a QP over the speed increments.
 
-use crate::condense::{condense, gtwg};
+use crate::condense::{atwb, condense, gtwg};
 use crate::qp::{Qp, QpBackend, QpSolution, QpSolver};
 use nalgebra::{DMatrix, DVector};
 
@@ -145,7 +145,7 @@ impl PlanarDmpc {
     }
 
     fn weights(&self) -> Vec<f64> {
-        (0..self.n).flat_map(|i| if i + 1 == self.n { self.p.clone() } else { self.q.clone() }).collect()
+        stacked_weights(self.n, &self.q, &self.p)
     }
 
     /// H of the condensed cost at the linearization heading psi (the generic `condense`; the
@@ -195,6 +195,11 @@ impl PlanarDmpc {
         w.cost(chi0, refs);
         (w.h, w.qv, self.qp.g().clone(), self.hb.clone())
     }
+}
+
+/// The diagonal W of costs 41/42 stacked over the outputs y(1..N): `q` at stages 1..N-1, `p` at N.
+fn stacked_weights(n: usize, q: &[f64], p: &[f64]) -> Vec<f64> {
+    (0..n).flat_map(|i| if i + 1 == n { p.to_vec() } else { q.to_vec() }).collect()
 }
 
 /// The per-sample condensing of OCP 43/44 in closed form. Remark 1: A, B of eq. 37 depend on
@@ -259,15 +264,8 @@ impl Condensing {
                 g
             })
             .collect();
-        let w: Vec<f64> = (0..n).flat_map(|i| if i + 1 == n { p.to_vec() } else { q.to_vec() }).collect();
-        // A' W B
-        let atwb = |a: &DMatrix<f64>, b: &DMatrix<f64>| {
-            let mut wb = b.clone();
-            for (i, mut row) in wb.row_iter_mut().enumerate() {
-                row *= w[i];
-            }
-            a.transpose() * wb
-        };
+        let w = stacked_weights(n, q, p);
+        let atwb = |a: &DMatrix<f64>, b: &DMatrix<f64>| atwb(a, b, &w);
         let mut rdiag = DMatrix::zeros(nv, nv);
         for i in 0..nv {
             rdiag[(i, i)] = r[i % 3];

@@ -181,8 +181,11 @@ impl Qp {
             QpBackend::ActiveSet => {
                 // a QP whose variables fall into groups that neither H (its pattern) nor a row of G
                 // couples is that many independent QPs: the active set solves them apart (SplitQp)
-                let blocks = pattern.map(|p| independent_blocks(g, p)).unwrap_or_default();
-                match (blocks.len() >= 2).then(|| SplitQp::new(n, g, pattern.unwrap_or(canonical_h), &blocks, max_iter, tol)).flatten() {
+                let split = pattern.and_then(|p| {
+                    let blocks = independent_blocks(g, p);
+                    (blocks.len() >= 2).then(|| SplitQp::new(n, g, p, &blocks, max_iter, tol)).flatten()
+                });
+                match split {
                     Some(split) => QpImpl::Split(Box::new(split)),
                     None => QpImpl::ActiveSet(Box::new(ActiveSetQp::new(n, g, max_iter, tol))),
                 }
@@ -318,6 +321,11 @@ pub fn independent_blocks(g: &DMatrix<f64>, pattern: &DMatrix<f64>) -> Vec<Vec<u
     blocks
 }
 
+/// Whether H (column-major) is nonzero at one of the `cross` entries (between two blocks).
+fn couples(cross: &[usize], hs: &[f64]) -> bool {
+    cross.iter().any(|&k| hs[k] != 0.0)
+}
+
 /// The active set on a QP that decouples over disjoint blocks of variables (H zero between blocks,
 /// each row of G in one block): one [`ActiveSetQp`] per block, each with its own warm start.
 pub struct SplitQp {
@@ -361,7 +369,11 @@ impl SplitQp {
                 var_block[v] = b;
             }
         }
-        if var_block.contains(&usize::MAX) || (0..n).any(|c| (0..n).any(|r| var_block[r] != var_block[c] && h[(r, c)] != 0.0)) {
+        if var_block.contains(&usize::MAX) {
+            return None;
+        }
+        let cross: Vec<usize> = (0..n * n).filter(|k| var_block[k % n] != var_block[k / n]).collect();
+        if couples(&cross, h.as_slice()) {
             return None;
         }
         let m = g.nrows();
@@ -385,7 +397,6 @@ impl SplitQp {
                 Block { qp: ActiveSetQp::new(nb, &gb, max_iter, tol), vars: vars.clone(), rows, h: DMatrix::zeros(nb, nb), q: DVector::zeros(nb), hb: DVector::zeros(mb) }
             })
             .collect();
-        let cross = (0..n * n).filter(|k| var_block[k % n] != var_block[k / n]).collect();
         Some(Self { n, m, blocks, row_block, warm: Vec::new(), h_last: Vec::new(), cross })
     }
 
@@ -415,8 +426,7 @@ impl QpSolver for SplitQp {
         let mut sol = QpSolution { x: vec![0.0; n], z: vec![0.0; m], s: vec![0.0; m], status: SOLVED, seconds: 0.0, iterations: 0 };
         let hs = h.as_slice();
         let same_h = crate::active_set::same_bits(&self.h_last, hs);
-        let coupled = || self.cross.iter().any(|&k| hs[k] != 0.0);
-        if h.shape() != (n, n) || q.len() != n || hb.len() != m || (!same_h && coupled()) {
+        if h.shape() != (n, n) || q.len() != n || hb.len() != m || (!same_h && couples(&self.cross, hs)) {
             sol.status = STATUS_SETUP_ERROR;
         } else {
             if !same_h {
