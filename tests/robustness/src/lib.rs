@@ -467,6 +467,18 @@ impl Gen {
     pub fn pick<'a, T>(&mut self, xs: &'a [T]) -> &'a T {
         &xs[self.below(xs.len())]
     }
+    /// One of `xs`, each as often as its weight: the same draw as [`Gen::pick`] from the list
+    /// with each value repeated weight times, in order.
+    pub fn pick_weighted<T: Copy>(&mut self, xs: &[(T, usize)]) -> T {
+        let mut k = self.below(xs.iter().map(|(_, w)| w).sum());
+        for &(x, w) in xs {
+            if k < w {
+                return x;
+            }
+            k -= w;
+        }
+        unreachable!("k < the sum of the weights")
+    }
 }
 
 /// The closed loop plant + controller through the C ABI, Gauss-Seidel as the project's master:

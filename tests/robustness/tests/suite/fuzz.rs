@@ -64,6 +64,17 @@ pub struct Stats {
     pub steps_ok: u64,
 }
 
+impl Stats {
+    fn add(&mut self, s: &Stats) {
+        self.sequences += s.sequences;
+        self.calls += s.calls;
+        self.refused += s.refused;
+        self.discarded += s.discarded;
+        self.warnings += s.warnings;
+        self.steps_ok += s.steps_ok;
+    }
+}
+
 #[derive(Clone, Copy, Debug)]
 struct Saved {
     state: State,
@@ -75,6 +86,18 @@ struct Saved {
     /// simulation cannot continue": true), or `None` where the discard category was off (the
     /// first status query then tells).
     terminated: Option<bool>,
+}
+
+impl Saved {
+    /// A fresh (or reset) instance: Instantiated at t = 0, no discard yet.
+    const INSTANTIATED: Saved = Saved {
+        state: State::Instantiated,
+        time: 0.0,
+        last_ok: 0.0,
+        hostile: false,
+        crafted: false,
+        terminated: Some(false),
+    };
 }
 
 /// What the test knows about the instance.
@@ -94,6 +117,17 @@ enum Exp {
     Any,
 }
 
+impl Exp {
+    /// Accepted if the call is legal, refused with fmi2Error if not.
+    fn legal(legal: bool) -> Exp {
+        if legal {
+            Exp::Accept
+        } else {
+            Exp::Refuse
+        }
+    }
+}
+
 struct Seq {
     g: Gen,
     kind: Kind,
@@ -108,6 +142,15 @@ struct Seq {
 }
 
 type R = Result<(), String>;
+
+/// The start of one call: the shadow's state, the log's length (the call's records follow it),
+/// the instance and its symbol table.
+struct Call {
+    state: State,
+    before: usize,
+    c: C,
+    api: &'static Api,
+}
 
 macro_rules! ensure {
     ($c:expr, $($m:tt)*) => { if !$c { return Err(format!($($m)*)); } };
@@ -171,6 +214,17 @@ impl Seq {
         self.kind.description()
     }
 
+    fn start(&self) -> Call {
+        Call { state: self.sh.s.state, before: self.inst.log_len(), c: self.inst.c, api: self.inst.api }
+    }
+
+    /// One call that must be accepted, checked.
+    fn accepted(&mut self, what: &str, call: impl FnOnce(&Inst) -> St) -> R {
+        let before = self.inst.log_len();
+        let st = call(&self.inst);
+        self.check(what, st, Exp::Accept, before)
+    }
+
     /// Checks one call's status against the expectation and the log, updates the shadow.
     fn check(&mut self, what: &str, st: St, exp: Exp, before: usize) -> R {
         self.stats.calls += 1;
@@ -208,6 +262,13 @@ impl Seq {
             _ => {}
         }
         Ok(())
+    }
+
+    /// [`Seq::check`] of a call that is legal (accepted) or not (refused with fmi2Error), its
+    /// trace line naming the shadow's state.
+    fn check_in(&mut self, what: &str, st: St, legal: bool, before: usize) -> R {
+        let what = format!("{what} in {:?}", self.sh.s.state);
+        self.check(&what, st, Exp::legal(legal), before)
     }
 
     /// After an accepted call: the instance still answers, with finite values.
@@ -277,23 +338,20 @@ impl Seq {
         }
     }
 
+    /// A base type drawn with the weights of Real, Integer, Boolean, String.
+    fn pick_type(&mut self, weights: [usize; 4]) -> BaseType {
+        let types = [BaseType::Real, BaseType::Integer, BaseType::Boolean, BaseType::String];
+        self.g.pick_weighted(&types.into_iter().zip(weights).collect::<Vec<_>>())
+    }
+
     fn get_any(&mut self) -> R {
-        let ty = *self.g.pick(&[
-            BaseType::Real,
-            BaseType::Real,
-            BaseType::Real,
-            BaseType::Real,
-            BaseType::Integer,
-            BaseType::Integer,
-            BaseType::Boolean,
-            BaseType::String,
-        ]);
+        let ty = self.pick_type([4, 2, 1, 1]);
         let (vrs, valid) = self.random_vrs(ty);
         let null_vr = !vrs.is_empty() && self.g.chance(0.2 * self.bad);
         let null_val = !vrs.is_empty() && self.g.chance(0.2 * self.bad);
         let n = vrs.len();
         let vp = if null_vr || (n == 0 && self.g.chance(0.5)) { std::ptr::null() } else { vrs.as_ptr() };
-        let state = self.sh.s.state;
+        let Call { state, before, c, api } = self.start();
         let legal = sm::GET.contains(state) && valid && !null_vr && !null_val;
         let exp = if !legal {
             Exp::Refuse
@@ -302,8 +360,6 @@ impl Seq {
         } else {
             Exp::Accept
         };
-        let before = self.inst.log_len();
-        let (c, api) = (self.inst.c, self.inst.api);
         let st;
         let mut reals = vec![0.0f64; n];
         let mut strs: Vec<*const c_char> = vec![std::ptr::null(); n];
@@ -348,23 +404,14 @@ impl Seq {
     }
 
     fn set_any(&mut self) -> R {
-        let ty = *self.g.pick(&[
-            BaseType::Real,
-            BaseType::Real,
-            BaseType::Real,
-            BaseType::Integer,
-            BaseType::Boolean,
-            BaseType::String,
-        ]);
+        let ty = self.pick_type([3, 1, 1, 1]);
         let (vrs, _) = self.random_vrs(ty);
         let n = vrs.len();
         let null_vr = n > 0 && self.g.chance(0.2 * self.bad);
         let null_val = n > 0 && self.g.chance(0.2 * self.bad);
         let vp = if null_vr || (n == 0 && self.g.chance(0.5)) { std::ptr::null() } else { vrs.as_ptr() };
-        let state = self.sh.s.state;
+        let Call { state, before, c, api } = self.start();
         let mut legal = !null_vr && !null_val && self.settable(&vrs, ty);
-        let before = self.inst.log_len();
-        let (c, api) = (self.inst.c, self.inst.api);
         let md = self.md();
         let start_real = |r: u32| match md.variables.get(r as usize).map(|v| &v.ty) {
             Some(Type::Real { start, .. }) => start.unwrap_or(0.0),
@@ -413,7 +460,7 @@ impl Seq {
                 }
             }
         };
-        let exp = if legal { Exp::Accept } else { Exp::Refuse };
+        let exp = Exp::legal(legal);
         self.check(
             &format!("Set{ty:?}(vrs={vrs:?}, null_vr={null_vr}, null_val={null_val}) in {state:?}"),
             st,
@@ -475,9 +522,7 @@ impl Seq {
     }
 
     fn lifecycle(&mut self) -> R {
-        let state = self.sh.s.state;
-        let before = self.inst.log_len();
-        let (c, api) = (self.inst.c, self.inst.api);
+        let Call { state, before, c, api } = self.start();
         match self.g.below(5) {
             0 => {
                 let t0 = *self.g.pick(&STARTS);
@@ -485,83 +530,72 @@ impl Seq {
                     (api.setup_experiment)(c, self.g.below(2) as c_int, 1e-6, t0, self.g.below(2) as c_int, t0 + 1.0)
                 };
                 let legal = sm::SETUP_EXPERIMENT.contains(state) && t0.is_finite();
-                self.check(
-                    &format!("SetupExperiment({t0:e}) in {state:?}"),
-                    st,
-                    if legal { Exp::Accept } else { Exp::Refuse },
-                    before,
-                )?;
-                if st <= WARNING {
-                    self.sh.s.time = t0;
-                    self.sh.s.last_ok = t0;
-                    if t0.abs() > 1e8 {
-                        self.sh.s.hostile = true;
-                    }
-                }
+                self.setup_experiment_checked(&format!("SetupExperiment({t0:e}) in {state:?}"), st, legal, t0, before)?;
             }
             1 => {
                 let st = unsafe { (api.enter_initialization_mode)(c) };
-                let legal = sm::ENTER_INITIALIZATION_MODE.contains(state);
-                self.check(
-                    &format!("EnterInitializationMode in {state:?}"),
-                    st,
-                    if legal { Exp::Accept } else { Exp::Refuse },
-                    before,
-                )?;
-                if st <= WARNING {
-                    self.sh.s.state = State::InitializationMode;
-                }
+                let exp = Exp::legal(sm::ENTER_INITIALIZATION_MODE.contains(state));
+                let what = format!("EnterInitializationMode in {state:?}");
+                self.transition(&what, st, exp, before, State::InitializationMode)?;
             }
             2 => {
                 let st = unsafe { (api.exit_initialization_mode)(c) };
-                let legal = sm::EXIT_INITIALIZATION_MODE.contains(state);
-                let exp = match (legal, self.sh.s.hostile || self.sh.s.crafted) {
-                    (false, _) => Exp::Refuse,
-                    (true, true) => Exp::Any,
-                    (true, false) => Exp::Accept,
-                };
-                self.check(&format!("ExitInitializationMode in {state:?}"), st, exp, before)?;
-                if st <= WARNING {
-                    self.sh.s.state = State::StepComplete;
-                }
+                let exp = self.exit_initialization_expectation(sm::EXIT_INITIALIZATION_MODE.contains(state));
+                self.transition(&format!("ExitInitializationMode in {state:?}"), st, exp, before, State::StepComplete)?;
             }
             3 => {
                 let st = unsafe { (api.terminate)(c) };
-                let legal = sm::TERMINATE.contains(state);
-                self.check(
-                    &format!("Terminate in {state:?}"),
-                    st,
-                    if legal { Exp::Accept } else { Exp::Refuse },
-                    before,
-                )?;
-                if st <= WARNING {
-                    self.sh.s.state = State::Terminated;
-                }
+                let exp = Exp::legal(sm::TERMINATE.contains(state));
+                self.transition(&format!("Terminate in {state:?}"), st, exp, before, State::Terminated)?;
             }
             _ => {
                 let st = unsafe { (api.reset)(c) };
                 let legal = sm::RESET.contains(state);
-                self.check(&format!("Reset in {state:?}"), st, if legal { Exp::Accept } else { Exp::Refuse }, before)?;
+                self.check_in("Reset", st, legal, before)?;
                 if st <= WARNING {
-                    self.sh.s = Saved {
-                        state: State::Instantiated,
-                        time: 0.0,
-                        last_ok: 0.0,
-                        hostile: false,
-                        crafted: false,
-                        terminated: Some(false),
-                    };
+                    self.sh.s = Saved::INSTANTIATED;
                 }
             }
         }
         Ok(())
     }
 
+    /// Checks a life-cycle call; accepted, it moved the instance to `to`.
+    fn transition(&mut self, what: &str, st: St, exp: Exp, before: usize, to: State) -> R {
+        self.check(what, st, exp, before)?;
+        if st <= WARNING {
+            self.sh.s.state = to;
+        }
+        Ok(())
+    }
+
+    /// Checks an fmi2SetupExperiment with startTime `t0`; accepted, the instance starts at `t0`
+    /// (hostile beyond 1e8 s).
+    fn setup_experiment_checked(&mut self, what: &str, st: St, legal: bool, t0: f64, before: usize) -> R {
+        self.check(what, st, Exp::legal(legal), before)?;
+        if st <= WARNING {
+            self.sh.s.time = t0;
+            self.sh.s.last_ok = t0;
+            if t0.abs() > 1e8 {
+                self.sh.s.hostile = true;
+            }
+        }
+        Ok(())
+    }
+
+    /// fmi2ExitInitializationMode: refused if illegal; with hostile or crafted parameters the
+    /// calculated values may be refused.
+    fn exit_initialization_expectation(&self, legal: bool) -> Exp {
+        match (legal, self.sh.s.hostile || self.sh.s.crafted) {
+            (false, _) => Exp::Refuse,
+            (true, true) => Exp::Any,
+            (true, false) => Exp::Accept,
+        }
+    }
+
     fn fmu_state(&mut self) -> R {
-        let state = self.sh.s.state;
+        let Call { state, before, c, api } = self.start();
         let legal_state = sm::GET_FMU_STATE.contains(state);
-        let before = self.inst.log_len();
-        let (c, api) = (self.inst.c, self.inst.api);
         let op = self.g.below(10);
         unsafe {
             match op {
@@ -576,12 +610,7 @@ impl Seq {
                         let i = self.g.below(self.states.len());
                         let mut p = self.states[i].0;
                         let st = (api.get_fmu_state)(c, &mut p);
-                        self.check(
-                            &format!("GetFMUstate(in place) in {state:?}"),
-                            st,
-                            if legal_state { Exp::Accept } else { Exp::Refuse },
-                            before,
-                        )?;
+                        self.check_in("GetFMUstate(in place)", st, legal_state, before)?;
                         ensure!(p == self.states[i].0, "GetFMUstate in place moved the state");
                         if st <= WARNING {
                             self.states[i].1 = self.sh.s;
@@ -590,12 +619,7 @@ impl Seq {
                     }
                     let mut p: *mut c_void = std::ptr::null_mut();
                     let st = (api.get_fmu_state)(c, &mut p);
-                    self.check(
-                        &format!("GetFMUstate in {state:?}"),
-                        st,
-                        if legal_state { Exp::Accept } else { Exp::Refuse },
-                        before,
-                    )?;
+                    self.check_in("GetFMUstate", st, legal_state, before)?;
                     if st <= WARNING {
                         ensure!(!p.is_null(), "GetFMUstate: OK but NULL");
                         self.states.push((p, self.sh.s));
@@ -615,12 +639,7 @@ impl Seq {
                     };
                     let st = (api.set_fmu_state)(c, p);
                     let legal = legal_state && saved.is_some();
-                    self.check(
-                        &format!("SetFMUstate({}) in {state:?}", saved.map_or("bad", |_| "live")),
-                        st,
-                        if legal { Exp::Accept } else { Exp::Refuse },
-                        before,
-                    )?;
+                    self.check_in(&format!("SetFMUstate({})", saved.map_or("bad", |_| "live")), st, legal, before)?;
                     if st <= WARNING {
                         self.sh.s = saved.expect("accepted only a live state");
                     }
@@ -635,23 +654,13 @@ impl Seq {
                         1 => {
                             let mut p: *mut c_void = std::ptr::null_mut();
                             let st = (api.free_fmu_state)(c, &mut p);
-                            self.check(
-                                &format!("FreeFMUstate(&NULL) in {state:?}"),
-                                st,
-                                if legal_state { Exp::Accept } else { Exp::Refuse },
-                                before,
-                            )?;
+                            self.check_in("FreeFMUstate(&NULL)", st, legal_state, before)?;
                         }
                         _ if !self.states.is_empty() => {
                             let i = self.g.below(self.states.len());
                             let mut p = self.states[i].0;
                             let st = (api.free_fmu_state)(c, &mut p);
-                            self.check(
-                                &format!("FreeFMUstate(live) in {state:?}"),
-                                st,
-                                if legal_state { Exp::Accept } else { Exp::Refuse },
-                                before,
-                            )?;
+                            self.check_in("FreeFMUstate(live)", st, legal_state, before)?;
                             if st <= WARNING {
                                 ensure!(p.is_null(), "FreeFMUstate did not clear the pointer");
                                 self.states.swap_remove(i);
@@ -675,12 +684,7 @@ impl Seq {
                     let mut n = 0usize;
                     let st = (api.serialized_fmu_state_size)(c, p, &mut n);
                     let legal = legal_state && saved.is_some();
-                    self.check(
-                        &format!("SerializedFMUstateSize in {state:?}"),
-                        st,
-                        if legal { Exp::Accept } else { Exp::Refuse },
-                        before,
-                    )?;
+                    self.check_in("SerializedFMUstateSize", st, legal, before)?;
                     if st > WARNING {
                         return Ok(());
                     }
@@ -694,7 +698,7 @@ impl Seq {
                     self.check(
                         &format!("SerializeFMUstate(size {size} of {n}, mode {mode})"),
                         st,
-                        if legal { Exp::Accept } else { Exp::Refuse },
+                        Exp::legal(legal),
                         before,
                     )?;
                     ensure!(buf[n..].iter().all(|b| *b == 0), "SerializeFMUstate wrote past the size it gave");
@@ -710,10 +714,8 @@ impl Seq {
     }
 
     unsafe fn deserialize(&mut self) -> R {
-        let state = self.sh.s.state;
+        let Call { state, before, c, api } = self.start();
         let legal_state = sm::DESERIALIZE_FMU_STATE.contains(state);
-        let before = self.inst.log_len();
-        let (c, api) = (self.inst.c, self.inst.api);
         let Some((good, saved)) = (!self.bufs.is_empty()).then(|| self.bufs[self.g.below(self.bufs.len())].clone())
         else {
             return Ok(());
@@ -786,8 +788,7 @@ impl Seq {
     }
 
     fn logging(&mut self) -> R {
-        let before = self.inst.log_len();
-        let (c, api) = (self.inst.c, self.inst.api);
+        let Call { before, c, api, .. } = self.start();
         let on = self.g.below(2) as c_int;
         let cats: &[&CStr] = match self.g.below(8) {
             0 | 1 => &[],
@@ -812,12 +813,7 @@ impl Seq {
         let legal = bad > 1 && cats.iter().all(declared);
         let st = unsafe { (api.set_debug_logging)(c, on, n, p) };
         // the log line of a refusal is emitted with the settings before the call
-        self.check(
-            &format!("SetDebugLogging({on}, {cats:?}, bad {bad})"),
-            st,
-            if legal { Exp::Accept } else { Exp::Refuse },
-            before,
-        )?;
+        self.check(&format!("SetDebugLogging({on}, {cats:?}, bad {bad})"), st, Exp::legal(legal), before)?;
         if st <= WARNING {
             let on = on != 0;
             if cats.is_empty() {
@@ -838,9 +834,7 @@ impl Seq {
     }
 
     fn status_queries(&mut self) -> R {
-        let state = self.sh.s.state;
-        let before = self.inst.log_len();
-        let (c, api) = (self.inst.c, self.inst.api);
+        let Call { state, before, c, api } = self.start();
         let kind = self.g.below(7) as c_int - 1; // -1..=5
         let null = self.g.chance(0.1);
         let legal = sm::GET_STATUS.contains(state) && !null && (0..=3).contains(&kind);
@@ -881,9 +875,7 @@ impl Seq {
     }
 
     fn unsupported(&mut self) -> R {
-        let state = self.sh.s.state;
-        let before = self.inst.log_len();
-        let (c, api) = (self.inst.c, self.inst.api);
+        let Call { state, before, c, api } = self.start();
         let vr = [0u32];
         let mut x = [0.0f64];
         let order = [1 as c_int];
@@ -951,70 +943,41 @@ impl Seq {
     }
 
     fn force_reset(&mut self) -> R {
-        let before = self.inst.log_len();
-        let st = unsafe { (self.inst.api.reset)(self.inst.c) };
-        self.check("Reset (from Error)", st, Exp::Accept, before)?;
-        self.sh.s = Saved {
-            state: State::Instantiated,
-            time: 0.0,
-            last_ok: 0.0,
-            hostile: false,
-            crafted: false,
-            terminated: Some(false),
-        };
+        self.accepted("Reset (from Error)", |i| unsafe { (i.api.reset)(i.c) })?;
+        self.sh.s = Saved::INSTANTIATED;
         Ok(())
     }
 
     fn lifecycle_progress(&mut self) -> R {
-        let before = self.inst.log_len();
-        let (c, api) = (self.inst.c, self.inst.api);
+        let Call { before, c, api, .. } = self.start();
         if self.sh.s.state == State::Instantiated {
             if self.g.chance(0.5) {
                 let t0 = if self.g.chance(0.8) { 0.0 } else { *self.g.pick(&STARTS) };
                 let st = unsafe { (api.setup_experiment)(c, 0, 0.0, t0, 0, 0.0) };
-                self.check(
+                return self.setup_experiment_checked(
                     &format!("SetupExperiment({t0:e})"),
                     st,
-                    if t0.is_finite() { Exp::Accept } else { Exp::Refuse },
+                    t0.is_finite(),
+                    t0,
                     before,
-                )?;
-                if st <= WARNING {
-                    self.sh.s.time = t0;
-                    self.sh.s.last_ok = t0;
-                    if t0.abs() > 1e8 {
-                        self.sh.s.hostile = true;
-                    }
-                }
-                return Ok(());
+                );
             }
             let st = unsafe { (api.enter_initialization_mode)(c) };
-            self.check("EnterInitializationMode", st, Exp::Accept, before)?;
-            self.sh.s.state = State::InitializationMode;
+            self.transition("EnterInitializationMode", st, Exp::Accept, before, State::InitializationMode)
         } else {
             let st = unsafe { (api.exit_initialization_mode)(c) };
-            let exp = if self.sh.s.hostile || self.sh.s.crafted { Exp::Any } else { Exp::Accept };
-            self.check("ExitInitializationMode", st, exp, before)?;
-            if st <= WARNING {
-                self.sh.s.state = State::StepComplete;
-            }
+            let exp = self.exit_initialization_expectation(true);
+            self.transition("ExitInitializationMode", st, exp, before, State::StepComplete)
         }
-        Ok(())
     }
 
     /// The end of every sequence: free the states, reset, a clean default run, terminate.
     fn recover(&mut self) -> R {
-        let (c, api) = (self.inst.c, self.inst.api);
         for (mut p, _) in std::mem::take(&mut self.states) {
-            let before = self.inst.log_len();
-            let st = unsafe { (api.free_fmu_state)(c, &mut p) };
-            self.check("recover: FreeFMUstate", st, Exp::Accept, before)?;
+            self.accepted("recover: FreeFMUstate", |i| unsafe { (i.api.free_fmu_state)(i.c, &mut p) })?;
         }
-        let before = self.inst.log_len();
-        let st = unsafe { (api.reset)(c) };
-        self.check("recover: Reset", st, Exp::Accept, before)?;
-        let before = self.inst.log_len();
-        let st = self.inst.init(0.0);
-        self.check("recover: setup + enter + exit", st, Exp::Accept, before)?;
+        self.accepted("recover: Reset", |i| unsafe { (i.api.reset)(i.c) })?;
+        self.accepted("recover: setup + enter + exit", |i| i.init(0.0))?;
         let outs: Vec<u32> = self
             .md()
             .variables
@@ -1023,15 +986,11 @@ impl Seq {
             .map(|v| v.value_reference)
             .collect();
         for k in 0..2 {
-            let before = self.inst.log_len();
-            let st = self.inst.step(k as f64 * 0.05, 0.05);
-            self.check("recover: DoStep", st, Exp::Accept, before)?;
+            self.accepted("recover: DoStep", |i| i.step(k as f64 * 0.05, 0.05))?;
             let (st, v) = self.inst.get_reals(&outs);
             ensure!(st == OK && v.iter().all(|x| x.is_finite()), "recover: outputs {st} {v:?}");
         }
-        let before = self.inst.log_len();
-        let st = unsafe { (api.terminate)(c) };
-        self.check("recover: Terminate", st, Exp::Accept, before)
+        self.accepted("recover: Terminate", |i| unsafe { (i.api.terminate)(i.c) })
     }
 }
 
@@ -1096,19 +1055,7 @@ pub fn run_sequence(seed: u64) -> Result<Stats, String> {
         g,
         kind,
         inst,
-        sh: Shadow {
-            s: Saved {
-                state: State::Instantiated,
-                time: 0.0,
-                last_ok: 0.0,
-                hostile: false,
-                crafted: false,
-                terminated: Some(false),
-            },
-            err_on: true,
-            discard_on: true,
-            log_all: logging_on,
-        },
+        sh: Shadow { s: Saved::INSTANTIATED, err_on: true, discard_on: true, log_all: logging_on },
         states: Vec::new(),
         bufs: Vec::new(),
         trace: Vec::new(),
@@ -1176,14 +1123,7 @@ pub fn run_many(base: u64, n: usize, watchdog_limit: Duration) -> Result<Stats, 
         CURRENT_START.store(clock.elapsed().as_millis() as u64, Relaxed);
         CURRENT_SEED.store(seed, Relaxed);
         match run_sequence(seed) {
-            Ok(s) => {
-                total.sequences += s.sequences;
-                total.calls += s.calls;
-                total.refused += s.refused;
-                total.discarded += s.discarded;
-                total.warnings += s.warnings;
-                total.steps_ok += s.steps_ok;
-            }
+            Ok(s) => total.add(&s),
             Err(e) => {
                 save_regression(seed, e.lines().next().unwrap_or(""));
                 failure = Some(format!(
