@@ -14,12 +14,27 @@
 //! TEST-ONLY (a real importer supplies a true variadic function).
 #![allow(clippy::missing_safety_doc)]
 
-/// `serialize` and `restore` (through [`StateFns`]) in an instance type whose `api` field is a
-/// symbol table with the six FMU-state functions, `$b` the byte type of its buffers.
-macro_rules! fmu_state_round_trips {
+/// The [`Instance`] methods both instance types have alike, in their `impl Instance`: the type's
+/// fields `api` (a symbol table with `reset` and the six FMU-state functions), `c` and `env`
+/// (its `recs`), `$b` the byte type of the serialized buffers.
+macro_rules! instance_of_table {
     ($b:ty) => {
-        /// The FMU-state functions of the table.
-        pub fn state_fns(&self) -> $crate::StateFns<$b> {
+        type Byte = $b;
+
+        fn recs(&self) -> &std::sync::Mutex<Vec<Self::Record>> {
+            &self.env.recs
+        }
+
+        fn handle(&self) -> $crate::C {
+            self.c
+        }
+
+        fn reset(&self) -> St {
+            // SAFETY: the instance is live until it is dropped
+            unsafe { (self.api.reset)(self.c) }
+        }
+
+        fn state_fns(&self) -> $crate::StateFns<$b> {
             let a = self.api;
             $crate::StateFns {
                 get: a.get_fmu_state,
@@ -30,21 +45,10 @@ macro_rules! fmu_state_round_trips {
                 deserialize: a.deserialize_fmu_state,
             }
         }
-
-        /// The serialized FMU state of the instance now.
-        pub fn serialize(&self) -> Vec<u8> {
-            // SAFETY: the instance is live until it is dropped
-            unsafe { self.state_fns().serialize(self.c) }
-        }
-
-        /// Restores a serialized FMU state (status of the deserialize or of the set).
-        pub fn restore(&self, bytes: &[u8]) -> St {
-            // SAFETY: as above
-            unsafe { self.state_fns().restore(self.c, bytes) }
-        }
     };
 }
 
+pub mod memory_checks;
 pub mod v3;
 
 use fmi2::ffi::{fmi2CallbackFunctions, fmi2CallbackLogger};
@@ -324,6 +328,50 @@ pub fn logger() -> fmi2CallbackLogger {
     unsafe { std::mem::transmute::<Fixed, fmi2CallbackLogger>(recorder as Fixed) }
 }
 
+/// An FMU instance through either ABI, FMI 2.0 ([`Inst`]) or FMI 3.0 ([`v3::Inst3`]): what the
+/// checks made alike on both use. Freed on drop.
+pub trait Instance: Sized {
+    /// One logged message.
+    type Record: Clone;
+    /// The byte type of serialized FMU states in the ABI.
+    type Byte;
+    /// Co-Simulation instantiation with valid arguments; `None` if it returns NULL.
+    fn new(kind: Kind, name: &str, logging_on: bool) -> Option<Self>;
+    /// Initialization at `t0` (no tolerance, no stop time: as fmusim); the first status worse
+    /// than Warning, else the last.
+    fn init(&self, t0: f64) -> St;
+    /// The status of the communication step from `t` to `t + h`.
+    fn step_status(&self, t: f64, h: f64) -> St;
+    /// The instance's log.
+    fn recs(&self) -> &Mutex<Vec<Self::Record>>;
+    /// The instance's handle in the C ABI.
+    fn handle(&self) -> C;
+    fn reset(&self) -> St;
+    /// The FMU-state functions of the table.
+    fn state_fns(&self) -> StateFns<Self::Byte>;
+
+    fn log_len(&self) -> usize {
+        self.recs().lock().unwrap().len()
+    }
+
+    /// The records from the `n`-th on.
+    fn recs_since(&self, n: usize) -> Vec<Self::Record> {
+        recs_since(self.recs(), n)
+    }
+
+    /// The serialized FMU state of the instance now.
+    fn serialize(&self) -> Vec<u8> {
+        // SAFETY: the instance is live until it is dropped
+        unsafe { self.state_fns().serialize(self.handle()) }
+    }
+
+    /// Restores a serialized FMU state (status of the deserialize or of the set).
+    fn restore(&self, bytes: &[u8]) -> St {
+        // SAFETY: as above
+        unsafe { self.state_fns().restore(self.handle(), bytes) }
+    }
+}
+
 /// One instance, its callbacks and its log. Freed on drop.
 pub struct Inst {
     pub kind: Kind,
@@ -337,9 +385,11 @@ pub struct Inst {
 // an instance is used by one thread at a time (moved into it)
 unsafe impl Send for Inst {}
 
-impl Inst {
+impl Instance for Inst {
+    type Record = Rec;
+
     /// fmi2Instantiate with valid arguments; `None` if it returns NULL.
-    pub fn new(kind: Kind, name: &str, logging_on: bool) -> Option<Inst> {
+    fn new(kind: Kind, name: &str, logging_on: bool) -> Option<Inst> {
         let api = kind.api();
         let env = Box::<Env>::default();
         let functions = Box::new(fmi2CallbackFunctions::with_logger(logger(), &*env as *const Env as *mut c_void));
@@ -358,20 +408,8 @@ impl Inst {
         (!c.is_null()).then(|| Inst { kind, api, c, env, functions, _name: name })
     }
 
-    pub fn log_len(&self) -> usize {
-        self.env.recs.lock().unwrap().len()
-    }
-
-    pub fn recs_since(&self, n: usize) -> Vec<Rec> {
-        recs_since(&self.env.recs, n)
-    }
-
-    pub fn take_log(&self) -> Vec<Rec> {
-        std::mem::take(&mut *self.env.recs.lock().unwrap())
-    }
-
-    /// fmi2SetupExperiment (no tolerance, no stop time: as fmusim), enter and exit initialization.
-    pub fn init(&self, t0: f64) -> St {
+    /// fmi2SetupExperiment, enter and exit initialization.
+    fn init(&self, t0: f64) -> St {
         unsafe {
             let s = (self.api.setup_experiment)(self.c, 0, 0.0, t0, 0, 0.0);
             if s > WARNING {
@@ -383,6 +421,18 @@ impl Inst {
             }
             (self.api.exit_initialization_mode)(self.c)
         }
+    }
+
+    fn step_status(&self, t: f64, h: f64) -> St {
+        self.step(t, h)
+    }
+
+    instance_of_table!(c_char);
+}
+
+impl Inst {
+    pub fn take_log(&self) -> Vec<Rec> {
+        std::mem::take(&mut *self.env.recs.lock().unwrap())
     }
 
     pub fn step(&self, t: f64, h: f64) -> St {
@@ -410,14 +460,17 @@ impl Inst {
         assert_eq!(vrs.len(), vals.len());
         unsafe { (self.api.set_integer)(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
     }
-
-    fmu_state_round_trips!(c_char);
 }
 
 impl Drop for Inst {
     fn drop(&mut self) {
         unsafe { (self.api.free_instance)(self.c) }
     }
+}
+
+/// The value of the environment variable `name` (a size or seed of a run), else `default`.
+pub fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
+    std::env::var(name).ok().and_then(|s| s.parse().ok()).unwrap_or(default)
 }
 
 /// Resident set size of this process in bytes (/proc/self/statm).
@@ -495,8 +548,40 @@ pub struct Loop {
     buf: Vec<f64>,
 }
 
-impl Loop {
-    pub fn new(ctrl: Kind, plant_seed: i32, logging_on: bool) -> Loop {
+/// The closed loop plant + controller through either ABI, FMI 2.0 ([`Loop`]) or FMI 3.0
+/// ([`v3::Loop3`]).
+pub trait ClosedLoop: Sized {
+    /// The plant (its noise seeded with `plant_seed`) and the controller `ctrl`, instantiated.
+    fn new(ctrl: Kind, plant_seed: i32, logging_on: bool) -> Self;
+    /// Both initialized at `t0`.
+    fn init(&mut self, t0: f64);
+    /// One communication step; the worst status of the two.
+    fn step(&mut self) -> St;
+    /// Every Real (Float64) of both instances in the FMI 2.0 table's order (plant first), the
+    /// wall-clock diagnostics left out if asked.
+    fn snapshot(&self, skip_wall_clock: bool) -> Vec<f64>;
+
+    /// `steps` communication steps, each accepted; after each, the bits of the snapshot without
+    /// the wall-clock diagnostics.
+    fn run_bits(&mut self, steps: usize) -> Vec<Vec<u64>> {
+        (0..steps)
+            .map(|_| {
+                assert!(self.step() <= WARNING);
+                self.snapshot(true).iter().map(|x| x.to_bits()).collect()
+            })
+            .collect()
+    }
+
+    /// [`ClosedLoop::run_bits`] of a new loop (logging off) from t = 0.
+    fn trajectory_bits(ctrl: Kind, plant_seed: i32, steps: usize) -> Vec<Vec<u64>> {
+        let mut l = Self::new(ctrl, plant_seed, false);
+        l.init(0.0);
+        l.run_bits(steps)
+    }
+}
+
+impl ClosedLoop for Loop {
+    fn new(ctrl: Kind, plant_seed: i32, logging_on: bool) -> Loop {
         let plant = Inst::new(Kind::Plant, "plant", logging_on).expect("plant instantiates");
         let c = Inst::new(ctrl, "ctrl", logging_on).expect("controller instantiates");
         assert_eq!(plant.set_integers(&[Kind::Plant.vr("seed")], &[plant_seed]), OK);
@@ -508,14 +593,13 @@ impl Loop {
         Loop { plant, ctrl: c, t: 0.0, h: 0.05, meas_plant, meas_ctrl, tau_ctrl, tau_plant, buf: Vec::new() }
     }
 
-    pub fn init(&mut self, t0: f64) {
+    fn init(&mut self, t0: f64) {
         assert_eq!(self.plant.init(t0), OK);
         assert_eq!(self.ctrl.init(t0), OK);
         self.t = t0;
     }
 
-    /// One communication step; the worst status of the two.
-    pub fn step(&mut self) -> St {
+    fn step(&mut self) -> St {
         let (s, m) = self.plant.get_reals(&self.meas_plant);
         assert_eq!(s, OK);
         assert_eq!(self.ctrl.set_reals(&self.meas_ctrl, &m), OK);
@@ -534,8 +618,8 @@ impl Loop {
         sc.max(sp)
     }
 
-    /// Every Real of both instances, in VR order (plant first).
-    pub fn snapshot(&self, skip_wall_clock: bool) -> Vec<f64> {
+    /// In VR order.
+    fn snapshot(&self, skip_wall_clock: bool) -> Vec<f64> {
         let mut out = self.plant.get_reals(&Kind::Plant.vrs_of(BaseType::Real)).1;
         let ck = self.ctrl.kind;
         let vrs: Vec<u32> = ck

@@ -4,7 +4,7 @@
 //! recording `logMessage` (not variadic in FMI 3.0: no ABI shim).
 #![allow(clippy::missing_safety_doc, clippy::type_complexity)]
 
-use crate::{open_library, recs_since, symbol, text, Kind, St, KINDS, OK, WARNING};
+use crate::{open_library, symbol, text, ClosedLoop, Instance, Kind, St, KINDS, OK, WARNING};
 use model_description::{Fmi3Type, Fmi3Variable};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
@@ -194,9 +194,11 @@ pub struct Inst3 {
 
 unsafe impl Send for Inst3 {}
 
-impl Inst3 {
+impl Instance for Inst3 {
+    type Record = Rec3;
+
     /// fmi3InstantiateCoSimulation with valid arguments; `None` if it returns NULL.
-    pub fn new(kind: Kind, name: &str, logging_on: bool) -> Option<Inst3> {
+    fn new(kind: Kind, name: &str, logging_on: bool) -> Option<Inst3> {
         let api = kind.api3();
         let env = Box::<Env3>::default();
         let name = CString::new(name).unwrap();
@@ -219,16 +221,8 @@ impl Inst3 {
         (!c.is_null()).then(|| Inst3 { kind, api, c, env })
     }
 
-    pub fn log_len(&self) -> usize {
-        self.env.recs.lock().unwrap().len()
-    }
-
-    pub fn recs_since(&self, n: usize) -> Vec<Rec3> {
-        recs_since(&self.env.recs, n)
-    }
-
-    /// Enter (no tolerance, no stop time) and exit initialization.
-    pub fn init(&self, t0: f64) -> St {
+    /// Enter and exit initialization.
+    fn init(&self, t0: f64) -> St {
         unsafe {
             let s = (self.api.enter_initialization_mode)(self.c, false, 0.0, t0, false, 0.0);
             if s > WARNING {
@@ -238,6 +232,14 @@ impl Inst3 {
         }
     }
 
+    fn step_status(&self, t: f64, h: f64) -> St {
+        self.step(t, h).status
+    }
+
+    instance_of_table!(u8);
+}
+
+impl Inst3 {
     pub fn step(&self, t: f64, h: f64) -> Step3 {
         let (mut e, mut term, mut early, mut last) = (false, false, false, f64::NAN);
         let status = unsafe { (self.api.do_step)(self.c, t, h, true, &mut e, &mut term, &mut early, &mut last) };
@@ -277,8 +279,6 @@ impl Inst3 {
             }
         }
     }
-
-    fmu_state_round_trips!(u8);
 }
 
 impl Drop for Inst3 {
@@ -329,8 +329,8 @@ fn cover(kind: Kind, names: &[String]) -> (Vec<u32>, Vec<usize>) {
     (vrs, idx)
 }
 
-impl Loop3 {
-    pub fn new(ctrl: Kind, plant_seed: i32, logging_on: bool) -> Loop3 {
+impl ClosedLoop for Loop3 {
+    fn new(ctrl: Kind, plant_seed: i32, logging_on: bool) -> Loop3 {
         let plant = Inst3::new(Kind::Plant, "plant", logging_on).expect("plant instantiates");
         let c = Inst3::new(ctrl, "ctrl", logging_on).expect("controller instantiates");
         assert_eq!(plant.set_integer_by_name("seed", plant_seed as i64), OK);
@@ -355,27 +355,14 @@ impl Loop3 {
         }
     }
 
-    pub fn init(&mut self, t0: f64) {
+    fn init(&mut self, t0: f64) {
         assert_eq!(self.plant.init(t0), OK);
         assert_eq!(self.ctrl.init(t0), OK);
         self.t = t0;
     }
 
-    /// Copies `names` from one instance's read to another's write (their element layouts).
-    fn pass(from: &Inst3, from_vrs: &[u32], from_idx: &[usize], to: &Inst3, to_vrs: &[u32], to_idx: &[usize]) {
-        let (s, vals) = from.get_float64(from_vrs);
-        assert_eq!(s, OK);
-        let (s, mut dst) = to.get_float64(to_vrs);
-        assert_eq!(s, OK);
-        for (f, t) in from_idx.iter().zip(to_idx) {
-            dst[*t] = vals[*f];
-        }
-        assert_eq!(to.set_float64(to_vrs, &dst), OK, "{:#?}", to.recs_since(0));
-    }
-
-    /// One communication step; the worst status of the two (a terminateSimulation counts as
-    /// Discard: the loop cannot go on).
-    pub fn step(&mut self) -> St {
+    /// A terminateSimulation counts as Discard: the loop cannot go on.
+    fn step(&mut self) -> St {
         Self::pass(
             &self.plant,
             &self.meas_plant,
@@ -399,9 +386,8 @@ impl Loop3 {
         sc.status.max(sp.status)
     }
 
-    /// Every Float64 element of both instances in the FMI 2.0 table's order (plant first),
-    /// the wall-clock diagnostics left out if asked: comparable with [`crate::Loop::snapshot`].
-    pub fn snapshot(&self, skip_wall_clock: bool) -> Vec<f64> {
+    /// Comparable with [`crate::Loop`]'s.
+    fn snapshot(&self, skip_wall_clock: bool) -> Vec<f64> {
         let mut out = Vec::new();
         for inst in [&self.plant, &self.ctrl] {
             let md = inst.kind.description();
@@ -423,5 +409,19 @@ impl Loop3 {
             }
         }
         out
+    }
+}
+
+impl Loop3 {
+    /// Copies `names` from one instance's read to another's write (their element layouts).
+    fn pass(from: &Inst3, from_vrs: &[u32], from_idx: &[usize], to: &Inst3, to_vrs: &[u32], to_idx: &[usize]) {
+        let (s, vals) = from.get_float64(from_vrs);
+        assert_eq!(s, OK);
+        let (s, mut dst) = to.get_float64(to_vrs);
+        assert_eq!(s, OK);
+        for (f, t) in from_idx.iter().zip(to_idx) {
+            dst[*t] = vals[*f];
+        }
+        assert_eq!(to.set_float64(to_vrs, &dst), OK, "{:#?}", to.recs_since(0));
     }
 }

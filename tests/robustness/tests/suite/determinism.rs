@@ -7,14 +7,7 @@ use robustness::*;
 const STEPS: usize = 80;
 
 fn trajectory(kind: Kind, seed: i32) -> Vec<Vec<u64>> {
-    let mut l = Loop::new(kind, seed, false);
-    l.init(0.0);
-    (0..STEPS)
-        .map(|_| {
-            assert!(l.step() <= WARNING);
-            l.snapshot(true).iter().map(|x| x.to_bits()).collect()
-        })
-        .collect()
+    Loop::trajectory_bits(kind, seed, STEPS)
 }
 
 #[test]

@@ -8,6 +8,7 @@
 //! `RDMV_FUZZ3_SEQUENCES=100000 RDMV_FUZZ_SEED=<u64> cargo test -p robustness --release -- fmi3_abi::fuzz --nocapture`.
 use fmi3::state::{self as sm, State};
 use model_description::{Fmi3Type, Type};
+use robustness::memory_checks::{cycles_keep_rss_flat, valgrind_cycles};
 use robustness::v3::*;
 use robustness::*;
 use std::ffi::{c_void, CString};
@@ -626,8 +627,8 @@ pub fn run_many3(base: u64, n: usize, limit: Duration) -> Result<Stats3, String>
 #[test]
 fn fuzz_call_sequences() {
     let _x = exclusive();
-    let n = std::env::var("RDMV_FUZZ3_SEQUENCES").ok().and_then(|s| s.parse().ok()).unwrap_or(1500);
-    let base = std::env::var("RDMV_FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0x5EED_0015u64);
+    let n = env_or("RDMV_FUZZ3_SEQUENCES", 1500);
+    let base = env_or("RDMV_FUZZ_SEED", 0x5EED_0015u64);
     let t = Instant::now();
     let s = run_many3(base, n, Duration::from_secs(3600)).unwrap_or_else(|e| panic!("{e}"));
     println!(
@@ -642,91 +643,17 @@ fn fuzz_call_sequences() {
     assert!(s.refused > 0 && s.steps_ok > 0);
 }
 
-/// A full life: instantiate, initialize, step, serialize, restore, reset, free.
-fn full_cycle3(kind: Kind) {
-    let i = Inst3::new(kind, "m", false).expect("instantiate");
-    assert_eq!(i.init(0.0), OK);
-    assert!(i.step(0.0, 0.05).status <= WARNING);
-    let bytes = i.serialize();
-    assert!(i.step(0.05, 0.05).status <= WARNING);
-    assert_eq!(i.restore(&bytes), OK);
-    assert_eq!(i.restore(&bytes[..bytes.len() / 2]), ERROR);
-    unsafe { assert_eq!((i.api.reset)(i.c), OK) };
-}
-
 #[test]
 fn instantiate_free_cycles_keep_rss_flat() {
-    let _x = exclusive();
-    for kind in KINDS {
-        for _ in 0..1000 {
-            drop(Inst3::new(kind, "m", true).expect("instantiate"));
-        }
-        let r0 = rss_bytes();
-        for _ in 0..10_000 {
-            drop(Inst3::new(kind, "m", true).expect("instantiate"));
-        }
-        let r1 = rss_bytes();
-        for _ in 0..60 {
-            full_cycle3(kind);
-        }
-        let r2 = rss_bytes();
-        for _ in 0..600 {
-            full_cycle3(kind);
-        }
-        let r3 = rss_bytes();
-        let kib = |a: u64, b: u64| (b as i64 - a as i64) as f64 / 1024.0;
-        println!(
-            "fmi3 memory {kind:?}: 10000 instantiate/free cycles RSS {:+.0} KiB; 600 full cycles RSS {:+.0} KiB",
-            kib(r0, r1),
-            kib(r2, r3)
-        );
-        assert!(r1 <= r0 + 512 * 1024, "{kind:?}: RSS grew {:.0} KiB over the instantiate/free cycles", kib(r0, r1));
-        assert!(r3 <= r2 + 512 * 1024, "{kind:?}: RSS grew {:.0} KiB over the full cycles", kib(r2, r3));
-    }
+    cycles_keep_rss_flat::<Inst3>("fmi3 memory");
 }
 
 #[test]
 fn memcheck_under_valgrind() {
-    if std::env::var_os("RDMV_UNDER_VALGRIND").is_some() {
-        return;
-    }
-    let have = std::process::Command::new("valgrind").arg("--version").output().is_ok_and(|o| o.status.success());
-    if !have {
-        assert!(
-            std::env::var_os("RDMV_REQUIRE_VALGRIND").is_none(),
-            "valgrind not found but RDMV_REQUIRE_VALGRIND is set"
-        );
-        println!("fmi3 memcheck: SKIPPED, valgrind not installed (apt-get install -y valgrind)");
-        return;
-    }
-    let _x = exclusive();
-    let t = Instant::now();
-    let out = std::process::Command::new("valgrind")
-        .args([
-            "--error-exitcode=97",
-            "--leak-check=full",
-            "--errors-for-leak-kinds=definite,indirect",
-            "--show-leak-kinds=definite,indirect",
-            "--track-origins=no",
-        ])
-        .arg(std::env::current_exe().unwrap())
-        .args(["--exact", "fmi3_abi::valgrind_child", "--ignored", "--test-threads=1", "--nocapture"])
-        .env("RDMV_UNDER_VALGRIND", "1")
-        .output()
-        .expect("run valgrind");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    let summary: Vec<&str> = stderr
-        .lines()
-        .filter(|l| l.contains("ERROR SUMMARY") || l.contains("definitely lost") || l.contains("indirectly lost"))
-        .collect();
-    let figures: Vec<&str> = stdout.lines().filter_map(|l| l.find("fmi3 valgrind child:").map(|i| &l[i..])).collect();
-    println!("fmi3 memcheck ({:.0} s): {figures:?} {summary:?}", t.elapsed().as_secs_f64());
-    assert!(
-        out.status.success() && !figures.is_empty(),
-        "valgrind memcheck failed (exit {:?}):\n{stdout}\n{}",
-        out.status.code(),
-        stderr.lines().rev().take(80).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join("\n")
+    robustness::memory_checks::memcheck_under_valgrind(
+        "fmi3 memcheck",
+        "fmi3_abi::valgrind_child",
+        "fmi3 valgrind child:",
     );
 }
 
@@ -734,31 +661,13 @@ fn memcheck_under_valgrind() {
 #[test]
 #[ignore]
 fn valgrind_child() {
-    let n = std::env::var("RDMV_VALGRIND_SEQUENCES").ok().and_then(|s| s.parse().ok()).unwrap_or(30);
+    let n = env_or("RDMV_VALGRIND_SEQUENCES", 30);
     let s = run_many3(0x000A_11C3, n, Duration::from_secs(900)).unwrap_or_else(|e| panic!("{e}"));
-    for kind in KINDS {
-        for _ in 0..20 {
-            drop(Inst3::new(kind, "m", true).expect("instantiate"));
-        }
-        for _ in 0..2 {
-            full_cycle3(kind);
-        }
-    }
+    valgrind_cycles::<Inst3>(20, 2);
     println!(
         "fmi3 valgrind child: {} sequences, {} calls, {} refused, 60 instantiate/free + 6 full cycles",
         s.sequences, s.calls, s.refused
     );
-}
-
-fn run_loop3(ctrl: Kind, seed: i32, steps: usize) -> Vec<Vec<u64>> {
-    let mut l = Loop3::new(ctrl, seed, false);
-    l.init(0.0);
-    (0..steps)
-        .map(|_| {
-            assert!(l.step() <= WARNING);
-            l.snapshot(true).iter().map(|x| x.to_bits()).collect()
-        })
-        .collect()
 }
 
 #[test]
@@ -766,16 +675,13 @@ fn fmi3_closed_loop_equals_fmi2_bit_for_bit_and_threads_equal_serial() {
     let _x = exclusive();
     const STEPS: usize = 40;
     for ctrl in [Kind::Lmpc, Kind::Mpc] {
-        let serial = run_loop3(ctrl, 3, STEPS);
+        let serial = Loop3::trajectory_bits(ctrl, 3, STEPS);
         // the FMI 2.0 libraries of the same FMUs, same master
-        let mut l2 = Loop::new(ctrl, 3, false);
-        l2.init(0.0);
-        for (k, row) in serial.iter().enumerate() {
-            assert!(l2.step() <= WARNING);
-            let r2: Vec<u64> = l2.snapshot(true).iter().map(|x| x.to_bits()).collect();
-            assert_eq!(&r2, row, "{ctrl:?}: FMI 3.0 and FMI 2.0 differ at step {k}");
+        let fmi2 = Loop::trajectory_bits(ctrl, 3, STEPS);
+        for (k, (r2, row)) in fmi2.iter().zip(&serial).enumerate() {
+            assert_eq!(r2, row, "{ctrl:?}: FMI 3.0 and FMI 2.0 differ at step {k}");
         }
-        let hs: Vec<_> = (0..8).map(|_| std::thread::spawn(move || run_loop3(ctrl, 3, STEPS))).collect();
+        let hs: Vec<_> = (0..8).map(|_| std::thread::spawn(move || Loop3::trajectory_bits(ctrl, 3, STEPS))).collect();
         for h in hs {
             assert_eq!(h.join().unwrap(), serial, "{ctrl:?}: a thread differs from the serial run");
         }
@@ -791,14 +697,7 @@ fn fmu_state_continuation_is_bit_for_bit() {
         assert!(l.step() <= WARNING);
     }
     let (bp, bc, t) = (l.plant.serialize(), l.ctrl.serialize(), l.t);
-    let run = |l: &mut Loop3| -> Vec<Vec<u64>> {
-        (0..15)
-            .map(|_| {
-                assert!(l.step() <= WARNING);
-                l.snapshot(true).iter().map(|x| x.to_bits()).collect()
-            })
-            .collect()
-    };
+    let run = |l: &mut Loop3| l.run_bits(15);
     let a = run(&mut l);
     // restored in place
     assert_eq!(l.plant.restore(&bp), OK);

@@ -1144,8 +1144,8 @@ pub fn run_many(base: u64, n: usize, watchdog_limit: Duration) -> Result<Stats, 
 #[test]
 fn fuzz_call_sequences() {
     let _x = exclusive();
-    let n = std::env::var("RDMV_FUZZ_SEQUENCES").ok().and_then(|s| s.parse().ok()).unwrap_or(DEFAULT_SEQUENCES);
-    let base = std::env::var("RDMV_FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(DEFAULT_SEED);
+    let n = env_or("RDMV_FUZZ_SEQUENCES", DEFAULT_SEQUENCES);
+    let base = env_or("RDMV_FUZZ_SEED", DEFAULT_SEED);
     let t = Instant::now();
     match run_many(base, n, Duration::from_secs(30)) {
         Ok(s) => println!(

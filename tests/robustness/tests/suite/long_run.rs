@@ -16,7 +16,7 @@ fn median(v: &mut [f64]) -> f64 {
 #[test]
 fn closed_loop_long_run_stays_bounded_with_flat_memory_and_step_time() {
     let _x = exclusive();
-    let hours: f64 = std::env::var("RDMV_LONG_HOURS").ok().and_then(|s| s.parse().ok()).unwrap_or(1.0 / 6.0);
+    let hours: f64 = env_or("RDMV_LONG_HOURS", 1.0 / 6.0);
     let mut l = Loop::new(Kind::Lmpc, 1, false);
     l.plant.env.count_only.store(true, Relaxed);
     l.ctrl.env.count_only.store(true, Relaxed);

@@ -10,6 +10,7 @@
 //! and fmi2Discard is logged; an fmi2Error moves the instance to Error, from which only Reset,
 //! SetFMUstate, FreeInstance, the getters and SetDebugLogging help; accepted state reads are
 //! finite; a sequence ends with a reset and a clean integration.
+use robustness::memory_checks::memcheck_under_valgrind;
 use robustness::v3::*;
 use robustness::*;
 use std::ffi::c_void;
@@ -397,8 +398,8 @@ fn run(base: u64, n: usize) -> Result<Tally, String> {
 
 #[test]
 fn fuzzed_model_exchange_sequences() {
-    let n = std::env::var("RDMV_FUZZ_ME_SEQUENCES").ok().and_then(|s| s.parse().ok()).unwrap_or(1500);
-    let base = std::env::var("RDMV_FUZZ_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(0x00ED_0ACE_2026);
+    let n = env_or("RDMV_FUZZ_ME_SEQUENCES", 1500);
+    let base = env_or("RDMV_FUZZ_SEED", 0x00ED_0ACE_2026);
     let t = Instant::now();
     let tally = run(base, n).unwrap_or_else(|e| panic!("{e}"));
     println!(
@@ -535,46 +536,16 @@ fn fmi3_model_exchange_sequences() {
     println!("FMI 3.0 Model Exchange fuzz: 300 sequences, {calls} calls");
 }
 
-fn valgrind() -> bool {
-    std::process::Command::new("valgrind").arg("--version").output().map(|o| o.status.success()).unwrap_or(false)
-}
-
 #[test]
 fn memcheck_model_exchange_under_valgrind() {
-    if std::env::var_os("RDMV_UNDER_VALGRIND").is_some() {
-        return;
-    }
-    if !valgrind() {
-        assert!(std::env::var_os("RDMV_REQUIRE_VALGRIND").is_none(), "valgrind not found");
-        println!("Model Exchange memcheck: SKIPPED, valgrind not installed");
-        return;
-    }
-    let _x = exclusive();
-    let out = std::process::Command::new("valgrind")
-        .args([
-            "--error-exitcode=97",
-            "--leak-check=full",
-            "--errors-for-leak-kinds=definite,indirect",
-            "--show-leak-kinds=definite,indirect",
-        ])
-        .arg(std::env::current_exe().unwrap())
-        .args(["--exact", "model_exchange::valgrind_me_child", "--ignored", "--test-threads=1", "--nocapture"])
-        .env("RDMV_UNDER_VALGRIND", "1")
-        .output()
-        .expect("run valgrind");
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    let summary: Vec<&str> = stderr.lines().filter(|l| l.contains("ERROR SUMMARY") || l.contains("lost")).collect();
-    println!("Model Exchange memcheck: {:?} {summary:?}", stdout.lines().find(|l| l.contains("valgrind me child")));
-    assert!(out.status.success() && stdout.contains("valgrind me child"), "valgrind failed:\n{stdout}\n{stderr}");
+    memcheck_under_valgrind("Model Exchange memcheck", "model_exchange::valgrind_me_child", "valgrind me child");
 }
 
 #[test]
 #[ignore]
 fn valgrind_me_child() {
-    let n = std::env::var("RDMV_VALGRIND_SEQUENCES").ok().and_then(|s| s.parse().ok()).unwrap_or(40);
+    let n = env_or("RDMV_VALGRIND_SEQUENCES", 40);
     let t = run(0x0BAD_CAFE, n).unwrap_or_else(|e| panic!("{e}"));
-    let _ = Duration::from_secs(0);
     println!("valgrind me child: {} sequences, {} calls, {} refused", t.sequences, t.calls, t.refused);
 }
 
