@@ -14,6 +14,32 @@
 //! TEST-ONLY (a real importer supplies a true variadic function).
 #![allow(clippy::missing_safety_doc)]
 
+/// A symbol table: the struct `$table` of one loaded FMU library ([`open_library`]) and its
+/// functions (field `$field`: symbol `$sym`, of that C type), loaded by `$table::load(kind)`,
+/// which panics on a missing symbol; `$table::SYMBOLS` names them.
+macro_rules! symbol_table {
+    ($(#[$doc:meta])* $table:ident { $($field:ident : $sym:literal => fn($($a:ty),*) $(-> $r:ty)?;)* }) => {
+        $(#[$doc])*
+        pub struct $table {
+            _lib: libloading::Library,
+            $(pub $field: unsafe extern "C" fn($($a),*) $(-> $r)?,)*
+        }
+        impl $table {
+            /// The symbol names the table loads.
+            pub const SYMBOLS: &[&str] =
+                &[$(unsafe { std::str::from_utf8_unchecked($sym.split_last().unwrap().1) }),*];
+
+            fn load(kind: $crate::Kind) -> $table {
+                let (path, lib) = $crate::open_library(kind.lib_stem());
+                unsafe {
+                    $(let $field = $crate::symbol::<unsafe extern "C" fn($($a),*) $(-> $r)?>(&lib, &path, $sym);)*
+                    $table { _lib: lib, $($field,)* }
+                }
+            }
+        }
+    };
+}
+
 /// The [`Instance`] methods both instance types have alike, in their `impl Instance`: the type's
 /// fields `api` (a symbol table with `reset` and the six FMU-state functions), `c` and `env`
 /// (its `recs`), `$b` the byte type of the serialized buffers.
@@ -219,62 +245,46 @@ impl<B> StateFns<B> {
     }
 }
 
-macro_rules! api {
-    ($($field:ident : $sym:literal => fn($($a:ty),*) $(-> $r:ty)?;)*) => {
-        /// The `fmi2*` functions of one loaded library. Statuses are read as `c_int`, so a
-        /// value outside the enumeration is seen, never undefined behaviour.
-        pub struct Api {
-            _lib: libloading::Library,
-            $(pub $field: unsafe extern "C" fn($($a),*) $(-> $r)?,)*
-        }
-        impl Api {
-            fn load(kind: Kind) -> Api {
-                let (path, lib) = open_library(kind.lib_stem());
-                unsafe {
-                    $(let $field = symbol::<unsafe extern "C" fn($($a),*) $(-> $r)?>(&lib, &path, $sym);)*
-                    Api { _lib: lib, $($field,)* }
-                }
-            }
-        }
-    };
-}
-
 type Vr = *const u32;
-api! {
-    get_types_platform: b"fmi2GetTypesPlatform\0" => fn() -> *const c_char;
-    get_version: b"fmi2GetVersion\0" => fn() -> *const c_char;
-    set_debug_logging: b"fmi2SetDebugLogging\0" => fn(C, c_int, usize, *const *const c_char) -> St;
-    instantiate: b"fmi2Instantiate\0" => fn(*const c_char, c_int, *const c_char, *const c_char, *const fmi2CallbackFunctions, c_int, c_int) -> C;
-    free_instance: b"fmi2FreeInstance\0" => fn(C);
-    setup_experiment: b"fmi2SetupExperiment\0" => fn(C, c_int, f64, f64, c_int, f64) -> St;
-    enter_initialization_mode: b"fmi2EnterInitializationMode\0" => fn(C) -> St;
-    exit_initialization_mode: b"fmi2ExitInitializationMode\0" => fn(C) -> St;
-    terminate: b"fmi2Terminate\0" => fn(C) -> St;
-    reset: b"fmi2Reset\0" => fn(C) -> St;
-    get_real: b"fmi2GetReal\0" => fn(C, Vr, usize, *mut f64) -> St;
-    get_integer: b"fmi2GetInteger\0" => fn(C, Vr, usize, *mut c_int) -> St;
-    get_boolean: b"fmi2GetBoolean\0" => fn(C, Vr, usize, *mut c_int) -> St;
-    get_string: b"fmi2GetString\0" => fn(C, Vr, usize, *mut *const c_char) -> St;
-    set_real: b"fmi2SetReal\0" => fn(C, Vr, usize, *const f64) -> St;
-    set_integer: b"fmi2SetInteger\0" => fn(C, Vr, usize, *const c_int) -> St;
-    set_boolean: b"fmi2SetBoolean\0" => fn(C, Vr, usize, *const c_int) -> St;
-    set_string: b"fmi2SetString\0" => fn(C, Vr, usize, *const *const c_char) -> St;
-    get_fmu_state: b"fmi2GetFMUstate\0" => fn(C, *mut *mut c_void) -> St;
-    set_fmu_state: b"fmi2SetFMUstate\0" => fn(C, *mut c_void) -> St;
-    free_fmu_state: b"fmi2FreeFMUstate\0" => fn(C, *mut *mut c_void) -> St;
-    serialized_fmu_state_size: b"fmi2SerializedFMUstateSize\0" => fn(C, *mut c_void, *mut usize) -> St;
-    serialize_fmu_state: b"fmi2SerializeFMUstate\0" => fn(C, *mut c_void, *mut c_char, usize) -> St;
-    deserialize_fmu_state: b"fmi2DeSerializeFMUstate\0" => fn(C, *const c_char, usize, *mut *mut c_void) -> St;
-    get_directional_derivative: b"fmi2GetDirectionalDerivative\0" => fn(C, Vr, usize, Vr, usize, *const f64, *mut f64) -> St;
-    set_real_input_derivatives: b"fmi2SetRealInputDerivatives\0" => fn(C, Vr, usize, *const c_int, *const f64) -> St;
-    get_real_output_derivatives: b"fmi2GetRealOutputDerivatives\0" => fn(C, Vr, usize, *const c_int, *mut f64) -> St;
-    do_step: b"fmi2DoStep\0" => fn(C, f64, f64, c_int) -> St;
-    cancel_step: b"fmi2CancelStep\0" => fn(C) -> St;
-    get_status: b"fmi2GetStatus\0" => fn(C, c_int, *mut c_int) -> St;
-    get_real_status: b"fmi2GetRealStatus\0" => fn(C, c_int, *mut f64) -> St;
-    get_integer_status: b"fmi2GetIntegerStatus\0" => fn(C, c_int, *mut c_int) -> St;
-    get_boolean_status: b"fmi2GetBooleanStatus\0" => fn(C, c_int, *mut c_int) -> St;
-    get_string_status: b"fmi2GetStringStatus\0" => fn(C, c_int, *mut *const c_char) -> St;
+symbol_table! {
+    /// The `fmi2*` functions of one loaded library. Statuses are read as `c_int`, so a value
+    /// outside the enumeration is seen, never undefined behaviour.
+    Api {
+        get_types_platform: b"fmi2GetTypesPlatform\0" => fn() -> *const c_char;
+        get_version: b"fmi2GetVersion\0" => fn() -> *const c_char;
+        set_debug_logging: b"fmi2SetDebugLogging\0" => fn(C, c_int, usize, *const *const c_char) -> St;
+        instantiate: b"fmi2Instantiate\0" => fn(*const c_char, c_int, *const c_char, *const c_char, *const fmi2CallbackFunctions, c_int, c_int) -> C;
+        free_instance: b"fmi2FreeInstance\0" => fn(C);
+        setup_experiment: b"fmi2SetupExperiment\0" => fn(C, c_int, f64, f64, c_int, f64) -> St;
+        enter_initialization_mode: b"fmi2EnterInitializationMode\0" => fn(C) -> St;
+        exit_initialization_mode: b"fmi2ExitInitializationMode\0" => fn(C) -> St;
+        terminate: b"fmi2Terminate\0" => fn(C) -> St;
+        reset: b"fmi2Reset\0" => fn(C) -> St;
+        get_real: b"fmi2GetReal\0" => fn(C, Vr, usize, *mut f64) -> St;
+        get_integer: b"fmi2GetInteger\0" => fn(C, Vr, usize, *mut c_int) -> St;
+        get_boolean: b"fmi2GetBoolean\0" => fn(C, Vr, usize, *mut c_int) -> St;
+        get_string: b"fmi2GetString\0" => fn(C, Vr, usize, *mut *const c_char) -> St;
+        set_real: b"fmi2SetReal\0" => fn(C, Vr, usize, *const f64) -> St;
+        set_integer: b"fmi2SetInteger\0" => fn(C, Vr, usize, *const c_int) -> St;
+        set_boolean: b"fmi2SetBoolean\0" => fn(C, Vr, usize, *const c_int) -> St;
+        set_string: b"fmi2SetString\0" => fn(C, Vr, usize, *const *const c_char) -> St;
+        get_fmu_state: b"fmi2GetFMUstate\0" => fn(C, *mut *mut c_void) -> St;
+        set_fmu_state: b"fmi2SetFMUstate\0" => fn(C, *mut c_void) -> St;
+        free_fmu_state: b"fmi2FreeFMUstate\0" => fn(C, *mut *mut c_void) -> St;
+        serialized_fmu_state_size: b"fmi2SerializedFMUstateSize\0" => fn(C, *mut c_void, *mut usize) -> St;
+        serialize_fmu_state: b"fmi2SerializeFMUstate\0" => fn(C, *mut c_void, *mut c_char, usize) -> St;
+        deserialize_fmu_state: b"fmi2DeSerializeFMUstate\0" => fn(C, *const c_char, usize, *mut *mut c_void) -> St;
+        get_directional_derivative: b"fmi2GetDirectionalDerivative\0" => fn(C, Vr, usize, Vr, usize, *const f64, *mut f64) -> St;
+        set_real_input_derivatives: b"fmi2SetRealInputDerivatives\0" => fn(C, Vr, usize, *const c_int, *const f64) -> St;
+        get_real_output_derivatives: b"fmi2GetRealOutputDerivatives\0" => fn(C, Vr, usize, *const c_int, *mut f64) -> St;
+        do_step: b"fmi2DoStep\0" => fn(C, f64, f64, c_int) -> St;
+        cancel_step: b"fmi2CancelStep\0" => fn(C) -> St;
+        get_status: b"fmi2GetStatus\0" => fn(C, c_int, *mut c_int) -> St;
+        get_real_status: b"fmi2GetRealStatus\0" => fn(C, c_int, *mut f64) -> St;
+        get_integer_status: b"fmi2GetIntegerStatus\0" => fn(C, c_int, *mut c_int) -> St;
+        get_boolean_status: b"fmi2GetBooleanStatus\0" => fn(C, c_int, *mut c_int) -> St;
+        get_string_status: b"fmi2GetStringStatus\0" => fn(C, c_int, *mut *const c_char) -> St;
+    }
 }
 
 /// One logged message.

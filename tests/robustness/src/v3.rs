@@ -4,7 +4,7 @@
 //! recording `logMessage` (not variadic in FMI 3.0: no ABI shim).
 #![allow(clippy::missing_safety_doc, clippy::type_complexity)]
 
-use crate::{open_library, symbol, text, ClosedLoop, Instance, Kind, St, KINDS, OK, WARNING};
+use crate::{text, ClosedLoop, Instance, Kind, St, KINDS, OK, WARNING};
 use model_description::{Fmi3Type, Fmi3Variable};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
@@ -44,105 +44,87 @@ impl Kind {
     }
 }
 
-macro_rules! api3 {
-    ($($field:ident : $sym:literal => fn($($a:ty),*) $(-> $r:ty)?;)*) => {
-        /// The `fmi3*` functions of one loaded library. Statuses are read as `c_int`.
-        pub struct Api3 {
-            _lib: libloading::Library,
-            $(pub $field: unsafe extern "C" fn($($a),*) $(-> $r)?,)*
-        }
-        /// The symbol names the table loads.
-        pub const SYMBOLS3: &[&str] = &[$(unsafe { std::str::from_utf8_unchecked($sym.split_last().unwrap().1) }),*];
-        impl Api3 {
-            fn load(kind: Kind) -> Api3 {
-                let (path, lib) = open_library(kind.lib_stem());
-                unsafe {
-                    $(let $field = symbol::<unsafe extern "C" fn($($a),*) $(-> $r)?>(&lib, &path, $sym);)*
-                    Api3 { _lib: lib, $($field,)* }
-                }
-            }
-        }
-    };
-}
-
 pub type LogCb = unsafe extern "C" fn(*mut c_void, St, *const c_char, *const c_char);
 
-api3! {
-    get_version: b"fmi3GetVersion\0" => fn() -> *const c_char;
-    set_debug_logging: b"fmi3SetDebugLogging\0" => fn(I, bool, usize, *const *const c_char) -> St;
-    instantiate_me: b"fmi3InstantiateModelExchange\0" => fn(*const c_char, *const c_char, *const c_char, bool, bool, M, Option<LogCb>) -> I;
-    instantiate_cs: b"fmi3InstantiateCoSimulation\0" => fn(*const c_char, *const c_char, *const c_char, bool, bool, bool, bool, Vr, usize, M, Option<LogCb>, P) -> I;
-    instantiate_se: b"fmi3InstantiateScheduledExecution\0" => fn(*const c_char, *const c_char, *const c_char, bool, bool, M, Option<LogCb>, P, P, P) -> I;
-    free_instance: b"fmi3FreeInstance\0" => fn(I);
-    enter_initialization_mode: b"fmi3EnterInitializationMode\0" => fn(I, bool, f64, f64, bool, f64) -> St;
-    exit_initialization_mode: b"fmi3ExitInitializationMode\0" => fn(I) -> St;
-    enter_event_mode: b"fmi3EnterEventMode\0" => fn(I) -> St;
-    terminate: b"fmi3Terminate\0" => fn(I) -> St;
-    reset: b"fmi3Reset\0" => fn(I) -> St;
-    get_float32: b"fmi3GetFloat32\0" => fn(I, Vr, usize, *mut f32, usize) -> St;
-    get_float64: b"fmi3GetFloat64\0" => fn(I, Vr, usize, *mut f64, usize) -> St;
-    get_int8: b"fmi3GetInt8\0" => fn(I, Vr, usize, *mut i8, usize) -> St;
-    get_uint8: b"fmi3GetUInt8\0" => fn(I, Vr, usize, *mut u8, usize) -> St;
-    get_int16: b"fmi3GetInt16\0" => fn(I, Vr, usize, *mut i16, usize) -> St;
-    get_uint16: b"fmi3GetUInt16\0" => fn(I, Vr, usize, *mut u16, usize) -> St;
-    get_int32: b"fmi3GetInt32\0" => fn(I, Vr, usize, *mut i32, usize) -> St;
-    get_uint32: b"fmi3GetUInt32\0" => fn(I, Vr, usize, *mut u32, usize) -> St;
-    get_int64: b"fmi3GetInt64\0" => fn(I, Vr, usize, *mut i64, usize) -> St;
-    get_uint64: b"fmi3GetUInt64\0" => fn(I, Vr, usize, *mut u64, usize) -> St;
-    get_boolean: b"fmi3GetBoolean\0" => fn(I, Vr, usize, *mut u8, usize) -> St;
-    get_string: b"fmi3GetString\0" => fn(I, Vr, usize, *mut *const c_char, usize) -> St;
-    get_binary: b"fmi3GetBinary\0" => fn(I, Vr, usize, *mut usize, *mut *const u8, usize) -> St;
-    get_clock: b"fmi3GetClock\0" => fn(I, Vr, usize, *mut u8) -> St;
-    set_float32: b"fmi3SetFloat32\0" => fn(I, Vr, usize, *const f32, usize) -> St;
-    set_float64: b"fmi3SetFloat64\0" => fn(I, Vr, usize, *const f64, usize) -> St;
-    set_int8: b"fmi3SetInt8\0" => fn(I, Vr, usize, *const i8, usize) -> St;
-    set_uint8: b"fmi3SetUInt8\0" => fn(I, Vr, usize, *const u8, usize) -> St;
-    set_int16: b"fmi3SetInt16\0" => fn(I, Vr, usize, *const i16, usize) -> St;
-    set_uint16: b"fmi3SetUInt16\0" => fn(I, Vr, usize, *const u16, usize) -> St;
-    set_int32: b"fmi3SetInt32\0" => fn(I, Vr, usize, *const i32, usize) -> St;
-    set_uint32: b"fmi3SetUInt32\0" => fn(I, Vr, usize, *const u32, usize) -> St;
-    set_int64: b"fmi3SetInt64\0" => fn(I, Vr, usize, *const i64, usize) -> St;
-    set_uint64: b"fmi3SetUInt64\0" => fn(I, Vr, usize, *const u64, usize) -> St;
-    set_boolean: b"fmi3SetBoolean\0" => fn(I, Vr, usize, *const u8, usize) -> St;
-    set_string: b"fmi3SetString\0" => fn(I, Vr, usize, *const *const c_char, usize) -> St;
-    set_binary: b"fmi3SetBinary\0" => fn(I, Vr, usize, *const usize, *const *const u8, usize) -> St;
-    set_clock: b"fmi3SetClock\0" => fn(I, Vr, usize, *const u8) -> St;
-    get_number_of_variable_dependencies: b"fmi3GetNumberOfVariableDependencies\0" => fn(I, u32, *mut usize) -> St;
-    get_variable_dependencies: b"fmi3GetVariableDependencies\0" => fn(I, u32, *mut usize, *mut u32, *mut usize, *mut i32, usize) -> St;
-    get_fmu_state: b"fmi3GetFMUState\0" => fn(I, *mut *mut c_void) -> St;
-    set_fmu_state: b"fmi3SetFMUState\0" => fn(I, *mut c_void) -> St;
-    free_fmu_state: b"fmi3FreeFMUState\0" => fn(I, *mut *mut c_void) -> St;
-    serialized_fmu_state_size: b"fmi3SerializedFMUStateSize\0" => fn(I, *mut c_void, *mut usize) -> St;
-    serialize_fmu_state: b"fmi3SerializeFMUState\0" => fn(I, *mut c_void, *mut u8, usize) -> St;
-    deserialize_fmu_state: b"fmi3DeserializeFMUState\0" => fn(I, *const u8, usize, *mut *mut c_void) -> St;
-    get_directional_derivative: b"fmi3GetDirectionalDerivative\0" => fn(I, Vr, usize, Vr, usize, *const f64, usize, *mut f64, usize) -> St;
-    get_adjoint_derivative: b"fmi3GetAdjointDerivative\0" => fn(I, Vr, usize, Vr, usize, *const f64, usize, *mut f64, usize) -> St;
-    enter_configuration_mode: b"fmi3EnterConfigurationMode\0" => fn(I) -> St;
-    exit_configuration_mode: b"fmi3ExitConfigurationMode\0" => fn(I) -> St;
-    get_interval_decimal: b"fmi3GetIntervalDecimal\0" => fn(I, Vr, usize, *mut f64, *mut i32) -> St;
-    get_interval_fraction: b"fmi3GetIntervalFraction\0" => fn(I, Vr, usize, *mut u64, *mut u64, *mut i32) -> St;
-    get_shift_decimal: b"fmi3GetShiftDecimal\0" => fn(I, Vr, usize, *mut f64) -> St;
-    get_shift_fraction: b"fmi3GetShiftFraction\0" => fn(I, Vr, usize, *mut u64, *mut u64) -> St;
-    set_interval_decimal: b"fmi3SetIntervalDecimal\0" => fn(I, Vr, usize, *const f64) -> St;
-    set_interval_fraction: b"fmi3SetIntervalFraction\0" => fn(I, Vr, usize, *const u64, *const u64) -> St;
-    set_shift_decimal: b"fmi3SetShiftDecimal\0" => fn(I, Vr, usize, *const f64) -> St;
-    set_shift_fraction: b"fmi3SetShiftFraction\0" => fn(I, Vr, usize, *const u64, *const u64) -> St;
-    evaluate_discrete_states: b"fmi3EvaluateDiscreteStates\0" => fn(I) -> St;
-    update_discrete_states: b"fmi3UpdateDiscreteStates\0" => fn(I, *mut bool, *mut bool, *mut bool, *mut bool, *mut bool, *mut f64) -> St;
-    enter_continuous_time_mode: b"fmi3EnterContinuousTimeMode\0" => fn(I) -> St;
-    completed_integrator_step: b"fmi3CompletedIntegratorStep\0" => fn(I, bool, *mut bool, *mut bool) -> St;
-    set_time: b"fmi3SetTime\0" => fn(I, f64) -> St;
-    set_continuous_states: b"fmi3SetContinuousStates\0" => fn(I, *const f64, usize) -> St;
-    get_continuous_state_derivatives: b"fmi3GetContinuousStateDerivatives\0" => fn(I, *mut f64, usize) -> St;
-    get_event_indicators: b"fmi3GetEventIndicators\0" => fn(I, *mut f64, usize) -> St;
-    get_continuous_states: b"fmi3GetContinuousStates\0" => fn(I, *mut f64, usize) -> St;
-    get_nominals_of_continuous_states: b"fmi3GetNominalsOfContinuousStates\0" => fn(I, *mut f64, usize) -> St;
-    get_number_of_event_indicators: b"fmi3GetNumberOfEventIndicators\0" => fn(I, *mut usize) -> St;
-    get_number_of_continuous_states: b"fmi3GetNumberOfContinuousStates\0" => fn(I, *mut usize) -> St;
-    enter_step_mode: b"fmi3EnterStepMode\0" => fn(I) -> St;
-    get_output_derivatives: b"fmi3GetOutputDerivatives\0" => fn(I, Vr, usize, *const i32, *mut f64, usize) -> St;
-    do_step: b"fmi3DoStep\0" => fn(I, f64, f64, bool, *mut bool, *mut bool, *mut bool, *mut f64) -> St;
-    activate_model_partition: b"fmi3ActivateModelPartition\0" => fn(I, u32, f64) -> St;
+symbol_table! {
+    /// The `fmi3*` functions of one loaded library. Statuses are read as `c_int`.
+    Api3 {
+        get_version: b"fmi3GetVersion\0" => fn() -> *const c_char;
+        set_debug_logging: b"fmi3SetDebugLogging\0" => fn(I, bool, usize, *const *const c_char) -> St;
+        instantiate_me: b"fmi3InstantiateModelExchange\0" => fn(*const c_char, *const c_char, *const c_char, bool, bool, M, Option<LogCb>) -> I;
+        instantiate_cs: b"fmi3InstantiateCoSimulation\0" => fn(*const c_char, *const c_char, *const c_char, bool, bool, bool, bool, Vr, usize, M, Option<LogCb>, P) -> I;
+        instantiate_se: b"fmi3InstantiateScheduledExecution\0" => fn(*const c_char, *const c_char, *const c_char, bool, bool, M, Option<LogCb>, P, P, P) -> I;
+        free_instance: b"fmi3FreeInstance\0" => fn(I);
+        enter_initialization_mode: b"fmi3EnterInitializationMode\0" => fn(I, bool, f64, f64, bool, f64) -> St;
+        exit_initialization_mode: b"fmi3ExitInitializationMode\0" => fn(I) -> St;
+        enter_event_mode: b"fmi3EnterEventMode\0" => fn(I) -> St;
+        terminate: b"fmi3Terminate\0" => fn(I) -> St;
+        reset: b"fmi3Reset\0" => fn(I) -> St;
+        get_float32: b"fmi3GetFloat32\0" => fn(I, Vr, usize, *mut f32, usize) -> St;
+        get_float64: b"fmi3GetFloat64\0" => fn(I, Vr, usize, *mut f64, usize) -> St;
+        get_int8: b"fmi3GetInt8\0" => fn(I, Vr, usize, *mut i8, usize) -> St;
+        get_uint8: b"fmi3GetUInt8\0" => fn(I, Vr, usize, *mut u8, usize) -> St;
+        get_int16: b"fmi3GetInt16\0" => fn(I, Vr, usize, *mut i16, usize) -> St;
+        get_uint16: b"fmi3GetUInt16\0" => fn(I, Vr, usize, *mut u16, usize) -> St;
+        get_int32: b"fmi3GetInt32\0" => fn(I, Vr, usize, *mut i32, usize) -> St;
+        get_uint32: b"fmi3GetUInt32\0" => fn(I, Vr, usize, *mut u32, usize) -> St;
+        get_int64: b"fmi3GetInt64\0" => fn(I, Vr, usize, *mut i64, usize) -> St;
+        get_uint64: b"fmi3GetUInt64\0" => fn(I, Vr, usize, *mut u64, usize) -> St;
+        get_boolean: b"fmi3GetBoolean\0" => fn(I, Vr, usize, *mut u8, usize) -> St;
+        get_string: b"fmi3GetString\0" => fn(I, Vr, usize, *mut *const c_char, usize) -> St;
+        get_binary: b"fmi3GetBinary\0" => fn(I, Vr, usize, *mut usize, *mut *const u8, usize) -> St;
+        get_clock: b"fmi3GetClock\0" => fn(I, Vr, usize, *mut u8) -> St;
+        set_float32: b"fmi3SetFloat32\0" => fn(I, Vr, usize, *const f32, usize) -> St;
+        set_float64: b"fmi3SetFloat64\0" => fn(I, Vr, usize, *const f64, usize) -> St;
+        set_int8: b"fmi3SetInt8\0" => fn(I, Vr, usize, *const i8, usize) -> St;
+        set_uint8: b"fmi3SetUInt8\0" => fn(I, Vr, usize, *const u8, usize) -> St;
+        set_int16: b"fmi3SetInt16\0" => fn(I, Vr, usize, *const i16, usize) -> St;
+        set_uint16: b"fmi3SetUInt16\0" => fn(I, Vr, usize, *const u16, usize) -> St;
+        set_int32: b"fmi3SetInt32\0" => fn(I, Vr, usize, *const i32, usize) -> St;
+        set_uint32: b"fmi3SetUInt32\0" => fn(I, Vr, usize, *const u32, usize) -> St;
+        set_int64: b"fmi3SetInt64\0" => fn(I, Vr, usize, *const i64, usize) -> St;
+        set_uint64: b"fmi3SetUInt64\0" => fn(I, Vr, usize, *const u64, usize) -> St;
+        set_boolean: b"fmi3SetBoolean\0" => fn(I, Vr, usize, *const u8, usize) -> St;
+        set_string: b"fmi3SetString\0" => fn(I, Vr, usize, *const *const c_char, usize) -> St;
+        set_binary: b"fmi3SetBinary\0" => fn(I, Vr, usize, *const usize, *const *const u8, usize) -> St;
+        set_clock: b"fmi3SetClock\0" => fn(I, Vr, usize, *const u8) -> St;
+        get_number_of_variable_dependencies: b"fmi3GetNumberOfVariableDependencies\0" => fn(I, u32, *mut usize) -> St;
+        get_variable_dependencies: b"fmi3GetVariableDependencies\0" => fn(I, u32, *mut usize, *mut u32, *mut usize, *mut i32, usize) -> St;
+        get_fmu_state: b"fmi3GetFMUState\0" => fn(I, *mut *mut c_void) -> St;
+        set_fmu_state: b"fmi3SetFMUState\0" => fn(I, *mut c_void) -> St;
+        free_fmu_state: b"fmi3FreeFMUState\0" => fn(I, *mut *mut c_void) -> St;
+        serialized_fmu_state_size: b"fmi3SerializedFMUStateSize\0" => fn(I, *mut c_void, *mut usize) -> St;
+        serialize_fmu_state: b"fmi3SerializeFMUState\0" => fn(I, *mut c_void, *mut u8, usize) -> St;
+        deserialize_fmu_state: b"fmi3DeserializeFMUState\0" => fn(I, *const u8, usize, *mut *mut c_void) -> St;
+        get_directional_derivative: b"fmi3GetDirectionalDerivative\0" => fn(I, Vr, usize, Vr, usize, *const f64, usize, *mut f64, usize) -> St;
+        get_adjoint_derivative: b"fmi3GetAdjointDerivative\0" => fn(I, Vr, usize, Vr, usize, *const f64, usize, *mut f64, usize) -> St;
+        enter_configuration_mode: b"fmi3EnterConfigurationMode\0" => fn(I) -> St;
+        exit_configuration_mode: b"fmi3ExitConfigurationMode\0" => fn(I) -> St;
+        get_interval_decimal: b"fmi3GetIntervalDecimal\0" => fn(I, Vr, usize, *mut f64, *mut i32) -> St;
+        get_interval_fraction: b"fmi3GetIntervalFraction\0" => fn(I, Vr, usize, *mut u64, *mut u64, *mut i32) -> St;
+        get_shift_decimal: b"fmi3GetShiftDecimal\0" => fn(I, Vr, usize, *mut f64) -> St;
+        get_shift_fraction: b"fmi3GetShiftFraction\0" => fn(I, Vr, usize, *mut u64, *mut u64) -> St;
+        set_interval_decimal: b"fmi3SetIntervalDecimal\0" => fn(I, Vr, usize, *const f64) -> St;
+        set_interval_fraction: b"fmi3SetIntervalFraction\0" => fn(I, Vr, usize, *const u64, *const u64) -> St;
+        set_shift_decimal: b"fmi3SetShiftDecimal\0" => fn(I, Vr, usize, *const f64) -> St;
+        set_shift_fraction: b"fmi3SetShiftFraction\0" => fn(I, Vr, usize, *const u64, *const u64) -> St;
+        evaluate_discrete_states: b"fmi3EvaluateDiscreteStates\0" => fn(I) -> St;
+        update_discrete_states: b"fmi3UpdateDiscreteStates\0" => fn(I, *mut bool, *mut bool, *mut bool, *mut bool, *mut bool, *mut f64) -> St;
+        enter_continuous_time_mode: b"fmi3EnterContinuousTimeMode\0" => fn(I) -> St;
+        completed_integrator_step: b"fmi3CompletedIntegratorStep\0" => fn(I, bool, *mut bool, *mut bool) -> St;
+        set_time: b"fmi3SetTime\0" => fn(I, f64) -> St;
+        set_continuous_states: b"fmi3SetContinuousStates\0" => fn(I, *const f64, usize) -> St;
+        get_continuous_state_derivatives: b"fmi3GetContinuousStateDerivatives\0" => fn(I, *mut f64, usize) -> St;
+        get_event_indicators: b"fmi3GetEventIndicators\0" => fn(I, *mut f64, usize) -> St;
+        get_continuous_states: b"fmi3GetContinuousStates\0" => fn(I, *mut f64, usize) -> St;
+        get_nominals_of_continuous_states: b"fmi3GetNominalsOfContinuousStates\0" => fn(I, *mut f64, usize) -> St;
+        get_number_of_event_indicators: b"fmi3GetNumberOfEventIndicators\0" => fn(I, *mut usize) -> St;
+        get_number_of_continuous_states: b"fmi3GetNumberOfContinuousStates\0" => fn(I, *mut usize) -> St;
+        enter_step_mode: b"fmi3EnterStepMode\0" => fn(I) -> St;
+        get_output_derivatives: b"fmi3GetOutputDerivatives\0" => fn(I, Vr, usize, *const i32, *mut f64, usize) -> St;
+        do_step: b"fmi3DoStep\0" => fn(I, f64, f64, bool, *mut bool, *mut bool, *mut bool, *mut f64) -> St;
+        activate_model_partition: b"fmi3ActivateModelPartition\0" => fn(I, u32, f64) -> St;
+    }
 }
 
 /// One logged message.

@@ -17,7 +17,7 @@ use std::time::{Duration, Instant};
 
 #[test]
 fn each_library_exports_every_fmi3_function_beside_every_fmi2_one() {
-    let mut table: Vec<&str> = SYMBOLS3.to_vec();
+    let mut table: Vec<&str> = Api3::SYMBOLS.to_vec();
     table.sort();
     let mut all = fmi3::EXPORTED_FUNCTIONS.to_vec();
     all.sort();
