@@ -1,5 +1,6 @@
 //! Harness of the robustness suite: each FMU's shared library loaded with `libloading` and
-//! called through its `fmi2*` symbols, as an importer does, with a recording logger.
+//! called through its `fmi2*` symbols (and, in [`v3`], its `fmi3*` ones), as an importer does,
+//! with a recording logger.
 //!
 //! The libraries are the cdylibs cargo builds for this crate's (unused) dependencies:
 //! `librdmv_plant_lib.so`, `librdmv_lmpc_lib.so`, `librdmv_mpc_lib.so`, looked up in
@@ -55,7 +56,7 @@ macro_rules! instance_of_table {
             self.c
         }
 
-        fn reset(&self) -> St {
+        fn reset(&self) -> $crate::St {
             // SAFETY: the instance is live until it is dropped
             unsafe { (self.api.reset)(self.c) }
         }
@@ -356,10 +357,12 @@ pub trait Instance: Sized {
     fn recs(&self) -> &Mutex<Vec<Self::Record>>;
     /// The instance's handle in the C ABI.
     fn handle(&self) -> C;
+    /// fmi2Reset or fmi3Reset.
     fn reset(&self) -> St;
     /// The FMU-state functions of the table.
     fn state_fns(&self) -> StateFns<Self::Byte>;
 
+    /// How many records the log holds.
     fn log_len(&self) -> usize {
         self.recs().lock().unwrap().len()
     }

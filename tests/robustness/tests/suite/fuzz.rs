@@ -214,6 +214,7 @@ impl Seq {
         self.kind.description()
     }
 
+    /// The [`Call`] of the call about to be made.
     fn start(&self) -> Call {
         Call { state: self.sh.s.state, before: self.inst.log_len(), c: self.inst.c, api: self.inst.api }
     }
