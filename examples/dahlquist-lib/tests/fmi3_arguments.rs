@@ -262,7 +262,7 @@ fn logging_follows_fmi3_rules() {
     assert!(f.logs().iter().any(|r| r.category == "logCalls" && r.message.starts_with("fmi3DoStep(")));
     // all off again
     assert_eq!(unsafe { fmi3SetDebugLogging(f.c, false, 0, std::ptr::null()) }, fmi3OK);
-    f.clear();
+    f.clear_logs();
     assert_eq!(f.step(0.1, 0.1).status, fmi3OK);
     assert!(f.logs().is_empty());
 }

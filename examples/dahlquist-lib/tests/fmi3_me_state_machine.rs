@@ -56,7 +56,7 @@ fn reach(s: S) -> Fmu {
             assert_eq!(f.step(0.0, 0.1).status, fmi3Error);
         }
     }
-    f.clear();
+    f.clear_logs();
     f
 }
 
@@ -150,7 +150,7 @@ fn every_cell_of_the_model_exchange_state_machine() {
             }
             if status == fmi3Error {
                 // an error moves the instance to Terminated (2.3.1)
-                f.clear();
+                f.clear_logs();
                 f.assert_refused(
                     unsafe { fmi3EnterContinuousTimeMode(f.c) },
                     "fmi3EnterContinuousTimeMode: not allowed in state Terminated",

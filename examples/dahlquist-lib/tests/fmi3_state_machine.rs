@@ -50,7 +50,7 @@ fn reach(s: S) -> Fmu {
             assert_eq!(f.step(0.0, -1.0).status, fmi3Error);
         }
     }
-    f.clear();
+    f.clear_logs();
     f
 }
 
@@ -305,7 +305,7 @@ fn every_cell_of_the_state_table() {
                     "{fname} in {s:?}: the log says why"
                 );
                 // an error moves the instance to Terminated (2.3.1)
-                f.clear();
+                f.clear_logs();
                 f.assert_refused(f.step(0.0, 0.1).status, "fmi3DoStep: not allowed in state Terminated");
             }
             cells += 1;
@@ -342,7 +342,7 @@ fn exit_initialization_goes_to_step_mode_without_enter_step_mode() {
 fn an_error_moves_the_instance_to_terminated_and_reset_recovers() {
     let f = reach(S::Instantiated);
     f.assert_refused(f.step(0.0, 0.1).status, "fmi3DoStep: not allowed in state Instantiated (allowed in: StepMode)");
-    f.clear();
+    f.clear_logs();
     f.assert_refused(f.enter(0.0), "fmi3EnterInitializationMode: not allowed in state Terminated");
     assert!(f.logged("entered by an earlier fmi3Error"), "{:#?}", f.logs());
     // reads stay allowed (for debugging)

@@ -122,7 +122,7 @@ fn debug_logging_is_honoured_per_category() {
     assert_eq!(f.step(0.0, 0.1), fmi2Status::fmi2OK);
     assert_eq!(categories(&f), ["logSolver".to_string()].into());
     // switched off again
-    f.clear();
+    f.clear_logs();
     set_logging(&f, false, &["logSolver"]);
     assert_eq!(f.step(0.1, 0.1), fmi2Status::fmi2OK);
     assert!(f.logs().is_empty());
@@ -145,7 +145,7 @@ fn debug_logging_is_honoured_per_category() {
     // loggingOn = false for all categories silences errors too (Reference FMUs' convention)
     let f = Fmu::new(true);
     set_logging(&f, false, &[]);
-    f.clear(); // the instantiate line of loggingOn = true
+    f.clear_logs(); // the instantiate line of loggingOn = true
     f.init(0.0);
     assert_eq!(f.step(9.0, 0.1), fmi2Status::fmi2Error);
     assert!(f.logs().is_empty(), "{:#?}", f.logs());

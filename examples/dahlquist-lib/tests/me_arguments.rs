@@ -15,7 +15,7 @@ fn continuous_time(f: &Fmu) {
     let mut info = fmi2EventInfo::default();
     assert_eq!(unsafe { fmi2NewDiscreteStates(f.c, &mut info) }, fmi2OK);
     assert_eq!(unsafe { fmi2EnterContinuousTimeMode(f.c) }, fmi2OK);
-    f.clear();
+    f.clear_logs();
 }
 
 fn states(f: &Fmu) -> Vec<f64> {

@@ -52,7 +52,7 @@ fn reach(s: S) -> Fmu {
             assert_eq!(f.step(0.0, 0.1), fmi2Status::fmi2Error);
         }
     }
-    f.clear();
+    f.clear_logs();
     f
 }
 

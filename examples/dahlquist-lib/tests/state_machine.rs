@@ -49,7 +49,7 @@ fn reach(s: S) -> Fmu {
             assert_eq!(f.step(0.0, -1.0), fmi2Status::fmi2Error);
         }
     }
-    f.clear();
+    f.clear_logs();
     f
 }
 

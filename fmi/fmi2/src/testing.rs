@@ -57,11 +57,16 @@ pub struct Record {
 pub trait Message {
     /// The message.
     fn message(&self) -> &str;
+    /// Whether the FMU logged it with the error status.
+    fn is_error(&self) -> bool;
 }
 
 impl Message for Record {
     fn message(&self) -> &str {
         &self.message
+    }
+    fn is_error(&self) -> bool {
+        self.status == fmi2Status::fmi2Error
     }
 }
 
@@ -105,6 +110,49 @@ impl<R: Clone + Message> Recorder<R> {
     }
 }
 
+impl<R: Clone + Message + std::fmt::Debug> Recorder<R> {
+    /// Asserts that a call returned the error status and that an error was logged with a
+    /// message containing `text` (the log in the panic message).
+    #[track_caller]
+    pub fn assert_refused<S: Status + std::fmt::Debug>(&self, status: S, text: &str) {
+        assert_eq!(status, S::ERROR, "expected {:?}; log: {:#?}", S::ERROR, self.logs());
+        assert!(
+            self.logs().iter().any(|r| r.is_error() && r.message().contains(text)),
+            "no error log containing {text:?}; log: {:#?}",
+            self.logs()
+        );
+    }
+}
+
+/// The log accessors of a test driver whose field `env` is a [`Recorder`] of `$record`: both
+/// layers' drivers (and the test FMU's own harnesses) share them.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! recorded_log_methods {
+    ($record:ty) => {
+        /// Every log call so far.
+        pub fn logs(&self) -> Vec<$record> {
+            self.env.logs()
+        }
+
+        /// Forgets the log calls so far.
+        pub fn clear_logs(&self) {
+            self.env.clear()
+        }
+
+        /// Whether some message contains `text`.
+        pub fn logged(&self, text: &str) -> bool {
+            self.env.logged(text)
+        }
+
+        /// Asserts the error status and an error log line containing `text`.
+        #[track_caller]
+        pub fn assert_refused<S: $crate::testing::Status + std::fmt::Debug>(&self, status: S, text: &str) {
+            self.env.assert_refused(status, text)
+        }
+    };
+}
+
 /// The text of a C string a recorder was passed (empty for NULL).
 ///
 /// # Safety
@@ -115,6 +163,58 @@ pub unsafe fn text(p: *const c_char) -> String {
     } else {
         CStr::from_ptr(p).to_string_lossy().into_owned()
     }
+}
+
+/// A status type of a layer's C API (`fmi2Status`, `fmi3Status`): which value means OK.
+pub trait Status: Copy + PartialEq {
+    /// `fmi2OK` / `fmi3OK`.
+    const OK: Self;
+    /// `fmi2Error` / `fmi3Error`.
+    const ERROR: Self;
+}
+
+impl Status for fmi2Status {
+    const OK: Self = fmi2Status::fmi2OK;
+    const ERROR: Self = fmi2Status::fmi2Error;
+}
+
+/// `Ok(value)` if a call returned OK, else `Err(status)`: what both layers' drivers return
+/// from the calls with output arguments.
+pub fn checked<T, S: Status>(status: S, value: T) -> Result<T, S> {
+    if status == S::OK {
+        Ok(value)
+    } else {
+        Err(status)
+    }
+}
+
+/// The FMU state a call returns through its out argument (`fmi2GetFMUstate`,
+/// `fmi3DeserializeFMUState`, ...), which starts as NULL (a new snapshot).
+pub fn new_state<S: Status>(call: impl FnOnce(&mut *mut c_void) -> S) -> Result<*mut c_void, S> {
+    let mut s = std::ptr::null_mut();
+    let status = call(&mut s);
+    checked(status, s)
+}
+
+/// The serialized bytes of an FMU state, by the two calls both versions take: the size
+/// (`size(&mut n)`), then the state into a buffer of that size (`write(buffer)`).
+pub fn serialized<S: Status>(
+    size: impl FnOnce(&mut usize) -> S,
+    write: impl FnOnce(&mut [u8]) -> S,
+) -> Result<Vec<u8>, S> {
+    let mut n = 0usize;
+    checked(size(&mut n), ())?;
+    let mut buf = vec![0u8; n];
+    let status = write(&mut buf);
+    checked(status, buf)
+}
+
+/// The texts of the strings a getter wrote (empty for NULL).
+///
+/// # Safety
+/// Each pointer must be NULL or a NUL-terminated string.
+pub unsafe fn texts(ps: &[*const c_char]) -> Vec<String> {
+    ps.iter().map(|p| text(*p)).collect()
 }
 
 /// What a test passes as componentEnvironment to [`recording_logger`]: the records land here.
@@ -168,7 +268,7 @@ unsafe impl<M: Model> Send for Driver<M> {}
 impl<M: Model> Driver<M> {
     /// fmi2Instantiate with the description's GUID; `Err(log)` if it gives NULL.
     pub fn new(logging_on: bool) -> Result<Self, Vec<Record>> {
-        let env = Box::new(Env { recs: Mutex::new(Vec::new()) });
+        let env = Box::<Env>::default();
         let functions =
             Box::new(fmi2CallbackFunctions::with_logger(recording_logger(), &*env as *const Env as *mut c_void));
         let guid = CString::new(M::description().guid()).expect("GUID without NUL");
@@ -190,20 +290,7 @@ impl<M: Model> Driver<M> {
         Ok(Driver { c, env, _functions: functions, _m: PhantomData })
     }
 
-    /// Every log call so far.
-    pub fn logs(&self) -> Vec<Record> {
-        self.env.logs()
-    }
-
-    /// Forgets the log calls so far.
-    pub fn clear_logs(&self) {
-        self.env.clear()
-    }
-
-    /// Whether some message contains `text`.
-    pub fn logged(&self, text: &str) -> bool {
-        self.env.logged(text)
-    }
+    crate::recorded_log_methods!(Record);
 
     /// The value reference of `name` (panics if absent).
     pub fn vr(name: &str) -> u32 {
@@ -279,60 +366,41 @@ impl<M: Model> Driver<M> {
     /// `fmi2GetReal`: the values, or the status if not fmi2OK.
     pub fn get_real(&self, vrs: &[u32]) -> Result<Vec<f64>, fmi2Status> {
         let mut out = vec![f64::NAN; vrs.len()];
-        match unsafe { api::get_real::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
-            fmi2Status::fmi2OK => Ok(out),
-            s => Err(s),
-        }
+        checked(unsafe { api::get_real::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }, out)
     }
     /// `fmi2GetInteger`: the values, or the status if not fmi2OK.
     pub fn get_integer(&self, vrs: &[u32]) -> Result<Vec<i32>, fmi2Status> {
         let mut out = vec![0; vrs.len()];
-        match unsafe { api::get_integer::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
-            fmi2Status::fmi2OK => Ok(out),
-            s => Err(s),
-        }
+        checked(unsafe { api::get_integer::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }, out)
     }
     /// `fmi2GetBoolean`: the values, or the status if not fmi2OK.
     pub fn get_boolean(&self, vrs: &[u32]) -> Result<Vec<bool>, fmi2Status> {
         let mut out = vec![0; vrs.len()];
-        match unsafe { api::get_boolean::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
-            fmi2Status::fmi2OK => Ok(out.iter().map(|b| *b != 0).collect()),
-            s => Err(s),
-        }
+        let status = unsafe { api::get_boolean::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        checked(status, out.iter().map(|b| *b != 0).collect())
     }
     /// `fmi2GetString`: the values, or the status if not fmi2OK.
     pub fn get_string(&self, vrs: &[u32]) -> Result<Vec<String>, fmi2Status> {
         let mut out = vec![std::ptr::null(); vrs.len()];
-        match unsafe { api::get_string::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
-            fmi2Status::fmi2OK => {
-                Ok(out.iter().map(|p| unsafe { CStr::from_ptr(*p) }.to_string_lossy().into_owned()).collect())
-            }
-            s => Err(s),
-        }
+        let status = unsafe { api::get_string::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        checked(status, unsafe { texts(&out) })
     }
     /// `fmi2GetBooleanStatus(fmi2Terminated)`: the value, or the status if not fmi2OK.
     pub fn terminated(&self) -> Result<bool, fmi2Status> {
         let mut v: fmi2Boolean = 0;
-        match unsafe { api::get_boolean_status::<M>(self.c, fmi2StatusKind::fmi2Terminated as i32, &mut v) } {
-            fmi2Status::fmi2OK => Ok(v != 0),
-            s => Err(s),
-        }
+        let status = unsafe { api::get_boolean_status::<M>(self.c, fmi2StatusKind::fmi2Terminated as i32, &mut v) };
+        checked(status, v != 0)
     }
     /// `fmi2GetRealStatus(fmi2LastSuccessfulTime)`: the value, or the status if not fmi2OK.
     pub fn last_successful_time(&self) -> Result<f64, fmi2Status> {
         let mut v = f64::NAN;
-        match unsafe { api::get_real_status::<M>(self.c, fmi2StatusKind::fmi2LastSuccessfulTime as i32, &mut v) } {
-            fmi2Status::fmi2OK => Ok(v),
-            s => Err(s),
-        }
+        let status =
+            unsafe { api::get_real_status::<M>(self.c, fmi2StatusKind::fmi2LastSuccessfulTime as i32, &mut v) };
+        checked(status, v)
     }
     /// fmi2GetFMUstate into a new snapshot.
     pub fn get_state(&self) -> Result<fmi2FMUstate, fmi2Status> {
-        let mut s: fmi2FMUstate = std::ptr::null_mut();
-        match unsafe { snapshot::get_fmu_state::<M>(self.c, &mut s) } {
-            fmi2Status::fmi2OK => Ok(s),
-            st => Err(st),
-        }
+        new_state(|s| unsafe { snapshot::get_fmu_state::<M>(self.c, s) })
     }
     /// `fmi2SetFMUstate`.
     pub fn set_state(&self, s: fmi2FMUstate) -> fmi2Status {
@@ -344,26 +412,18 @@ impl<M: Model> Driver<M> {
     }
     /// The serialized bytes of a snapshot.
     pub fn serialize(&self, s: fmi2FMUstate) -> Result<Vec<u8>, fmi2Status> {
-        let mut n = 0usize;
-        let st = unsafe { snapshot::serialized_fmu_state_size::<M>(self.c, s, &mut n) };
-        if st != fmi2Status::fmi2OK {
-            return Err(st);
-        }
-        let mut buf = vec![0u8; n];
-        match unsafe { snapshot::serialize_fmu_state::<M>(self.c, s, buf.as_mut_ptr() as *mut fmi2Byte, n) } {
-            fmi2Status::fmi2OK => Ok(buf),
-            st => Err(st),
-        }
+        serialized(
+            |n| unsafe { snapshot::serialized_fmu_state_size::<M>(self.c, s, n) },
+            |buf| unsafe {
+                snapshot::serialize_fmu_state::<M>(self.c, s, buf.as_mut_ptr() as *mut fmi2Byte, buf.len())
+            },
+        )
     }
     /// A new snapshot from serialized bytes.
     pub fn deserialize(&self, bytes: &[u8]) -> Result<fmi2FMUstate, fmi2Status> {
-        let mut s: fmi2FMUstate = std::ptr::null_mut();
-        match unsafe {
-            snapshot::deserialize_fmu_state::<M>(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut s)
-        } {
-            fmi2Status::fmi2OK => Ok(s),
-            st => Err(st),
-        }
+        new_state(|s| unsafe {
+            snapshot::deserialize_fmu_state::<M>(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), s)
+        })
     }
 }
 

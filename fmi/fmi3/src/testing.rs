@@ -19,12 +19,11 @@ use crate::api;
 use crate::ffi::*;
 use crate::layout::Layout;
 use crate::snapshot;
-use fmi2::testing::{text, Message, Recorder};
+use fmi2::testing::{checked, new_state, serialized, text, texts, Message, Recorder, Status};
 use fmi2::Model;
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::{c_void, CString};
 use std::marker::PhantomData;
 use std::os::raw::c_char;
-use std::sync::Mutex;
 
 /// One recorded log call.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,6 +41,9 @@ pub struct Record {
 impl Message for Record {
     fn message(&self) -> &str {
         &self.message
+    }
+    fn is_error(&self) -> bool {
+        self.status == fmi3Status::fmi3Error
     }
 }
 
@@ -76,6 +78,28 @@ pub struct Step {
     pub last_successful_time: f64,
 }
 
+impl Step {
+    /// Runs one `fmi3DoStep` given its output arguments (`eventHandlingNeeded`,
+    /// `terminateSimulation`, `earlyReturn`, `lastSuccessfulTime`), preset to values the FMU
+    /// must overwrite, and collects them with the status.
+    pub fn of(do_step: impl FnOnce(&mut bool, &mut bool, &mut bool, &mut f64) -> fmi3Status) -> Step {
+        let (mut e, mut term, mut early, mut last) = (true, true, true, f64::NAN);
+        let status = do_step(&mut e, &mut term, &mut early, &mut last);
+        Step {
+            status,
+            event_handling_needed: e,
+            terminate_simulation: term,
+            early_return: early,
+            last_successful_time: last,
+        }
+    }
+}
+
+impl Status for fmi3Status {
+    const OK: Self = fmi3Status::fmi3OK;
+    const ERROR: Self = fmi3Status::fmi3Error;
+}
+
 /// One instance of `M` driven through the layer, with its recorded log.
 pub struct Driver<M: Model> {
     /// The instance, for calling [`crate::api`] functions the driver does not wrap.
@@ -100,7 +124,7 @@ impl<M: Model> Driver<M> {
 
     /// As [`Driver::new`], with `earlyReturnAllowed`.
     pub fn with(logging_on: bool, early_return_allowed: bool) -> Result<Self, Vec<Record>> {
-        let env = Box::new(Env { recs: Mutex::new(Vec::new()) });
+        let env = Box::<Env>::default();
         let token = CString::new(Self::token()).expect("token without NUL");
         let c = unsafe {
             api::instantiate_co_simulation::<M>(
@@ -125,20 +149,7 @@ impl<M: Model> Driver<M> {
         Ok(Driver { c, env, _m: PhantomData })
     }
 
-    /// Every log call so far.
-    pub fn logs(&self) -> Vec<Record> {
-        self.env.logs()
-    }
-
-    /// Forgets the log calls so far.
-    pub fn clear_logs(&self) {
-        self.env.clear()
-    }
-
-    /// Whether some message contains `text`.
-    pub fn logged(&self, text: &str) -> bool {
-        self.env.logged(text)
-    }
+    fmi2::recorded_log_methods!(Record);
 
     /// The FMI 3.0 value reference of the FMI 3.0 variable `name` (panics if absent).
     pub fn vr(name: &str) -> u32 {
@@ -167,15 +178,7 @@ impl<M: Model> Driver<M> {
     }
     /// `fmi3DoStep(t, h)` and its output arguments.
     pub fn step(&self, t: f64, h: f64) -> Step {
-        let (mut e, mut term, mut early, mut last) = (true, true, true, f64::NAN);
-        let status = unsafe { api::do_step::<M>(self.c, t, h, false, &mut e, &mut term, &mut early, &mut last) };
-        Step {
-            status,
-            event_handling_needed: e,
-            terminate_simulation: term,
-            early_return: early,
-            last_successful_time: last,
-        }
+        Step::of(|e, term, early, last| unsafe { api::do_step::<M>(self.c, t, h, false, e, term, early, last) })
     }
     /// `fmi3Reset`.
     pub fn reset(&self) -> fmi3Status {
@@ -211,52 +214,32 @@ impl<M: Model> Driver<M> {
     /// `fmi3GetFloat64` of every element of `vrs`: the values, or the status if not fmi3OK.
     pub fn get_float64(&self, vrs: &[u32]) -> Result<Vec<f64>, fmi3Status> {
         let mut out = vec![f64::NAN; Self::n_values(vrs)];
-        match unsafe { api::get_float64::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) } {
-            fmi3Status::fmi3OK => Ok(out),
-            s => Err(s),
-        }
+        checked(unsafe { api::get_float64::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) }, out)
     }
     /// `fmi3GetInt32`.
     pub fn get_int32(&self, vrs: &[u32]) -> Result<Vec<i32>, fmi3Status> {
         let mut out = vec![0; Self::n_values(vrs)];
-        match unsafe { api::get_int32::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) } {
-            fmi3Status::fmi3OK => Ok(out),
-            s => Err(s),
-        }
+        checked(unsafe { api::get_int32::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) }, out)
     }
     /// `fmi3GetInt64`.
     pub fn get_int64(&self, vrs: &[u32]) -> Result<Vec<i64>, fmi3Status> {
         let mut out = vec![0; Self::n_values(vrs)];
-        match unsafe { api::get_int64::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) } {
-            fmi3Status::fmi3OK => Ok(out),
-            s => Err(s),
-        }
+        checked(unsafe { api::get_int64::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) }, out)
     }
     /// `fmi3GetBoolean`.
     pub fn get_boolean(&self, vrs: &[u32]) -> Result<Vec<bool>, fmi3Status> {
         let mut out = vec![false; Self::n_values(vrs)];
-        match unsafe { api::get_boolean::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) } {
-            fmi3Status::fmi3OK => Ok(out),
-            s => Err(s),
-        }
+        checked(unsafe { api::get_boolean::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) }, out)
     }
     /// `fmi3GetString`.
     pub fn get_string(&self, vrs: &[u32]) -> Result<Vec<String>, fmi3Status> {
         let mut out = vec![std::ptr::null(); Self::n_values(vrs)];
-        match unsafe { api::get_string::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) } {
-            fmi3Status::fmi3OK => {
-                Ok(out.iter().map(|p| unsafe { CStr::from_ptr(*p) }.to_string_lossy().into_owned()).collect())
-            }
-            s => Err(s),
-        }
+        let status = unsafe { api::get_string::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) };
+        checked(status, unsafe { texts(&out) })
     }
     /// fmi3GetFMUState into a new snapshot.
     pub fn get_state(&self) -> Result<fmi3FMUState, fmi3Status> {
-        let mut s: fmi3FMUState = std::ptr::null_mut();
-        match unsafe { snapshot::get_fmu_state::<M>(self.c, &mut s) } {
-            fmi3Status::fmi3OK => Ok(s),
-            st => Err(st),
-        }
+        new_state(|s| unsafe { snapshot::get_fmu_state::<M>(self.c, s) })
     }
     /// `fmi3SetFMUState`.
     pub fn set_state(&self, s: fmi3FMUState) -> fmi3Status {
@@ -268,24 +251,14 @@ impl<M: Model> Driver<M> {
     }
     /// The serialized bytes of a snapshot.
     pub fn serialize(&self, s: fmi3FMUState) -> Result<Vec<u8>, fmi3Status> {
-        let mut n = 0usize;
-        let st = unsafe { snapshot::serialized_fmu_state_size::<M>(self.c, s, &mut n) };
-        if st != fmi3Status::fmi3OK {
-            return Err(st);
-        }
-        let mut buf = vec![0u8; n];
-        match unsafe { snapshot::serialize_fmu_state::<M>(self.c, s, buf.as_mut_ptr(), n) } {
-            fmi3Status::fmi3OK => Ok(buf),
-            st => Err(st),
-        }
+        serialized(
+            |n| unsafe { snapshot::serialized_fmu_state_size::<M>(self.c, s, n) },
+            |buf| unsafe { snapshot::serialize_fmu_state::<M>(self.c, s, buf.as_mut_ptr(), buf.len()) },
+        )
     }
     /// A new snapshot from serialized bytes.
     pub fn deserialize(&self, bytes: &[u8]) -> Result<fmi3FMUState, fmi3Status> {
-        let mut s: fmi3FMUState = std::ptr::null_mut();
-        match unsafe { snapshot::deserialize_fmu_state::<M>(self.c, bytes.as_ptr(), bytes.len(), &mut s) } {
-            fmi3Status::fmi3OK => Ok(s),
-            st => Err(st),
-        }
+        new_state(|s| unsafe { snapshot::deserialize_fmu_state::<M>(self.c, bytes.as_ptr(), bytes.len(), s) })
     }
 }
 

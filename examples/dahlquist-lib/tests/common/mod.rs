@@ -6,9 +6,9 @@
 use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi2::ffi::*;
+use fmi2::testing::{checked, new_state, texts};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
-use std::sync::Mutex;
 
 // the layer's own test recorder (module doc of fmi2::testing: the same ABI shim)
 pub use fmi2::testing::{recording_logger as logger, Env, Record as Rec};
@@ -38,7 +38,7 @@ impl Fmu {
     }
 
     pub fn try_new(name: &str, ty: i32, guid: &CStr, logging_on: bool) -> Result<Fmu, Vec<Rec>> {
-        let env = Box::new(Env { recs: Mutex::new(Vec::new()) });
+        let env = Box::<Env>::default();
         let functions = Box::new(fmi2CallbackFunctions::with_logger(logger(), &*env as *const Env as *mut c_void));
         let name = CString::new(name).unwrap();
         let c = unsafe {
@@ -46,8 +46,7 @@ impl Fmu {
         };
         drop(name); // the FMU must have copied it
         if c.is_null() {
-            let recs = env.recs.lock().unwrap().clone();
-            Err(recs)
+            Err(env.logs())
         } else {
             Ok(Fmu { c, env, functions })
         }
@@ -64,29 +63,7 @@ impl Fmu {
         &*self.env as *const Env as usize
     }
 
-    pub fn logs(&self) -> Vec<Rec> {
-        self.env.recs.lock().unwrap().clone()
-    }
-
-    pub fn clear(&self) {
-        self.env.recs.lock().unwrap().clear();
-    }
-
-    /// Whether a recorded message contains `text`.
-    pub fn logged(&self, text: &str) -> bool {
-        self.logs().iter().any(|r| r.message.contains(text))
-    }
-
-    /// Asserts an error status and an error log line containing `text`.
-    #[track_caller]
-    pub fn assert_refused(&self, status: fmi2Status, text: &str) {
-        assert_eq!(status, fmi2Status::fmi2Error, "expected fmi2Error; log: {:#?}", self.logs());
-        assert!(
-            self.logs().iter().any(|r| r.status == fmi2Status::fmi2Error && r.message.contains(text)),
-            "no error log containing {text:?}; log: {:#?}",
-            self.logs()
-        );
-    }
+    fmi2::recorded_log_methods!(Rec);
 
     pub fn setup(&self, t0: f64) -> fmi2Status {
         unsafe { fmi2SetupExperiment(self.c, 0, 0.0, t0, 0, 0.0) }
@@ -123,51 +100,34 @@ impl Fmu {
     }
     pub fn get_real(&self, vrs: &[u32]) -> Result<Vec<f64>, fmi2Status> {
         let mut out = vec![f64::NAN; vrs.len()];
-        match unsafe { fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
-            fmi2Status::fmi2OK => Ok(out),
-            s => Err(s),
-        }
+        checked(unsafe { fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }, out)
     }
     pub fn get_integer(&self, vrs: &[u32]) -> Result<Vec<i32>, fmi2Status> {
         let mut out = vec![-1; vrs.len()];
-        match unsafe { fmi2GetInteger(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
-            fmi2Status::fmi2OK => Ok(out),
-            s => Err(s),
-        }
+        checked(unsafe { fmi2GetInteger(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }, out)
     }
     pub fn get_boolean(&self, vrs: &[u32]) -> Result<Vec<bool>, fmi2Status> {
         let mut out = vec![-1; vrs.len()];
-        match unsafe { fmi2GetBoolean(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
-            fmi2Status::fmi2OK => Ok(out.iter().map(|b| *b != 0).collect()),
-            s => Err(s),
-        }
+        let status = unsafe { fmi2GetBoolean(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        checked(status, out.iter().map(|b| *b != 0).collect())
     }
     pub fn get_string(&self, vrs: &[u32]) -> Result<Vec<String>, fmi2Status> {
         let mut out = vec![std::ptr::null(); vrs.len()];
-        match unsafe { fmi2GetString(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) } {
-            fmi2Status::fmi2OK => {
-                Ok(out.iter().map(|p| unsafe { CStr::from_ptr(*p) }.to_string_lossy().into_owned()).collect())
-            }
-            s => Err(s),
-        }
+        let status = unsafe { fmi2GetString(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        checked(status, unsafe { texts(&out) })
     }
     pub fn x(&self) -> f64 {
         self.get_real(&[vr::X]).expect("get x")[0]
     }
     pub fn get_state(&self) -> fmi2FMUstate {
-        let mut s: fmi2FMUstate = std::ptr::null_mut();
-        assert_eq!(unsafe { fmi2GetFMUstate(self.c, &mut s) }, fmi2Status::fmi2OK, "{:#?}", self.logs());
-        s
+        new_state(|s| unsafe { fmi2GetFMUstate(self.c, s) }).unwrap_or_else(|st| panic!("{st:?}: {:#?}", self.logs()))
     }
     pub fn serialize(&self, s: fmi2FMUstate) -> Vec<u8> {
-        let mut n = 0usize;
-        assert_eq!(unsafe { fmi2SerializedFMUstateSize(self.c, s, &mut n) }, fmi2Status::fmi2OK);
-        let mut buf = vec![0u8; n];
-        assert_eq!(
-            unsafe { fmi2SerializeFMUstate(self.c, s, buf.as_mut_ptr() as *mut fmi2Byte, n) },
-            fmi2Status::fmi2OK
-        );
-        buf
+        fmi2::testing::serialized(
+            |n| unsafe { fmi2SerializedFMUstateSize(self.c, s, n) },
+            |buf| unsafe { fmi2SerializeFMUstate(self.c, s, buf.as_mut_ptr() as *mut fmi2Byte, buf.len()) },
+        )
+        .expect("serialize")
     }
     pub fn deserialize(&self, bytes: &[u8]) -> (fmi2Status, fmi2FMUstate) {
         let mut s: fmi2FMUstate = std::ptr::null_mut();

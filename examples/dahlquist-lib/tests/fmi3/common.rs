@@ -4,11 +4,11 @@
 
 use dahlquist::description::vr;
 use dahlquist_lib::*;
+use fmi2::testing::{checked, new_state, texts};
 use fmi3::ffi::*;
 pub use fmi3::testing::{recorder, Env, Record as Rec, Step};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
-use std::sync::Mutex;
 
 pub use fmi3::ffi::fmi3Status::*;
 
@@ -56,7 +56,7 @@ impl Fmu {
 
     /// A Model Exchange instance (fmi3InstantiateModelExchange).
     pub fn new_model_exchange(logging_on: bool) -> Fmu {
-        let env = Box::new(Env { recs: Mutex::new(Vec::new()) });
+        let env = Box::<Env>::default();
         let tok = token();
         let c = unsafe {
             fmi3InstantiateModelExchange(
@@ -69,12 +69,12 @@ impl Fmu {
                 Some(recorder),
             )
         };
-        assert!(!c.is_null(), "{:#?}", env.recs.lock().unwrap());
+        assert!(!c.is_null(), "{:#?}", env.logs());
         Fmu { c, env }
     }
 
     pub fn try_new(a: Args) -> Result<Fmu, Vec<Rec>> {
-        let env = Box::new(Env { recs: Mutex::new(Vec::new()) });
+        let env = Box::<Env>::default();
         let name = a.name.map(|n| CString::new(n).unwrap());
         let tok = token();
         let c = unsafe {
@@ -95,7 +95,7 @@ impl Fmu {
         };
         drop(name); // the FMU must not keep it
         if c.is_null() {
-            Err(env.recs.lock().unwrap().clone())
+            Err(env.logs())
         } else {
             Ok(Fmu { c, env })
         }
@@ -111,26 +111,7 @@ impl Fmu {
     pub fn env_ptr(&self) -> usize {
         &*self.env as *const Env as usize
     }
-    pub fn logs(&self) -> Vec<Rec> {
-        self.env.recs.lock().unwrap().clone()
-    }
-    pub fn clear(&self) {
-        self.env.recs.lock().unwrap().clear();
-    }
-    pub fn logged(&self, text: &str) -> bool {
-        self.logs().iter().any(|r| r.message.contains(text))
-    }
-
-    /// Asserts an error status and an error log line containing `text`.
-    #[track_caller]
-    pub fn assert_refused(&self, status: fmi3Status, text: &str) {
-        assert_eq!(status, fmi3Error, "expected fmi3Error; log: {:#?}", self.logs());
-        assert!(
-            self.logs().iter().any(|r| r.status == fmi3Error && r.message.contains(text)),
-            "no error log containing {text:?}; log: {:#?}",
-            self.logs()
-        );
-    }
+    fmi2::recorded_log_methods!(Rec);
 
     pub fn enter(&self, t0: f64) -> fmi3Status {
         unsafe { fmi3EnterInitializationMode(self.c, false, 0.0, t0, false, 0.0) }
@@ -143,15 +124,7 @@ impl Fmu {
         assert_eq!(self.exit(), fmi3OK, "{:#?}", self.logs());
     }
     pub fn step(&self, t: f64, h: f64) -> Step {
-        let (mut e, mut term, mut early, mut last) = (true, true, true, f64::NAN);
-        let status = unsafe { fmi3DoStep(self.c, t, h, false, &mut e, &mut term, &mut early, &mut last) };
-        Step {
-            status,
-            event_handling_needed: e,
-            terminate_simulation: term,
-            early_return: early,
-            last_successful_time: last,
-        }
+        Step::of(|e, term, early, last| unsafe { fmi3DoStep(self.c, t, h, false, e, term, early, last) })
     }
     pub fn terminate(&self) -> fmi3Status {
         unsafe { fmi3Terminate(self.c) }
@@ -176,46 +149,33 @@ impl Fmu {
     }
     pub fn get_float64(&self, vrs: &[u32]) -> Result<Vec<f64>, fmi3Status> {
         let mut out = vec![f64::NAN; vrs.len()];
-        match unsafe { fmi3GetFloat64(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) } {
-            fmi3OK => Ok(out),
-            s => Err(s),
-        }
+        checked(unsafe { fmi3GetFloat64(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) }, out)
     }
     pub fn get_int32(&self, vrs: &[u32]) -> Result<Vec<i32>, fmi3Status> {
         let mut out = vec![-1; vrs.len()];
-        match unsafe { fmi3GetInt32(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) } {
-            fmi3OK => Ok(out),
-            s => Err(s),
-        }
+        checked(unsafe { fmi3GetInt32(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) }, out)
     }
     pub fn get_boolean(&self, vrs: &[u32]) -> Result<Vec<bool>, fmi3Status> {
         let mut out = vec![false; vrs.len()];
-        match unsafe { fmi3GetBoolean(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) } {
-            fmi3OK => Ok(out),
-            s => Err(s),
-        }
+        checked(unsafe { fmi3GetBoolean(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) }, out)
     }
     pub fn get_string(&self, vrs: &[u32]) -> Result<Vec<String>, fmi3Status> {
         let mut out = vec![std::ptr::null(); vrs.len()];
-        match unsafe { fmi3GetString(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) } {
-            fmi3OK => Ok(out.iter().map(|p| unsafe { CStr::from_ptr(*p) }.to_string_lossy().into_owned()).collect()),
-            s => Err(s),
-        }
+        let status = unsafe { fmi3GetString(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) };
+        checked(status, unsafe { texts(&out) })
     }
     pub fn x(&self) -> f64 {
         self.get_float64(&[vr::X]).expect("get x")[0]
     }
     pub fn get_state(&self) -> fmi3FMUState {
-        let mut s: fmi3FMUState = std::ptr::null_mut();
-        assert_eq!(unsafe { fmi3GetFMUState(self.c, &mut s) }, fmi3OK, "{:#?}", self.logs());
-        s
+        new_state(|s| unsafe { fmi3GetFMUState(self.c, s) }).unwrap_or_else(|st| panic!("{st:?}: {:#?}", self.logs()))
     }
     pub fn serialize(&self, s: fmi3FMUState) -> Vec<u8> {
-        let mut n = 0usize;
-        assert_eq!(unsafe { fmi3SerializedFMUStateSize(self.c, s, &mut n) }, fmi3OK);
-        let mut buf = vec![0u8; n];
-        assert_eq!(unsafe { fmi3SerializeFMUState(self.c, s, buf.as_mut_ptr(), n) }, fmi3OK);
-        buf
+        fmi2::testing::serialized(
+            |n| unsafe { fmi3SerializedFMUStateSize(self.c, s, n) },
+            |buf| unsafe { fmi3SerializeFMUState(self.c, s, buf.as_mut_ptr(), buf.len()) },
+        )
+        .expect("serialize")
     }
     pub fn deserialize(&self, bytes: &[u8]) -> (fmi3Status, fmi3FMUState) {
         let mut s: fmi3FMUState = std::ptr::null_mut();
