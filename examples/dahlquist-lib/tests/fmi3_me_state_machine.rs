@@ -5,10 +5,13 @@
 //! The expected table is written from the standard, independently of the layer's masks.
 #[path = "fmi3/common.rs"]
 mod common;
+#[path = "shared/state_table.rs"]
+mod state_table;
 use common::*;
 use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi3::ffi::*;
+use state_table::{Row, Table};
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 enum S {
@@ -22,16 +25,6 @@ enum S {
 }
 const STATES: [S; 6] =
     [S::Instantiated, S::InitializationMode, S::EventMode, S::ContinuousTimeMode, S::Terminated, S::Failed];
-
-fn state_name(s: S) -> &'static str {
-    match s {
-        S::Instantiated => "Instantiated",
-        S::InitializationMode => "InitializationMode",
-        S::EventMode => "EventMode",
-        S::ContinuousTimeMode => "ContinuousTimeMode",
-        S::Terminated | S::Failed => "Terminated",
-    }
-}
 
 fn reach(s: S) -> Fmu {
     let f = Fmu::new_model_exchange(true);
@@ -60,12 +53,10 @@ fn reach(s: S) -> Fmu {
     f
 }
 
-type Call = fn(&Fmu) -> fmi3Status;
-
 /// (function, allowed in [Instantiated, InitializationMode, EventMode, ContinuousTimeMode,
 /// Terminated, Terminated after an error] ('x'), '!' refused as a Co-Simulation function in
 /// every state; the status of an allowed call; the call).
-fn rows() -> Vec<(&'static str, &'static str, fmi3Status, Call)> {
+fn rows() -> Vec<Row> {
     vec![
         ("fmi3EnterInitializationMode", "x.....", fmi3OK, |f| f.enter(0.0)),
         ("fmi3ExitInitializationMode", ".x....", fmi3OK, |f| f.exit()),
@@ -125,41 +116,29 @@ fn rows() -> Vec<(&'static str, &'static str, fmi3Status, Call)> {
 
 #[test]
 fn every_cell_of_the_model_exchange_state_machine() {
-    let rows = rows();
-    let mut cells = 0;
-    for (fname, allowed, ok_status, call) in &rows {
-        for (i, s) in STATES.iter().enumerate() {
-            let f = reach(*s);
-            let status = call(&f);
-            let refusal = format!("{fname}: not allowed in state {}", state_name(*s));
-            match allowed.as_bytes()[i] {
-                b'x' => {
-                    assert!(!f.logged(&refusal), "{fname} in {s:?} must be allowed; log: {:#?}", f.logs());
-                    assert_eq!(status, *ok_status, "{fname} in {s:?}; log: {:#?}", f.logs());
-                }
-                b'!' => f.assert_refused(
-                    status,
-                    &format!(
-                        "{fname}: a Co-Simulation function, but this instance was instantiated for Model Exchange"
-                    ),
-                ),
-                _ => {
-                    f.assert_refused(status, &refusal);
-                    assert!(!f.logged("StepMode"), "{fname} in {s:?}: Model Exchange states only: {:#?}", f.logs());
-                }
-            }
-            if status == fmi3Error {
-                // an error moves the instance to Terminated (2.3.1)
-                f.clear_logs();
-                f.assert_refused(
-                    unsafe { fmi3EnterContinuousTimeMode(f.c) },
-                    "fmi3EnterContinuousTimeMode: not allowed in state Terminated",
-                );
-            }
-            cells += 1;
+    let table = Table {
+        rows: rows(),
+        states: &STATES,
+        reach,
+        other_interface: |fname| {
+            format!("{fname}: a Co-Simulation function, but this instance was instantiated for Model Exchange")
+        },
+    };
+    let cells = table.run(|c| {
+        let (fname, s, f) = (c.function, c.state, c.f);
+        if c.mark == b'.' {
+            assert!(!f.logged("StepMode"), "{fname} in {s:?}: Model Exchange states only: {:#?}", f.logs());
         }
-    }
-    assert_eq!(cells, rows.len() * 6);
+        if c.status == fmi3Error {
+            // an error moves the instance to Terminated (2.3.1)
+            f.clear_logs();
+            f.assert_refused(
+                unsafe { fmi3EnterContinuousTimeMode(f.c) },
+                "fmi3EnterContinuousTimeMode: not allowed in state Terminated",
+            );
+        }
+    });
+    assert_eq!(cells, table.rows.len() * 6);
 }
 
 #[test]

@@ -8,10 +8,13 @@
 //! fmi3Error (2.3.1: an error moves the instance to Terminated).
 #[path = "fmi3/common.rs"]
 mod common;
+#[path = "shared/state_table.rs"]
+mod state_table;
 use common::*;
 use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi3::ffi::*;
+use state_table::{with_donor_state, Row, Table};
 use std::ffi::CString;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -24,15 +27,6 @@ enum S {
     Failed,
 }
 const STATES: [S; 5] = [S::Instantiated, S::InitializationMode, S::StepMode, S::Terminated, S::Failed];
-
-fn state_name(s: S) -> &'static str {
-    match s {
-        S::Instantiated => "Instantiated",
-        S::InitializationMode => "InitializationMode",
-        S::StepMode => "StepMode",
-        S::Terminated | S::Failed => "Terminated",
-    }
-}
 
 /// A fresh instance in state `s`, log cleared.
 fn reach(s: S) -> Fmu {
@@ -54,25 +48,14 @@ fn reach(s: S) -> Fmu {
     f
 }
 
-/// A snapshot from another instance of the same FMU, for the FMU-state rows.
-fn with_donor_state(body: impl FnOnce(fmi3FMUState) -> (fmi3Status, bool)) -> fmi3Status {
-    let donor = Fmu::new(false);
-    let s = donor.get_state();
-    let (status, freed) = body(s);
-    if !freed {
-        donor.free_state(s);
-    }
-    status
-}
-
 type Call = fn(&Fmu) -> fmi3Status;
 
 const NO: *const u32 = std::ptr::null();
 
 /// (function, allowed in [Instantiated, InitializationMode, StepMode, Terminated, Terminated
 /// after an error], the status of an allowed call, the call).
-fn rows() -> Vec<(&'static str, &'static str, fmi3Status, Call)> {
-    let mut r: Vec<(&'static str, &'static str, fmi3Status, Call)> = vec![
+fn rows() -> Vec<Row> {
+    let mut r: Vec<Row> = vec![
         ("fmi3SetDebugLogging", "xxxxx", fmi3OK, |f| {
             let cat = CString::new("logSolver").unwrap();
             unsafe { fmi3SetDebugLogging(f.c, true, 1, [cat.as_ptr()].as_ptr()) }
@@ -132,21 +115,23 @@ fn rows() -> Vec<(&'static str, &'static str, fmi3Status, Call)> {
             }
             st
         }),
-        ("fmi3SetFMUState", "xxxxx", fmi3OK, |f| with_donor_state(|s| (unsafe { fmi3SetFMUState(f.c, s) }, false))),
+        ("fmi3SetFMUState", "xxxxx", fmi3OK, |f| {
+            with_donor_state(Fmu::new(false), |s| (unsafe { fmi3SetFMUState(f.c, s) }, false))
+        }),
         ("fmi3FreeFMUState", "xxxxx", fmi3OK, |f| {
-            with_donor_state(|mut s| {
+            with_donor_state(Fmu::new(false), |mut s| {
                 let st = unsafe { fmi3FreeFMUState(f.c, &mut s) };
                 (st, s.is_null())
             })
         }),
         ("fmi3SerializedFMUStateSize", "xxxxx", fmi3OK, |f| {
-            with_donor_state(|s| {
+            with_donor_state(Fmu::new(false), |s| {
                 let mut n = 0;
                 (unsafe { fmi3SerializedFMUStateSize(f.c, s, &mut n) }, false)
             })
         }),
         ("fmi3SerializeFMUState", "xxxxx", fmi3OK, |f| {
-            with_donor_state(|s| {
+            with_donor_state(Fmu::new(false), |s| {
                 let mut buf = vec![0u8; 4096];
                 (unsafe { fmi3SerializeFMUState(f.c, s, buf.as_mut_ptr(), buf.len()) }, false)
             })
@@ -273,54 +258,38 @@ fn every_cell_of_the_state_table() {
     let mut all = fmi3::EXPORTED_FUNCTIONS.to_vec();
     all.sort();
     assert_eq!(named, all);
-    let mut cells = 0;
-    for (fname, allowed, ok_status, call) in rows {
-        for (i, s) in STATES.iter().enumerate() {
-            let f = reach(*s);
-            let status = call(&f);
-            let refusal = format!("{fname}: not allowed in state {}", state_name(*s));
-            match allowed.as_bytes()[i] {
-                b'x' => {
-                    assert!(!f.logged(&refusal), "{fname} in {s:?} must be allowed; log: {:#?}", f.logs());
-                    assert_eq!(status, ok_status, "{fname} in {s:?}; log: {:#?}", f.logs());
-                    if ok_status == fmi3Error {
-                        f.assert_refused(status, &format!("{fname}: not supported ("));
-                    }
-                }
-                // dahlquist has Model Exchange too: its functions name the instance's interface
-                b'!' if fname == "fmi3ActivateModelPartition" => {
-                    f.assert_refused(status, &format!("{fname}: not a Co-Simulation function"))
-                }
-                b'!' => f.assert_refused(
-                    status,
-                    &format!(
-                        "{fname}: a Model Exchange function, but this instance was instantiated for Co-Simulation"
-                    ),
-                ),
-                _ => f.assert_refused(status, &refusal),
-            }
-            if status == fmi3Error {
-                assert!(
-                    f.logged("illegal call sequence") || f.logged("not supported"),
-                    "{fname} in {s:?}: the log says why"
-                );
-                // an error moves the instance to Terminated (2.3.1)
-                f.clear_logs();
-                f.assert_refused(f.step(0.0, 0.1).status, "fmi3DoStep: not allowed in state Terminated");
-            }
-            cells += 1;
+    let table = Table { rows, states: &STATES, reach, other_interface };
+    let cells = table.run(|c| {
+        let (fname, s, f) = (c.function, c.state, c.f);
+        if c.mark == b'x' && c.ok == fmi3Error {
+            f.assert_refused(c.status, &format!("{fname}: not supported ("));
         }
-    }
+        if c.status == fmi3Error {
+            assert!(
+                f.logged("illegal call sequence") || f.logged("not supported"),
+                "{fname} in {s:?}: the log says why"
+            );
+            // an error moves the instance to Terminated (2.3.1)
+            f.clear_logs();
+            f.assert_refused(f.step(0.0, 0.1).status, "fmi3DoStep: not allowed in state Terminated");
+        }
+    });
     assert_eq!(cells, 70 * 5);
+}
+
+/// The log line of a function of no state of a Co-Simulation instance: dahlquist has Model
+/// Exchange too, so its functions name the instance's interface.
+fn other_interface(fname: &str) -> String {
+    if fname == "fmi3ActivateModelPartition" {
+        format!("{fname}: not a Co-Simulation function")
+    } else {
+        format!("{fname}: a Model Exchange function, but this instance was instantiated for Co-Simulation")
+    }
 }
 
 #[test]
 fn free_instance_is_allowed_in_every_state_and_logs_no_error() {
-    for s in STATES {
-        let f = reach(s);
-        let logs = f.free();
-        assert!(logs.iter().all(|r| r.status != fmi3Error), "{s:?}: {logs:#?}");
-    }
+    Table { rows: vec![], states: &STATES, reach, other_interface }.free_instance_in_every_state();
     unsafe { fmi3FreeInstance(std::ptr::null_mut()) }; // ignored
 }
 

@@ -4,10 +4,13 @@
 //! why; the Co-Simulation functions are refused in every state, naming the interface. The
 //! expected table is written from the standard, independently of the layer's masks.
 mod common;
+#[path = "shared/state_table.rs"]
+mod state_table;
 use common::*;
 use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi2::ffi::*;
+use state_table::{with_donor_state, Row, Table};
 use std::ffi::CString;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -56,23 +59,10 @@ fn reach(s: S) -> Fmu {
     f
 }
 
-/// A snapshot from another Model Exchange instance, for the FMU-state rows.
-fn with_donor_state(body: impl FnOnce(fmi2FMUstate) -> (fmi2Status, bool)) -> fmi2Status {
-    let donor = Fmu::new_model_exchange(false);
-    let s = donor.get_state();
-    let (status, freed) = body(s);
-    if !freed {
-        donor.free_state(s);
-    }
-    status
-}
-
-type Call = fn(&Fmu) -> fmi2Status;
-
 /// (function, allowed in [Instantiated, InitializationMode, EventMode, ContinuousTimeMode,
 /// Terminated, Error] ('x'), or '!' in none, refused as a Co-Simulation function; the status of
 /// an allowed call; the call).
-fn rows() -> Vec<(&'static str, &'static str, fmi2Status, Call)> {
+fn rows() -> Vec<Row> {
     use fmi2Status::*;
     vec![
         ("fmi2SetDebugLogging", "xxxxxx", fmi2OK, |f| {
@@ -103,15 +93,17 @@ fn rows() -> Vec<(&'static str, &'static str, fmi2Status, Call)> {
             }
             st
         }),
-        ("fmi2SetFMUstate", "xxxxxx", fmi2OK, |f| with_donor_state(|s| (unsafe { fmi2SetFMUstate(f.c, s) }, false))),
+        ("fmi2SetFMUstate", "xxxxxx", fmi2OK, |f| {
+            with_donor_state(Fmu::new_model_exchange(false), |s| (unsafe { fmi2SetFMUstate(f.c, s) }, false))
+        }),
         ("fmi2FreeFMUstate", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(|mut s| {
+            with_donor_state(Fmu::new_model_exchange(false), |mut s| {
                 let st = unsafe { fmi2FreeFMUstate(f.c, &mut s) };
                 (st, s.is_null())
             })
         }),
         ("fmi2SerializedFMUstateSize", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(|s| {
+            with_donor_state(Fmu::new_model_exchange(false), |s| {
                 let mut n = 0;
                 (unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut n) }, false)
             })
@@ -164,45 +156,34 @@ fn rows() -> Vec<(&'static str, &'static str, fmi2Status, Call)> {
     ]
 }
 
+fn table() -> Table<S> {
+    Table {
+        rows: rows(),
+        states: &STATES,
+        reach,
+        other_interface: |fname| {
+            format!("{fname}: a Co-Simulation function, but this instance was instantiated for Model Exchange")
+        },
+    }
+}
+
 #[test]
 fn every_cell_of_the_model_exchange_state_table() {
-    let mut cells = 0;
-    let rows = rows();
-    for (fname, allowed, ok_status, call) in &rows {
-        for (i, s) in STATES.iter().enumerate() {
-            let f = reach(*s);
-            let status = call(&f);
-            let refusal = format!("{fname}: not allowed in state {s:?}");
-            match allowed.as_bytes()[i] {
-                b'x' => {
-                    assert!(!f.logged(&refusal), "{fname} in {s:?} must be allowed; log: {:#?}", f.logs());
-                    assert_eq!(status, *ok_status, "{fname} in {s:?}; log: {:#?}", f.logs());
-                }
-                b'!' => f.assert_refused(
-                    status,
-                    &format!(
-                        "{fname}: a Co-Simulation function, but this instance was instantiated for Model Exchange"
-                    ),
-                ),
-                _ => {
-                    f.assert_refused(status, &refusal);
-                    assert!(f.logged("illegal call sequence"), "{fname} in {s:?}: the log says why");
-                    // the allowed states named are Model Exchange states only
-                    assert!(!f.logged("StepComplete"), "{fname} in {s:?}: {:#?}", f.logs());
-                }
-            }
-            cells += 1;
+    let table = table();
+    let cells = table.run(|c| {
+        if c.mark == b'.' {
+            let (fname, s, f) = (c.function, c.state, c.f);
+            assert!(f.logged("illegal call sequence"), "{fname} in {s:?}: the log says why");
+            // the allowed states named are Model Exchange states only
+            assert!(!f.logged("StepComplete"), "{fname} in {s:?}: {:#?}", f.logs());
         }
-    }
-    assert_eq!(cells, rows.len() * 6);
+    });
+    assert_eq!(cells, table.rows.len() * 6);
 }
 
 #[test]
 fn free_instance_is_allowed_in_every_state_and_logs_no_error() {
-    for s in STATES {
-        let logs = reach(s).free();
-        assert!(logs.iter().all(|r| r.status != fmi2Status::fmi2Error), "{s:?}: {logs:#?}");
-    }
+    table().free_instance_in_every_state();
 }
 
 #[test]

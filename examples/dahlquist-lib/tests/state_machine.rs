@@ -7,10 +7,13 @@
 //! the layer's masks. Not reachable with this FMU (no asynchronous steps, no
 //! fatal errors): StepInProgress, StepCanceled, Fatal.
 mod common;
+#[path = "shared/state_table.rs"]
+mod state_table;
 use common::*;
 use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi2::ffi::*;
+use state_table::{with_donor_state, Row, Table};
 use std::ffi::CString;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -53,22 +56,9 @@ fn reach(s: S) -> Fmu {
     f
 }
 
-/// A snapshot from another instance of the same FMU, for the FMU-state rows.
-fn with_donor_state(body: impl FnOnce(fmi2FMUstate) -> (fmi2Status, bool)) -> fmi2Status {
-    let donor = Fmu::new(false);
-    let s = donor.get_state();
-    let (status, freed) = body(s);
-    if !freed {
-        donor.free_state(s);
-    }
-    status
-}
-
-type Call = fn(&Fmu) -> fmi2Status;
-
 /// (function, allowed in [Instantiated, InitializationMode, StepComplete,
 /// StepFailed, Terminated, Error], the status of an allowed call, the call).
-fn rows() -> Vec<(&'static str, &'static str, fmi2Status, Call)> {
+fn rows() -> Vec<Row> {
     use fmi2Status::*;
     vec![
         ("fmi2SetDebugLogging", "xxxxxx", fmi2OK, |f| {
@@ -99,21 +89,23 @@ fn rows() -> Vec<(&'static str, &'static str, fmi2Status, Call)> {
             }
             st
         }),
-        ("fmi2SetFMUstate", "xxxxxx", fmi2OK, |f| with_donor_state(|s| (unsafe { fmi2SetFMUstate(f.c, s) }, false))),
+        ("fmi2SetFMUstate", "xxxxxx", fmi2OK, |f| {
+            with_donor_state(Fmu::new(false), |s| (unsafe { fmi2SetFMUstate(f.c, s) }, false))
+        }),
         ("fmi2FreeFMUstate", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(|mut s| {
+            with_donor_state(Fmu::new(false), |mut s| {
                 let st = unsafe { fmi2FreeFMUstate(f.c, &mut s) };
                 (st, s.is_null())
             })
         }),
         ("fmi2SerializedFMUstateSize", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(|s| {
+            with_donor_state(Fmu::new(false), |s| {
                 let mut n = 0;
                 (unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut n) }, false)
             })
         }),
         ("fmi2SerializeFMUstate", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(|s| {
+            with_donor_state(Fmu::new(false), |s| {
                 let mut buf = vec![0u8; 4096];
                 (unsafe { fmi2SerializeFMUstate(f.c, s, buf.as_mut_ptr() as *mut fmi2Byte, buf.len()) }, false)
             })
@@ -163,38 +155,24 @@ fn rows() -> Vec<(&'static str, &'static str, fmi2Status, Call)> {
     ]
 }
 
-fn state_name(s: S) -> String {
-    format!("{s:?}")
+/// The table (no row is marked '!': a Co-Simulation instance has every function of the table).
+fn table() -> Table<S> {
+    Table { rows: rows(), states: &STATES, reach, other_interface: |f| unreachable!("{f} is marked '!'") }
 }
 
 #[test]
 fn every_cell_of_the_state_table() {
-    let mut cells = 0;
-    for (fname, allowed, ok_status, call) in rows() {
-        for (i, s) in STATES.iter().enumerate() {
-            let f = reach(*s);
-            let status = call(&f);
-            let refusal = format!("{fname}: not allowed in state {}", state_name(*s));
-            if allowed.as_bytes()[i] == b'x' {
-                assert!(!f.logged(&refusal), "{fname} in {s:?} must be allowed; log: {:#?}", f.logs());
-                assert_eq!(status, ok_status, "{fname} in {s:?}; log: {:#?}", f.logs());
-            } else {
-                f.assert_refused(status, &refusal);
-                assert!(f.logged("illegal call sequence"), "{fname} in {s:?}: the log says why");
-            }
-            cells += 1;
+    let cells = table().run(|c| {
+        if c.mark != b'x' {
+            assert!(c.f.logged("illegal call sequence"), "{} in {:?}: the log says why", c.function, c.state);
         }
-    }
+    });
     assert_eq!(cells, 30 * 6);
 }
 
 #[test]
 fn free_instance_is_allowed_in_every_state_and_logs_no_error() {
-    for s in STATES {
-        let f = reach(s);
-        let logs = f.free();
-        assert!(logs.iter().all(|r| r.status != fmi2Status::fmi2Error), "{s:?}: {logs:#?}");
-    }
+    table().free_instance_in_every_state();
 }
 
 #[test]

@@ -1,0 +1,94 @@
+//! What the four state-table tests (FMI 2.0 and 3.0, Co-Simulation and Model Exchange) share,
+//! compiled into each against its version's harness `common` (`Fmu`, `Status`, `State`): a
+//! table of rows, every cell run on a fresh instance in its state with the checks every table
+//! makes, and the FMU-state donor of the FMU-state rows.
+#![allow(dead_code)]
+use crate::common::{Fmu, State, Status};
+use fmi2::testing::Message;
+use std::fmt::Debug;
+
+/// One row: the function; its mark in each state ('x' allowed, '.' refused for the state, '!'
+/// refused in every state as a function of the other interface); the status of an allowed
+/// call; the call.
+pub type Row = (&'static str, &'static str, Status, fn(&Fmu) -> Status);
+
+/// One cell as run: the row's function, the state, its mark, the row's status of an allowed
+/// call, the instance after the call and the call's status.
+pub struct Cell<'a, S> {
+    pub function: &'static str,
+    pub state: S,
+    pub mark: u8,
+    pub ok: Status,
+    pub f: &'a Fmu,
+    pub status: Status,
+}
+
+impl<S: Debug> Cell<'_, S> {
+    /// The log line of a call refused for its state: the function and the state as the layer
+    /// names it (FMI 3.0's `Failed`, Terminated by an fmi3Error (2.3.1), is `Terminated`).
+    pub fn refusal(&self) -> String {
+        let state = format!("{:?}", self.state);
+        let state = if state == "Failed" { "Terminated" } else { &state };
+        format!("{}: not allowed in state {state}", self.function)
+    }
+}
+
+/// A state table: its rows over its states.
+pub struct Table<S: 'static> {
+    pub rows: Vec<Row>,
+    pub states: &'static [S],
+    /// A fresh instance in a state, log cleared.
+    pub reach: fn(S) -> Fmu,
+    /// The log line of a '!' cell of the function.
+    pub other_interface: fn(&str) -> String,
+}
+
+impl<S: Copy + Debug> Table<S> {
+    /// Runs every cell: an allowed call is not refused for its state and returns the row's
+    /// status; a refused one returns the error status and logs the refusal; then `more(cell)`,
+    /// the table's own checks. The number of cells run.
+    pub fn run(&self, mut more: impl FnMut(&Cell<S>)) -> usize {
+        let mut cells = 0;
+        for &(function, allowed, ok, call) in &self.rows {
+            for (i, &state) in self.states.iter().enumerate() {
+                let f = (self.reach)(state);
+                let status = call(&f);
+                let cell = Cell { function, state, mark: allowed.as_bytes()[i], ok, f: &f, status };
+                match cell.mark {
+                    b'x' => {
+                        assert!(
+                            !f.logged(&cell.refusal()),
+                            "{function} in {state:?} must be allowed; log: {:#?}",
+                            f.logs()
+                        );
+                        assert_eq!(status, ok, "{function} in {state:?}; log: {:#?}", f.logs());
+                    }
+                    b'!' => f.assert_refused(status, &(self.other_interface)(function)),
+                    _ => f.assert_refused(status, &cell.refusal()),
+                }
+                more(&cell);
+                cells += 1;
+            }
+        }
+        cells
+    }
+
+    /// fmi2FreeInstance / fmi3FreeInstance in every state: allowed, no error logged.
+    pub fn free_instance_in_every_state(&self) {
+        for &s in self.states {
+            let logs = (self.reach)(s).free();
+            assert!(logs.iter().all(|r| !r.is_error()), "{s:?}: {logs:#?}");
+        }
+    }
+}
+
+/// The status `body` returns for a snapshot of another instance of the same FMU (`donor`),
+/// which frees it unless `body` says it did.
+pub fn with_donor_state(donor: Fmu, body: impl FnOnce(State) -> (Status, bool)) -> Status {
+    let s = donor.get_state();
+    let (status, freed) = body(s);
+    if !freed {
+        donor.free_state(s);
+    }
+    status
+}
