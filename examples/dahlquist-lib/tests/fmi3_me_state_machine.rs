@@ -11,18 +11,8 @@ use common::*;
 use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi3::ffi::*;
-use state_table::{Row, Table};
+use state_table::{Row, Table, S};
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum S {
-    Instantiated,
-    InitializationMode,
-    EventMode,
-    ContinuousTimeMode,
-    Terminated,
-    /// Terminated by an fmi3Error.
-    Failed,
-}
 const STATES: [S; 6] =
     [S::Instantiated, S::InitializationMode, S::EventMode, S::ContinuousTimeMode, S::Terminated, S::Failed];
 
@@ -48,6 +38,7 @@ fn reach(s: S) -> Fmu {
             to_event(&f);
             assert_eq!(f.step(0.0, 0.1).status, fmi3Error);
         }
+        s => unreachable!("{s:?}: not a state of this table"),
     }
     f.clear_logs();
     f

@@ -14,18 +14,9 @@ use common::*;
 use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi3::ffi::*;
-use state_table::{with_donor_state, Row, Table};
+use state_table::{with_donor_state, Row, Table, S};
 use std::ffi::CString;
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum S {
-    Instantiated,
-    InitializationMode,
-    StepMode,
-    Terminated,
-    /// Terminated by an fmi3Error.
-    Failed,
-}
 const STATES: [S; 5] = [S::Instantiated, S::InitializationMode, S::StepMode, S::Terminated, S::Failed];
 
 /// A fresh instance in state `s`, log cleared.
@@ -43,6 +34,7 @@ fn reach(s: S) -> Fmu {
             f.init(0.0);
             assert_eq!(f.step(0.0, -1.0).status, fmi3Error);
         }
+        s => unreachable!("{s:?}: not a state of this table"),
     }
     f.clear_logs();
     f
@@ -111,33 +103,31 @@ fn rows() -> Vec<Row> {
             let mut s: fmi3FMUState = std::ptr::null_mut();
             let st = unsafe { fmi3GetFMUState(f.c, &mut s) };
             if !s.is_null() {
-                Fmu::new(false).free_state(s);
+                f.sibling().free_state(s);
             }
             st
         }),
-        ("fmi3SetFMUState", "xxxxx", fmi3OK, |f| {
-            with_donor_state(Fmu::new(false), |s| (unsafe { fmi3SetFMUState(f.c, s) }, false))
-        }),
+        ("fmi3SetFMUState", "xxxxx", fmi3OK, |f| with_donor_state(f, |s| (unsafe { fmi3SetFMUState(f.c, s) }, false))),
         ("fmi3FreeFMUState", "xxxxx", fmi3OK, |f| {
-            with_donor_state(Fmu::new(false), |mut s| {
+            with_donor_state(f, |mut s| {
                 let st = unsafe { fmi3FreeFMUState(f.c, &mut s) };
                 (st, s.is_null())
             })
         }),
         ("fmi3SerializedFMUStateSize", "xxxxx", fmi3OK, |f| {
-            with_donor_state(Fmu::new(false), |s| {
+            with_donor_state(f, |s| {
                 let mut n = 0;
                 (unsafe { fmi3SerializedFMUStateSize(f.c, s, &mut n) }, false)
             })
         }),
         ("fmi3SerializeFMUState", "xxxxx", fmi3OK, |f| {
-            with_donor_state(Fmu::new(false), |s| {
+            with_donor_state(f, |s| {
                 let mut buf = vec![0u8; 4096];
                 (unsafe { fmi3SerializeFMUState(f.c, s, buf.as_mut_ptr(), buf.len()) }, false)
             })
         }),
         ("fmi3DeserializeFMUState", "xxxxx", fmi3OK, |f| {
-            let donor = Fmu::new(false);
+            let donor = f.sibling();
             let s = donor.get_state();
             let bytes = donor.serialize(s);
             donor.free_state(s);

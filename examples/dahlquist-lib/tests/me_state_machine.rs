@@ -4,24 +4,17 @@
 //! why; the Co-Simulation functions are refused in every state, naming the interface. The
 //! expected table is written from the standard, independently of the layer's masks.
 mod common;
+#[path = "shared/fmi2_rows.rs"]
+mod fmi2_rows;
 #[path = "shared/state_table.rs"]
 mod state_table;
 use common::*;
 use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi2::ffi::*;
-use state_table::{with_donor_state, Row, Table};
+use state_table::{Row, Table, S};
 use std::ffi::CString;
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum S {
-    Instantiated,
-    InitializationMode,
-    EventMode,
-    ContinuousTimeMode,
-    Terminated,
-    Error,
-}
 const STATES: [S; 6] =
     [S::Instantiated, S::InitializationMode, S::EventMode, S::ContinuousTimeMode, S::Terminated, S::Error];
 
@@ -54,6 +47,7 @@ fn reach(s: S) -> Fmu {
             to_event_mode(&f);
             assert_eq!(f.step(0.0, 0.1), fmi2Status::fmi2Error);
         }
+        s => unreachable!("{s:?}: not a state of this table"),
     }
     f.clear_logs();
     f
@@ -64,50 +58,16 @@ fn reach(s: S) -> Fmu {
 /// an allowed call; the call).
 fn rows() -> Vec<Row> {
     use fmi2Status::*;
-    vec![
+    let mut r: Vec<Row> = vec![
         ("fmi2SetDebugLogging", "xxxxxx", fmi2OK, |f| {
             let cat = CString::new("logEvents").unwrap();
             let cats = [cat.as_ptr()];
             unsafe { fmi2SetDebugLogging(f.c, 1, 1, cats.as_ptr()) }
         }),
-        ("fmi2SetupExperiment", "x.....", fmi2OK, |f| f.setup(0.0)),
-        ("fmi2EnterInitializationMode", "x.....", fmi2OK, |f| f.enter()),
-        ("fmi2ExitInitializationMode", ".x....", fmi2OK, |f| f.exit()),
-        ("fmi2Terminate", "..xx..", fmi2OK, |f| unsafe { fmi2Terminate(f.c) }),
-        ("fmi2Reset", "xxxxxx", fmi2OK, |f| unsafe { fmi2Reset(f.c) }),
         ("fmi2GetReal", ".xxxxx", fmi2OK, |f| f.get_real(&[vr::X, vr::DER_X, vr::Z]).err().unwrap_or(fmi2OK)),
         ("fmi2GetInteger", ".xxxxx", fmi2OK, |f| f.get_integer(&[vr::STEPS, vr::EVENTS]).err().unwrap_or(fmi2OK)),
-        ("fmi2GetBoolean", ".xxxxx", fmi2OK, |f| f.get_boolean(&[vr::PANIC_ON_STEP]).err().unwrap_or(fmi2OK)),
-        ("fmi2GetString", ".xxxxx", fmi2OK, |f| f.get_string(&[vr::LABEL]).err().unwrap_or(fmi2OK)),
         // u is a continuous input: settable in Continuous-Time Mode too (note 4 of the table)
         ("fmi2SetReal", "xxxx..", fmi2OK, |f| f.set_real(&[vr::U], &[0.5])),
-        // logEvery is a tunable parameter: not in Continuous-Time Mode
-        ("fmi2SetInteger", "xxx...", fmi2OK, |f| f.set_integer(&[vr::LOG_EVERY], &[2])),
-        ("fmi2SetBoolean", "xxx...", fmi2OK, |f| f.set_boolean(&[vr::PANIC_ON_STEP], &[false])),
-        ("fmi2SetString", "xxx...", fmi2OK, |f| f.set_string(&[], &[])),
-        ("fmi2GetFMUstate", "xxxxxx", fmi2OK, |f| {
-            let mut s: fmi2FMUstate = std::ptr::null_mut();
-            let st = unsafe { fmi2GetFMUstate(f.c, &mut s) };
-            if !s.is_null() {
-                Fmu::new_model_exchange(false).free_state(s);
-            }
-            st
-        }),
-        ("fmi2SetFMUstate", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(Fmu::new_model_exchange(false), |s| (unsafe { fmi2SetFMUstate(f.c, s) }, false))
-        }),
-        ("fmi2FreeFMUstate", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(Fmu::new_model_exchange(false), |mut s| {
-                let st = unsafe { fmi2FreeFMUstate(f.c, &mut s) };
-                (st, s.is_null())
-            })
-        }),
-        ("fmi2SerializedFMUstateSize", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(Fmu::new_model_exchange(false), |s| {
-                let mut n = 0;
-                (unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut n) }, false)
-            })
-        }),
         ("fmi2GetDirectionalDerivative", ".xxxxx", fmi2Error, |f| unsafe {
             let (u, x, dv) = ([vr::DER_X], [vr::X], [1.0]);
             let mut out = [0.0];
@@ -153,10 +113,12 @@ fn rows() -> Vec<Row> {
             let mut out = [0.0];
             fmi2GetRealOutputDerivatives(f.c, [vr::X].as_ptr(), 1, [1].as_ptr(), out.as_mut_ptr())
         }),
-    ]
+    ];
+    r.extend(fmi2_rows::rows());
+    r
 }
 
-fn table() -> Table<S> {
+fn table() -> Table {
     Table {
         rows: rows(),
         states: &STATES,

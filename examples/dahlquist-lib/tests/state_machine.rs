@@ -7,24 +7,17 @@
 //! the layer's masks. Not reachable with this FMU (no asynchronous steps, no
 //! fatal errors): StepInProgress, StepCanceled, Fatal.
 mod common;
+#[path = "shared/fmi2_rows.rs"]
+mod fmi2_rows;
 #[path = "shared/state_table.rs"]
 mod state_table;
 use common::*;
 use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi2::ffi::*;
-use state_table::{with_donor_state, Row, Table};
+use state_table::{with_donor_state, Row, Table, S};
 use std::ffi::CString;
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum S {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-}
 const STATES: [S; 6] =
     [S::Instantiated, S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated, S::Error];
 
@@ -51,6 +44,7 @@ fn reach(s: S) -> Fmu {
             f.init(0.0);
             assert_eq!(f.step(0.0, -1.0), fmi2Status::fmi2Error);
         }
+        s => unreachable!("{s:?}: not a state of this table"),
     }
     f.clear_logs();
     f
@@ -60,58 +54,23 @@ fn reach(s: S) -> Fmu {
 /// StepFailed, Terminated, Error], the status of an allowed call, the call).
 fn rows() -> Vec<Row> {
     use fmi2Status::*;
-    vec![
+    let mut r: Vec<Row> = vec![
         ("fmi2SetDebugLogging", "xxxxxx", fmi2OK, |f| {
             let cat = CString::new("logSolver").unwrap();
             let cats = [cat.as_ptr()];
             unsafe { fmi2SetDebugLogging(f.c, 1, 1, cats.as_ptr()) }
         }),
-        ("fmi2SetupExperiment", "x.....", fmi2OK, |f| f.setup(0.0)),
-        ("fmi2EnterInitializationMode", "x.....", fmi2OK, |f| f.enter()),
-        ("fmi2ExitInitializationMode", ".x....", fmi2OK, |f| f.exit()),
-        ("fmi2Terminate", "..xx..", fmi2OK, |f| unsafe { fmi2Terminate(f.c) }),
-        ("fmi2Reset", "xxxxxx", fmi2OK, |f| unsafe { fmi2Reset(f.c) }),
         ("fmi2GetReal", ".xxxxx", fmi2OK, |f| f.get_real(&[vr::X]).err().unwrap_or(fmi2OK)),
         ("fmi2GetInteger", ".xxxxx", fmi2OK, |f| f.get_integer(&[vr::STEPS]).err().unwrap_or(fmi2OK)),
-        ("fmi2GetBoolean", ".xxxxx", fmi2OK, |f| f.get_boolean(&[vr::PANIC_ON_STEP]).err().unwrap_or(fmi2OK)),
-        ("fmi2GetString", ".xxxxx", fmi2OK, |f| f.get_string(&[vr::LABEL]).err().unwrap_or(fmi2OK)),
         ("fmi2SetReal", "xxx...", fmi2OK, |f| f.set_real(&[vr::U], &[0.5])),
-        ("fmi2SetInteger", "xxx...", fmi2OK, |f| f.set_integer(&[vr::LOG_EVERY], &[2])),
-        ("fmi2SetBoolean", "xxx...", fmi2OK, |f| f.set_boolean(&[vr::PANIC_ON_STEP], &[false])),
-        // per-variable permissions are tested apart; nvr = 0 isolates the state rule
-        ("fmi2SetString", "xxx...", fmi2OK, |f| f.set_string(&[], &[])),
-        ("fmi2GetFMUstate", "xxxxxx", fmi2OK, |f| {
-            let mut s: fmi2FMUstate = std::ptr::null_mut();
-            let st = unsafe { fmi2GetFMUstate(f.c, &mut s) };
-            if !s.is_null() {
-                let donor = Fmu::new(false);
-                donor.free_state(s);
-            }
-            st
-        }),
-        ("fmi2SetFMUstate", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(Fmu::new(false), |s| (unsafe { fmi2SetFMUstate(f.c, s) }, false))
-        }),
-        ("fmi2FreeFMUstate", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(Fmu::new(false), |mut s| {
-                let st = unsafe { fmi2FreeFMUstate(f.c, &mut s) };
-                (st, s.is_null())
-            })
-        }),
-        ("fmi2SerializedFMUstateSize", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(Fmu::new(false), |s| {
-                let mut n = 0;
-                (unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut n) }, false)
-            })
-        }),
         ("fmi2SerializeFMUstate", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(Fmu::new(false), |s| {
+            with_donor_state(f, |s| {
                 let mut buf = vec![0u8; 4096];
                 (unsafe { fmi2SerializeFMUstate(f.c, s, buf.as_mut_ptr() as *mut fmi2Byte, buf.len()) }, false)
             })
         }),
         ("fmi2DeSerializeFMUstate", "xxxxxx", fmi2OK, |f| {
-            let donor = Fmu::new(false);
+            let donor = f.sibling();
             let s = donor.get_state();
             let bytes = donor.serialize(s);
             donor.free_state(s);
@@ -152,11 +111,13 @@ fn rows() -> Vec<Row> {
             let mut v = std::ptr::null();
             fmi2GetStringStatus(f.c, fmi2StatusKind::fmi2PendingStatus as i32, &mut v)
         }),
-    ]
+    ];
+    r.extend(fmi2_rows::rows());
+    r
 }
 
 /// The table (no row is marked '!': a Co-Simulation instance has every function of the table).
-fn table() -> Table<S> {
+fn table() -> Table {
     Table { rows: rows(), states: &STATES, reach, other_interface: |f| unreachable!("{f} is marked '!'") }
 }
 

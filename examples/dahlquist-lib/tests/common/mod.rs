@@ -26,6 +26,8 @@ pub struct Fmu {
     pub c: fmi2Component,
     pub env: Box<Env>,
     pub functions: Box<fmi2CallbackFunctions>,
+    /// The fmuType it was instantiated with.
+    pub ty: i32,
 }
 
 unsafe impl Send for Fmu {}
@@ -51,8 +53,13 @@ impl Fmu {
         if c.is_null() {
             Err(env.logs())
         } else {
-            Ok(Fmu { c, env, functions })
+            Ok(Fmu { c, env, functions, ty })
         }
+    }
+
+    /// Another instance of the same fmuType (loggingOn = false).
+    pub fn sibling(&self) -> Fmu {
+        Self::try_new("inst", self.ty, &guid(), false).expect("instantiate")
     }
 
     /// fmi2FreeInstance now; returns the log.

@@ -23,6 +23,8 @@ pub fn token() -> CString {
 pub struct Fmu {
     pub c: fmi3Instance,
     pub env: Box<Env>,
+    /// Whether it is a Model Exchange instance (else Co-Simulation).
+    pub model_exchange: bool,
 }
 
 unsafe impl Send for Fmu {}
@@ -73,7 +75,7 @@ impl Fmu {
             )
         };
         assert!(!c.is_null(), "{:#?}", env.logs());
-        Fmu { c, env }
+        Fmu { c, env, model_exchange: true }
     }
 
     pub fn try_new(a: Args) -> Result<Fmu, Vec<Rec>> {
@@ -100,7 +102,16 @@ impl Fmu {
         if c.is_null() {
             Err(env.logs())
         } else {
-            Ok(Fmu { c, env })
+            Ok(Fmu { c, env, model_exchange: false })
+        }
+    }
+
+    /// Another instance of the same interface (loggingOn = false).
+    pub fn sibling(&self) -> Fmu {
+        if self.model_exchange {
+            Fmu::new_model_exchange(false)
+        } else {
+            Fmu::new(false)
         }
     }
 

@@ -5,7 +5,28 @@
 #![allow(dead_code)]
 use crate::common::{Fmu, State, Status};
 use fmi2::testing::Message;
-use std::fmt::Debug;
+
+/// The states the tables visit (each table lists its own), in the standards' names.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum S {
+    Instantiated,
+    InitializationMode,
+    /// Model Exchange.
+    EventMode,
+    /// Model Exchange.
+    ContinuousTimeMode,
+    /// FMI 2.0 Co-Simulation.
+    StepComplete,
+    /// FMI 2.0 Co-Simulation.
+    StepFailed,
+    /// FMI 3.0 Co-Simulation.
+    StepMode,
+    Terminated,
+    /// FMI 2.0: entered by an fmi2Error.
+    Error,
+    /// FMI 3.0: Terminated, entered by an fmi3Error (2.3.1).
+    Failed,
+}
 
 /// One row: the function; its mark in each state ('x' allowed, '.' refused for the state, '!'
 /// refused in every state as a function of the other interface); the status of an allowed
@@ -14,7 +35,7 @@ pub type Row = (&'static str, &'static str, Status, fn(&Fmu) -> Status);
 
 /// One cell as run: the row's function, the state, its mark, the row's status of an allowed
 /// call, the instance after the call and the call's status.
-pub struct Cell<'a, S> {
+pub struct Cell<'a> {
     pub function: &'static str,
     pub state: S,
     pub mark: u8,
@@ -23,7 +44,7 @@ pub struct Cell<'a, S> {
     pub status: Status,
 }
 
-impl<S: Debug> Cell<'_, S> {
+impl Cell<'_> {
     /// The log line of a call refused for its state: the function and the state as the layer
     /// names it (FMI 3.0's `Failed`, Terminated by an fmi3Error (2.3.1), is `Terminated`).
     pub fn refusal(&self) -> String {
@@ -34,7 +55,7 @@ impl<S: Debug> Cell<'_, S> {
 }
 
 /// A state table: its rows over its states.
-pub struct Table<S: 'static> {
+pub struct Table {
     pub rows: Vec<Row>,
     pub states: &'static [S],
     /// A fresh instance in a state, log cleared.
@@ -43,11 +64,11 @@ pub struct Table<S: 'static> {
     pub other_interface: fn(&str) -> String,
 }
 
-impl<S: Copy + Debug> Table<S> {
+impl Table {
     /// Runs every cell: an allowed call is not refused for its state and returns the row's
     /// status; a refused one returns the error status and logs the refusal; then `more(cell)`,
     /// the table's own checks. The number of cells run.
-    pub fn run(&self, mut more: impl FnMut(&Cell<S>)) -> usize {
+    pub fn run(&self, mut more: impl FnMut(&Cell)) -> usize {
         let mut cells = 0;
         for &(function, allowed, ok, call) in &self.rows {
             for (i, &state) in self.states.iter().enumerate() {
@@ -82,9 +103,10 @@ impl<S: Copy + Debug> Table<S> {
     }
 }
 
-/// The status `body` returns for a snapshot of another instance of the same FMU (`donor`),
-/// which frees it unless `body` says it did.
-pub fn with_donor_state(donor: Fmu, body: impl FnOnce(State) -> (Status, bool)) -> Status {
+/// The status `body` returns for a snapshot of another instance of the same interface as `f`
+/// (the donor), which frees it unless `body` says it did.
+pub fn with_donor_state(f: &Fmu, body: impl FnOnce(State) -> (Status, bool)) -> Status {
+    let donor = f.sibling();
     let s = donor.get_state();
     let (status, freed) = body(s);
     if !freed {
