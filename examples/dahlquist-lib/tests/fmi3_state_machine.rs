@@ -14,7 +14,10 @@ use common::*;
 use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi3::ffi::*;
-use state_table::{with_donor_state, Row, Table, S};
+use state_table::{
+    deserialize_donor_bytes, free_donor_state, serialize_donor_state, set_donor_state, size_donor_state, take_state,
+    Row, Table, S,
+};
 use std::ffi::CString;
 
 const STATES: [S; 5] = [S::Instantiated, S::InitializationMode, S::StepMode, S::Terminated, S::Failed];
@@ -99,44 +102,12 @@ fn rows() -> Vec<Row> {
             let p = std::ptr::null_mut();
             fmi3GetVariableDependencies(f.c, vr::X, p, std::ptr::null_mut(), p, std::ptr::null_mut(), 0)
         }),
-        ("fmi3GetFMUState", "xxxxx", fmi3OK, |f| {
-            let mut s: fmi3FMUState = std::ptr::null_mut();
-            let st = unsafe { fmi3GetFMUState(f.c, &mut s) };
-            if !s.is_null() {
-                f.sibling().free_state(s);
-            }
-            st
-        }),
-        ("fmi3SetFMUState", "xxxxx", fmi3OK, |f| with_donor_state(f, |s| (unsafe { fmi3SetFMUState(f.c, s) }, false))),
-        ("fmi3FreeFMUState", "xxxxx", fmi3OK, |f| {
-            with_donor_state(f, |mut s| {
-                let st = unsafe { fmi3FreeFMUState(f.c, &mut s) };
-                (st, s.is_null())
-            })
-        }),
-        ("fmi3SerializedFMUStateSize", "xxxxx", fmi3OK, |f| {
-            with_donor_state(f, |s| {
-                let mut n = 0;
-                (unsafe { fmi3SerializedFMUStateSize(f.c, s, &mut n) }, false)
-            })
-        }),
-        ("fmi3SerializeFMUState", "xxxxx", fmi3OK, |f| {
-            with_donor_state(f, |s| {
-                let mut buf = vec![0u8; 4096];
-                (unsafe { fmi3SerializeFMUState(f.c, s, buf.as_mut_ptr(), buf.len()) }, false)
-            })
-        }),
-        ("fmi3DeserializeFMUState", "xxxxx", fmi3OK, |f| {
-            let donor = f.sibling();
-            let s = donor.get_state();
-            let bytes = donor.serialize(s);
-            donor.free_state(s);
-            let (st, s2) = f.deserialize(&bytes);
-            if !s2.is_null() {
-                donor.free_state(s2);
-            }
-            st
-        }),
+        ("fmi3GetFMUState", "xxxxx", fmi3OK, |f| take_state(f, fmi3GetFMUState)),
+        ("fmi3SetFMUState", "xxxxx", fmi3OK, |f| set_donor_state(f, fmi3SetFMUState)),
+        ("fmi3FreeFMUState", "xxxxx", fmi3OK, |f| free_donor_state(f, fmi3FreeFMUState)),
+        ("fmi3SerializedFMUStateSize", "xxxxx", fmi3OK, |f| size_donor_state(f, fmi3SerializedFMUStateSize)),
+        ("fmi3SerializeFMUState", "xxxxx", fmi3OK, |f| serialize_donor_state(f, fmi3SerializeFMUState)),
+        ("fmi3DeserializeFMUState", "xxxxx", fmi3OK, deserialize_donor_bytes),
         ("fmi3GetDirectionalDerivative", ".xxxx", fmi3Error, |f| unsafe {
             let mut out = [0.0];
             fmi3GetDirectionalDerivative(

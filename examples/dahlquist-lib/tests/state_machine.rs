@@ -15,7 +15,7 @@ use common::*;
 use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi2::ffi::*;
-use state_table::{with_donor_state, Row, Table, S};
+use state_table::{deserialize_donor_bytes, serialize_donor_state, Row, Table, S};
 use std::ffi::CString;
 
 const STATES: [S; 6] =
@@ -63,23 +63,8 @@ fn rows() -> Vec<Row> {
         ("fmi2GetReal", ".xxxxx", fmi2OK, |f| f.get_real(&[vr::X]).err().unwrap_or(fmi2OK)),
         ("fmi2GetInteger", ".xxxxx", fmi2OK, |f| f.get_integer(&[vr::STEPS]).err().unwrap_or(fmi2OK)),
         ("fmi2SetReal", "xxx...", fmi2OK, |f| f.set_real(&[vr::U], &[0.5])),
-        ("fmi2SerializeFMUstate", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(f, |s| {
-                let mut buf = vec![0u8; 4096];
-                (unsafe { fmi2SerializeFMUstate(f.c, s, buf.as_mut_ptr() as *mut fmi2Byte, buf.len()) }, false)
-            })
-        }),
-        ("fmi2DeSerializeFMUstate", "xxxxxx", fmi2OK, |f| {
-            let donor = f.sibling();
-            let s = donor.get_state();
-            let bytes = donor.serialize(s);
-            donor.free_state(s);
-            let (st, s2) = f.deserialize(&bytes);
-            if !s2.is_null() {
-                donor.free_state(s2);
-            }
-            st
-        }),
+        ("fmi2SerializeFMUstate", "xxxxxx", fmi2OK, |f| serialize_donor_state(f, fmi2SerializeFMUstate)),
+        ("fmi2DeSerializeFMUstate", "xxxxxx", fmi2OK, deserialize_donor_bytes),
         ("fmi2GetDirectionalDerivative", ".xxxxx", fmi2Error, |f| unsafe {
             let (u, x, dv) = ([vr::X], [vr::U], [1.0]);
             let mut out = [0.0];

@@ -11,9 +11,9 @@ use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;
 
 // the layer's own test recorder (module doc of fmi2::testing: the same ABI shim)
-/// This version's status and FMU-state types (for tests/shared).
+/// This version's status, FMU-state and byte types (for tests/shared).
 #[allow(unused_imports)]
-pub use fmi2::ffi::{fmi2FMUstate as State, fmi2Status as Status};
+pub use fmi2::ffi::{fmi2Byte as Byte, fmi2FMUstate as State, fmi2Status as Status};
 pub use fmi2::testing::{recording_logger as logger, Env, Record as Rec};
 
 pub fn guid() -> CString {

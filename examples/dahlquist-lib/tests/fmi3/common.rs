@@ -6,9 +6,9 @@ use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi2::testing::{checked, new_state, texts};
 use fmi3::ffi::*;
-/// This version's status and FMU-state types (for tests/shared).
+/// This version's status, FMU-state and byte types (for tests/shared).
 #[allow(unused_imports)]
-pub use fmi3::ffi::{fmi3FMUState as State, fmi3Status as Status};
+pub use fmi3::ffi::{fmi3Byte as Byte, fmi3FMUState as State, fmi3Status as Status};
 pub use fmi3::testing::{recorder, Env, Record as Rec, Step};
 use std::ffi::{c_void, CStr, CString};
 use std::os::raw::c_char;

@@ -2,7 +2,7 @@
 //! alike, over the columns [Instantiated, InitializationMode, the two running states (EventMode
 //! and ContinuousTimeMode; StepComplete and StepFailed), Terminated, Error]: both tables
 //! (tests/state_machine.rs, tests/me_state_machine.rs) take them.
-use crate::state_table::{with_donor_state, Row};
+use crate::state_table::{free_donor_state, set_donor_state, size_donor_state, take_state, Row};
 use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi2::ffi::*;
@@ -22,26 +22,9 @@ pub fn rows() -> Vec<Row> {
         ("fmi2SetBoolean", "xxx...", fmi2OK, |f| f.set_boolean(&[vr::PANIC_ON_STEP], &[false])),
         // per-variable permissions are tested apart; nvr = 0 isolates the state rule
         ("fmi2SetString", "xxx...", fmi2OK, |f| f.set_string(&[], &[])),
-        ("fmi2GetFMUstate", "xxxxxx", fmi2OK, |f| {
-            let mut s: fmi2FMUstate = std::ptr::null_mut();
-            let st = unsafe { fmi2GetFMUstate(f.c, &mut s) };
-            if !s.is_null() {
-                f.sibling().free_state(s);
-            }
-            st
-        }),
-        ("fmi2SetFMUstate", "xxxxxx", fmi2OK, |f| with_donor_state(f, |s| (unsafe { fmi2SetFMUstate(f.c, s) }, false))),
-        ("fmi2FreeFMUstate", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(f, |mut s| {
-                let st = unsafe { fmi2FreeFMUstate(f.c, &mut s) };
-                (st, s.is_null())
-            })
-        }),
-        ("fmi2SerializedFMUstateSize", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(f, |s| {
-                let mut n = 0;
-                (unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut n) }, false)
-            })
-        }),
+        ("fmi2GetFMUstate", "xxxxxx", fmi2OK, |f| take_state(f, fmi2GetFMUstate)),
+        ("fmi2SetFMUstate", "xxxxxx", fmi2OK, |f| set_donor_state(f, fmi2SetFMUstate)),
+        ("fmi2FreeFMUstate", "xxxxxx", fmi2OK, |f| free_donor_state(f, fmi2FreeFMUstate)),
+        ("fmi2SerializedFMUstateSize", "xxxxxx", fmi2OK, |f| size_donor_state(f, fmi2SerializedFMUstateSize)),
     ]
 }

@@ -3,8 +3,9 @@
 //! table of rows, every cell run on a fresh instance in its state with the checks every table
 //! makes, and the FMU-state donor of the FMU-state rows.
 #![allow(dead_code)]
-use crate::common::{Fmu, State, Status};
+use crate::common::{Byte, Fmu, State, Status};
 use fmi2::testing::Message;
+use std::ffi::c_void;
 
 /// The states the tables visit (each table lists its own), in the standards' names.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -103,9 +104,12 @@ impl Table {
     }
 }
 
+/// An exported fmi2/fmi3 FMU-state function taking a pointer to a state (Get, Free).
+pub type StateOut = unsafe extern "C" fn(*mut c_void, *mut State) -> Status;
+
 /// The status `body` returns for a snapshot of another instance of the same interface as `f`
 /// (the donor), which frees it unless `body` says it did.
-pub fn with_donor_state(f: &Fmu, body: impl FnOnce(State) -> (Status, bool)) -> Status {
+fn with_donor_state(f: &Fmu, body: impl FnOnce(State) -> (Status, bool)) -> Status {
     let donor = f.sibling();
     let s = donor.get_state();
     let (status, freed) = body(s);
@@ -113,4 +117,61 @@ pub fn with_donor_state(f: &Fmu, body: impl FnOnce(State) -> (Status, bool)) -> 
         donor.free_state(s);
     }
     status
+}
+
+/// The FMU-state rows' calls. `get` (fmi2GetFMUstate / fmi3GetFMUState) into a new snapshot,
+/// which a sibling frees.
+pub fn take_state(f: &Fmu, get: StateOut) -> Status {
+    let mut s: State = std::ptr::null_mut();
+    let st = unsafe { get(f.c, &mut s) };
+    if !s.is_null() {
+        f.sibling().free_state(s);
+    }
+    st
+}
+
+/// `set` (fmi2SetFMUstate / fmi3SetFMUState) to a donor's snapshot.
+pub fn set_donor_state(f: &Fmu, set: unsafe extern "C" fn(*mut c_void, State) -> Status) -> Status {
+    with_donor_state(f, |s| (unsafe { set(f.c, s) }, false))
+}
+
+/// `free` (fmi2FreeFMUstate / fmi3FreeFMUState) of a donor's snapshot.
+pub fn free_donor_state(f: &Fmu, free: StateOut) -> Status {
+    with_donor_state(f, |mut s| {
+        let st = unsafe { free(f.c, &mut s) };
+        (st, s.is_null())
+    })
+}
+
+/// `size` (fmi2SerializedFMUstateSize / fmi3SerializedFMUStateSize) of a donor's snapshot.
+pub fn size_donor_state(f: &Fmu, size: unsafe extern "C" fn(*mut c_void, State, *mut usize) -> Status) -> Status {
+    with_donor_state(f, |s| {
+        let mut n = 0;
+        (unsafe { size(f.c, s, &mut n) }, false)
+    })
+}
+
+/// `serialize` (fmi2SerializeFMUstate / fmi3SerializeFMUState) of a donor's snapshot into 4 KiB.
+pub fn serialize_donor_state(
+    f: &Fmu,
+    serialize: unsafe extern "C" fn(*mut c_void, State, *mut Byte, usize) -> Status,
+) -> Status {
+    with_donor_state(f, |s| {
+        let mut buf = vec![0u8; 4096];
+        (unsafe { serialize(f.c, s, buf.as_mut_ptr() as *mut Byte, buf.len()) }, false)
+    })
+}
+
+/// The harness's deserialize (fmi2DeSerializeFMUstate / fmi3DeserializeFMUState) of a donor's
+/// serialized snapshot.
+pub fn deserialize_donor_bytes(f: &Fmu) -> Status {
+    let donor = f.sibling();
+    let s = donor.get_state();
+    let bytes = donor.serialize(s);
+    donor.free_state(s);
+    let (st, s2) = f.deserialize(&bytes);
+    if !s2.is_null() {
+        donor.free_state(s2);
+    }
+    st
 }
