@@ -74,83 +74,91 @@ fn null_instance_is_refused_without_a_crash() {
     assert_eq!(unsafe { fmi3Reset(junk.as_mut_ptr() as *mut _) }, fmi3Error);
 }
 
+/// A refusal case: whether the instance is initialized first, the call, the log line it gives.
+type Refusal = (bool, fn(&Fmu) -> Status, &'static str);
+
+/// Each case on a fresh instance (loggingOn = true): fmi3Error and an error log line.
+fn each_refused(cases: &[Refusal]) {
+    for &(init, call, text) in cases {
+        let f = Fmu::new(true);
+        if init {
+            f.init(0.0);
+        }
+        f.assert_refused(call(&f), text);
+    }
+}
+
 #[test]
 fn null_arrays_and_wrong_sizes_are_refused() {
-    let f = Fmu::new(true);
-    f.init(0.0);
-    let mut out = [0.0; 4];
-    f.assert_refused(
-        unsafe { fmi3GetFloat64(f.c, std::ptr::null(), 1, out.as_mut_ptr(), 1) },
-        "argument valueReferences is NULL",
-    );
-    let f = Fmu::new(true);
-    f.init(0.0);
-    f.assert_refused(
-        unsafe { fmi3GetFloat64(f.c, [vr::X].as_ptr(), 1, std::ptr::null_mut(), 1) },
-        "argument values is NULL",
-    );
-    let f = Fmu::new(true);
-    f.init(0.0);
-    f.assert_refused(
-        unsafe { fmi3GetFloat64(f.c, [vr::X].as_ptr(), 1, out.as_mut_ptr(), 2) },
-        "nValues = 2, but the 1 value reference(s) cover 1 value(s)",
-    );
-    let f = Fmu::new(true);
-    f.assert_refused(
-        unsafe { fmi3SetFloat64(f.c, [vr::U, vr::K].as_ptr(), 2, [1.0].as_ptr(), 1) },
-        "nValues = 1, but the 2 value reference(s) cover 2 value(s)",
-    );
-    let f = Fmu::new(true);
-    f.init(0.0);
-    let mut e = false;
-    let mut t = 0.0;
-    f.assert_refused(
-        unsafe { fmi3DoStep(f.c, 0.0, 0.1, false, &mut e, std::ptr::null_mut(), &mut e.clone(), &mut t) },
-        "argument terminateSimulation is NULL",
-    );
-    let f = Fmu::new(true);
-    f.assert_refused(
-        unsafe { fmi3SetDebugLogging(f.c, true, 1, [std::ptr::null()].as_ptr()) },
-        "categories[0] is NULL",
-    );
-    let f = Fmu::new(true);
-    f.assert_refused(
-        unsafe { fmi3SetDebugLogging(f.c, true, 1, [c"logNope".as_ptr()].as_ptr()) },
-        "unknown log category \"logNope\"",
-    );
+    each_refused(&[
+        (
+            true,
+            |f| unsafe { fmi3GetFloat64(f.c, std::ptr::null(), 1, [0.0; 4].as_mut_ptr(), 1) },
+            "argument valueReferences is NULL",
+        ),
+        (
+            true,
+            |f| unsafe { fmi3GetFloat64(f.c, [vr::X].as_ptr(), 1, std::ptr::null_mut(), 1) },
+            "argument values is NULL",
+        ),
+        (
+            true,
+            |f| unsafe { fmi3GetFloat64(f.c, [vr::X].as_ptr(), 1, [0.0; 4].as_mut_ptr(), 2) },
+            "nValues = 2, but the 1 value reference(s) cover 1 value(s)",
+        ),
+        (
+            false,
+            |f| unsafe { fmi3SetFloat64(f.c, [vr::U, vr::K].as_ptr(), 2, [1.0].as_ptr(), 1) },
+            "nValues = 1, but the 2 value reference(s) cover 2 value(s)",
+        ),
+        (
+            true,
+            |f| {
+                let (mut e, mut t) = (false, 0.0);
+                unsafe { fmi3DoStep(f.c, 0.0, 0.1, false, &mut e, std::ptr::null_mut(), &mut e.clone(), &mut t) }
+            },
+            "argument terminateSimulation is NULL",
+        ),
+        (false, |f| unsafe { fmi3SetDebugLogging(f.c, true, 1, [std::ptr::null()].as_ptr()) }, "categories[0] is NULL"),
+        (
+            false,
+            |f| unsafe { fmi3SetDebugLogging(f.c, true, 1, [c"logNope".as_ptr()].as_ptr()) },
+            "unknown log category \"logNope\"",
+        ),
+    ]);
 }
 
 #[test]
 fn value_references_and_types_are_checked() {
-    let f = Fmu::new(true);
-    f.assert_refused(f.get_float64(&[999]).unwrap_err(), "invalid value reference 999");
-    let f = Fmu::new(true);
-    f.assert_refused(
-        f.get_float64(&[vr::STEPS]).unwrap_err(),
-        "is \"steps\" of type Int32, not accessed with fmi3GetFloat64",
-    );
-    let f = Fmu::new(true);
-    f.assert_refused(f.set_int32(&[vr::K], &[1]), "is \"k\" of type Float64, not accessed with fmi3SetInt32");
-    let f = Fmu::new(true);
-    f.assert_refused(
-        unsafe { fmi3GetInt64(f.c, [vr::STEPS].as_ptr(), 1, [0i64].as_mut_ptr(), 1) },
-        "not accessed with fmi3GetInt64",
-    );
-    let f = Fmu::new(true);
-    f.assert_refused(
-        unsafe { fmi3GetFloat32(f.c, [vr::X].as_ptr(), 1, [0f32].as_mut_ptr(), 1) },
-        "is \"x\" of type Float64; the FMU has no Float32 variables",
-    );
-    let f = Fmu::new(true);
-    f.assert_refused(
-        unsafe { fmi3SetUInt8(f.c, [vr::STEPS].as_ptr(), 1, [0u8].as_ptr(), 1) },
-        "the FMU has no UInt8 variables",
-    );
-    let f = Fmu::new(true);
-    f.assert_refused(
-        unsafe { fmi3GetClock(f.c, [vr::X].as_ptr(), 1, [0u8].as_mut_ptr()) },
-        "the FMU has no Clock variables",
-    );
+    each_refused(&[
+        (false, |f| f.get_float64(&[999]).unwrap_err(), "invalid value reference 999"),
+        (
+            false,
+            |f| f.get_float64(&[vr::STEPS]).unwrap_err(),
+            "is \"steps\" of type Int32, not accessed with fmi3GetFloat64",
+        ),
+        (false, |f| f.set_int32(&[vr::K], &[1]), "is \"k\" of type Float64, not accessed with fmi3SetInt32"),
+        (
+            false,
+            |f| unsafe { fmi3GetInt64(f.c, [vr::STEPS].as_ptr(), 1, [0i64].as_mut_ptr(), 1) },
+            "not accessed with fmi3GetInt64",
+        ),
+        (
+            false,
+            |f| unsafe { fmi3GetFloat32(f.c, [vr::X].as_ptr(), 1, [0f32].as_mut_ptr(), 1) },
+            "is \"x\" of type Float64; the FMU has no Float32 variables",
+        ),
+        (
+            false,
+            |f| unsafe { fmi3SetUInt8(f.c, [vr::STEPS].as_ptr(), 1, [0u8].as_ptr(), 1) },
+            "the FMU has no UInt8 variables",
+        ),
+        (
+            false,
+            |f| unsafe { fmi3GetClock(f.c, [vr::X].as_ptr(), 1, [0u8].as_mut_ptr()) },
+            "the FMU has no Clock variables",
+        ),
+    ]);
 }
 
 #[test]
@@ -274,9 +282,7 @@ fn a_panic_is_contained_and_reset_recovers() {
     assert_eq!(f.set_boolean(&[vr::PANIC_ON_STEP], &[true]), fmi3OK);
     f.assert_refused(f.step(0.0, 0.1).status, "internal error (panic: panicOnStep is set");
     f.assert_refused(f.step(0.0, 0.1).status, "not allowed in state Terminated");
-    assert_eq!(f.reset(), fmi3OK);
-    f.init(0.0);
-    assert_eq!(f.step(0.0, 0.1).status, fmi3OK);
+    assert_reset_recovers(&f);
 }
 
 #[test]

@@ -263,9 +263,7 @@ fn exit_initialization_goes_to_step_mode_without_enter_step_mode() {
         unsafe { fmi3EnterStepMode(f.c) },
         "fmi3EnterStepMode: not allowed in state StepMode (allowed in: EventMode)",
     );
-    assert_eq!(f.reset(), fmi3OK);
-    f.init(0.0);
-    assert_eq!(f.step(0.0, 0.1).status, fmi3OK);
+    assert_reset_recovers(&f);
 }
 
 #[test]
@@ -277,9 +275,7 @@ fn an_error_moves_the_instance_to_terminated_and_reset_recovers() {
     assert!(f.logged("entered by an earlier fmi3Error"), "{:#?}", f.logs());
     // reads stay allowed (for debugging)
     assert!(f.get_float64(&[vr::X]).is_ok());
-    assert_eq!(f.reset(), fmi3OK);
-    f.init(0.0);
-    assert_eq!(f.step(0.0, 0.1).status, fmi3OK);
+    assert_reset_recovers(&f);
 }
 
 #[test]

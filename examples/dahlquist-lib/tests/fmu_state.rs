@@ -26,6 +26,14 @@ fn started() -> Fmu {
     f
 }
 
+/// A started instance (at t = 1), its snapshot there and the snapshot's serialized bytes.
+fn snapshot_at_one() -> (Fmu, fmi2FMUstate, Vec<u8>) {
+    let f = started();
+    let s = f.get_state();
+    let bytes = f.serialize(s);
+    (f, s, bytes)
+}
+
 #[test]
 fn get_set_continues_bit_identically() {
     let f = started();
@@ -43,9 +51,7 @@ fn get_set_continues_bit_identically() {
 
 #[test]
 fn serialize_deserialize_continues_bit_identically_in_another_instance() {
-    let f = started();
-    let s = f.get_state();
-    let bytes = f.serialize(s);
+    let (f, s, bytes) = snapshot_at_one();
     let reference = run(&f, 1.0, 0.125, 8);
 
     let g = Fmu::new(false);
@@ -75,9 +81,7 @@ fn get_state_updates_an_existing_state_in_place() {
 
 #[test]
 fn deserialize_reuses_a_given_state() {
-    let f = started();
-    let s = f.get_state();
-    let bytes = f.serialize(s);
+    let (f, s, bytes) = snapshot_at_one();
     let later = run(&f, 1.0, 0.125, 4);
     let mut other = f.get_state(); // a different snapshot object, taken later
     let before = other;
@@ -134,9 +138,7 @@ fn refused_bytes(bytes: &[u8], text: &str) {
 
 #[test]
 fn corrupt_truncated_and_foreign_buffers_are_refused() {
-    let f = started();
-    let s = f.get_state();
-    let good = f.serialize(s);
+    let (f, s, good) = snapshot_at_one();
     f.free_state(s);
     assert!(good.len() > 36);
 

@@ -215,6 +215,14 @@ impl Drop for Fmu {
     }
 }
 
+/// fmi3Reset brings the instance back: it initializes at 0 and steps again.
+#[track_caller]
+pub fn assert_reset_recovers(f: &Fmu) {
+    assert_eq!(f.reset(), fmi3OK);
+    f.init(0.0);
+    assert_eq!(f.step(0.0, 0.1).status, fmi3OK);
+}
+
 /// k = -1000: x e^{1000 h} overflows in a step of h = 1, which dahlquist discards.
 pub fn unstable(fmu: &Fmu) {
     assert_eq!(fmu.set_float64(&[vr::K], &[-1000.0]), fmi3OK);
