@@ -228,8 +228,7 @@ fn do_step_checks_its_arguments_and_the_stop_time() {
 #[test]
 fn a_discarded_step_leaves_the_instance_as_before_and_a_shorter_one_goes_on() {
     let f = Fmu::new(true);
-    unstable(&f);
-    f.init(0.0);
+    start_unstable(&f);
     let x0 = f.x();
     let s = f.step(0.0, 1.0);
     assert_eq!(

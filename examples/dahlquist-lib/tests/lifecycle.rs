@@ -209,8 +209,7 @@ fn initialization_mode_reads_calculated_values_and_strings() {
 #[test]
 fn a_discarded_step_answers_the_status_queries() {
     let f = Fmu::new(false);
-    unstable(&f);
-    f.init(0.0);
+    start_unstable(&f);
     assert_eq!(f.step(0.0, 0.1), fmi2Status::fmi2OK); // e^{100}: still finite
     assert_eq!(f.step(0.1, 1.0), fmi2Status::fmi2Discard);
     assert!(f.logs().iter().any(|r| r.status == fmi2Status::fmi2Discard
@@ -231,8 +230,7 @@ fn a_discarded_step_answers_the_status_queries() {
 #[test]
 fn a_discarded_step_can_be_retried_from_a_saved_state() {
     let f = Fmu::new(false);
-    unstable(&f);
-    f.init(0.0);
+    start_unstable(&f);
     let s = f.get_state();
     assert_eq!(f.step(0.0, 1.0), fmi2Status::fmi2Discard);
     assert_eq!(unsafe { fmi2SetFMUstate(f.c, s) }, fmi2Status::fmi2OK);

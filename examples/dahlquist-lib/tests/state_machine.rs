@@ -32,8 +32,7 @@ fn reach(s: S) -> Fmu {
         }
         S::StepComplete => f.init(0.0),
         S::StepFailed => {
-            unstable(&f);
-            f.init(0.0);
+            start_unstable(&f);
             assert_eq!(f.step(0.0, 1.0), fmi2Status::fmi2Discard);
         }
         S::Terminated => {

@@ -124,12 +124,43 @@ impl<R: Clone + Message + std::fmt::Debug> Recorder<R> {
     }
 }
 
+/// A call made wrongly on purpose: the function the log must name, the call, what the log line
+/// must say.
+pub type Misuse<'a, S> = (&'a str, Box<dyn Fn() -> S + 'a>, &'a str);
+
+impl<R: Clone + Message + std::fmt::Debug> Recorder<R> {
+    /// Runs each case on a cleared log: the call returns the error status and an error log line
+    /// starts with the case's function and contains its text; then `after(function, text, log)`.
+    #[track_caller]
+    pub fn assert_each_refused<S: Status + std::fmt::Debug>(
+        &self,
+        cases: Vec<Misuse<S>>,
+        mut after: impl FnMut(&str, &str, &[R]),
+    ) {
+        for (function, call, why) in cases {
+            self.clear();
+            assert_eq!(call(), S::ERROR, "{function}");
+            let logs = self.logs();
+            assert!(
+                logs.iter().any(|r| r.is_error() && r.message().starts_with(function) && r.message().contains(why)),
+                "{function}: {logs:#?}"
+            );
+            after(function, why, &logs);
+        }
+    }
+}
+
 /// The log accessors of a test driver whose field `env` is a [`Recorder`] of `$record`: both
 /// layers' drivers (and the test FMU's own harnesses) share them.
 #[doc(hidden)]
 #[macro_export]
 macro_rules! recorded_log_methods {
     ($record:ty) => {
+        /// The recorder of the log calls.
+        pub fn recorder(&self) -> &$crate::testing::Recorder<$record> {
+            &self.env
+        }
+
         /// Every log call so far.
         pub fn logs(&self) -> Vec<$record> {
             self.env.logs()

@@ -5,7 +5,7 @@
 //! discard (`Discard`: fmi2Terminated = false; `Terminate`: true) with what the state
 //! machine allows after each.
 use fmi2::ffi::fmi2Status::*;
-use fmi2::testing::Driver;
+use fmi2::testing::{Driver, Misuse};
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
 use model_description::{Builder, ModelDescription, Variability};
 use std::sync::OnceLock;
@@ -362,8 +362,7 @@ fn fmu_state_pointer_confusions_are_refused_with_the_mistake_named() {
     let mut size = 0usize;
     let mut buf = vec![0u8; bytes.len()];
     let (size_p, buf_p) = (&mut size as *mut usize, buf.as_mut_ptr());
-    type Misuse<'a> = (&'a str, Box<dyn Fn() -> fmi2::ffi::fmi2Status + 'a>, &'a str);
-    let cases: Vec<Misuse> = vec![
+    let cases: Vec<Misuse<_>> = vec![
         ("fmi2FreeFMUstate", Box::new(|| unsafe { free_fmu_state::<Odd>(d.c, as_pointer) }), named),
         ("fmi2GetFMUstate", Box::new(|| unsafe { get_fmu_state::<Odd>(d.c, as_pointer) }), named),
         (
@@ -392,21 +391,14 @@ fn fmu_state_pointer_confusions_are_refused_with_the_mistake_named() {
             "argument FMUstate is NULL",
         ),
     ];
-    for (fname, call, why) in cases {
-        d.clear_logs();
-        assert_eq!(call(), fmi2Error, "{fname}");
-        let logs = d.logs();
-        assert!(
-            logs.iter().any(|r| r.status == fmi2Error && r.message.starts_with(fname) && r.message.contains(why)),
-            "{fname}: {logs:#?}"
-        );
+    d.recorder().assert_each_refused(cases, |fname, why, logs| {
         if why == named {
             assert!(logs.iter().any(|r| r.message.contains(itself)), "{logs:#?}");
         }
         // the state is untouched and still live: the correct calls work (and recover Error)
         assert_eq!(d.set_state(s), fmi2OK, "{fname}");
         assert_eq!(d.serialize(s).unwrap(), bytes, "{fname}");
-    }
+    });
     assert_eq!(d.step(1.0, 1.0), fmi2OK);
     // a correct in-place get and free; afterwards the freed state is refused
     let mut again = s;

@@ -3,6 +3,7 @@
 //! way), and the FMU-state functions refuse a state passed where a pointer to one belongs (and
 //! the reverse, and pointers that are no state) with fmi3Error and a log line, reading nothing
 //! through the bad pointer.
+use fmi2::testing::Misuse;
 use fmi2::{Log, Model, Severity, StepOutcome, Values};
 use fmi3::ffi::{fmi3FMUState, fmi3Status::*};
 use fmi3::snapshot::*;
@@ -94,8 +95,7 @@ fn fmu_state_pointer_confusions_are_refused_with_the_mistake_named() {
     let mut size = 0usize;
     let mut buf = vec![0u8; bytes.len()];
     let (size_p, buf_p) = (&mut size as *mut usize, buf.as_mut_ptr());
-    type Misuse<'a> = (&'a str, Box<dyn Fn() -> fmi3::ffi::fmi3Status + 'a>, &'a str);
-    let cases: Vec<Misuse> = vec![
+    let cases: Vec<Misuse<_>> = vec![
         ("fmi3FreeFMUState", Box::new(|| unsafe { free_fmu_state::<Warner>(d.c, as_pointer) }), named),
         ("fmi3GetFMUState", Box::new(|| unsafe { get_fmu_state::<Warner>(d.c, as_pointer) }), named),
         (
@@ -116,18 +116,11 @@ fn fmu_state_pointer_confusions_are_refused_with_the_mistake_named() {
         ),
         ("fmi3SetFMUState", Box::new(|| unsafe { set_fmu_state::<Warner>(d.c, 8 as fmi3FMUState) }), not_live),
     ];
-    for (fname, call, why) in cases {
-        d.clear_logs();
-        assert_eq!(call(), fmi3Error, "{fname}");
-        let logs = d.logs();
-        assert!(
-            logs.iter().any(|r| r.status == fmi3Error && r.message.starts_with(fname) && r.message.contains(why)),
-            "{fname}: {logs:#?}"
-        );
+    d.recorder().assert_each_refused(cases, |fname, _, _| {
         // untouched and live: the correct calls work (fmi3SetFMUState also leaves Terminated)
         assert_eq!(d.set_state(s), fmi3OK, "{fname}");
         assert_eq!(d.serialize(s).unwrap(), bytes, "{fname}");
-    }
+    });
     assert_eq!(d.step(0.1, 0.1).status, fmi3OK);
     let stale = s;
     assert_eq!(d.free_state(s), fmi3OK);

@@ -170,8 +170,9 @@ impl Drop for Fmu {
     }
 }
 
-/// A helper to build a state in which the step is discarded: k = -1000, so
+/// Initializes `fmu` at t = 0 in a state in which the step is discarded: k = -1000, so
 /// x e^{1000 h} overflows to infinity in a step of h = 1.
-pub fn unstable(fmu: &Fmu) {
+pub fn start_unstable(fmu: &Fmu) {
     assert_eq!(fmu.set_real(&[vr::K], &[-1000.0]), fmi2Status::fmi2OK);
+    fmu.init(0.0);
 }

@@ -223,7 +223,9 @@ pub fn assert_reset_recovers(f: &Fmu) {
     assert_eq!(f.step(0.0, 0.1).status, fmi3OK);
 }
 
-/// k = -1000: x e^{1000 h} overflows in a step of h = 1, which dahlquist discards.
-pub fn unstable(fmu: &Fmu) {
+/// Initializes `fmu` at t = 0 with k = -1000: x e^{1000 h} overflows in a step of h = 1, which
+/// dahlquist discards.
+pub fn start_unstable(fmu: &Fmu) {
     assert_eq!(fmu.set_float64(&[vr::K], &[-1000.0]), fmi3OK);
+    fmu.init(0.0);
 }
