@@ -150,6 +150,43 @@ impl<R: Clone + Message + std::fmt::Debug> Recorder<R> {
     }
 }
 
+/// The FMU-state methods of a test driver of the model `M` whose field `c` is the instance: the
+/// layer's `snapshot` functions in scope (both layers name them alike) with the layer's state,
+/// status and byte types. Both layers' drivers share them.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! driver_fmu_state_methods {
+    ($state:ty, $status:ty, $byte:ty) => {
+        /// fmi2GetFMUstate / fmi3GetFMUState into a new snapshot.
+        pub fn get_state(&self) -> Result<$state, $status> {
+            $crate::testing::new_state(|s| unsafe { snapshot::get_fmu_state::<M>(self.c, s) })
+        }
+        /// `fmi2SetFMUstate` / `fmi3SetFMUState`.
+        pub fn set_state(&self, s: $state) -> $status {
+            unsafe { snapshot::set_fmu_state::<M>(self.c, s) }
+        }
+        /// `fmi2FreeFMUstate` / `fmi3FreeFMUState`.
+        pub fn free_state(&self, mut s: $state) -> $status {
+            unsafe { snapshot::free_fmu_state::<M>(self.c, &mut s) }
+        }
+        /// The serialized bytes of a snapshot.
+        pub fn serialize(&self, s: $state) -> Result<Vec<u8>, $status> {
+            $crate::testing::serialized(
+                |n| unsafe { snapshot::serialized_fmu_state_size::<M>(self.c, s, n) },
+                |buf| unsafe {
+                    snapshot::serialize_fmu_state::<M>(self.c, s, buf.as_mut_ptr() as *mut $byte, buf.len())
+                },
+            )
+        }
+        /// A new snapshot from serialized bytes.
+        pub fn deserialize(&self, bytes: &[u8]) -> Result<$state, $status> {
+            $crate::testing::new_state(|s| unsafe {
+                snapshot::deserialize_fmu_state::<M>(self.c, bytes.as_ptr() as *const $byte, bytes.len(), s)
+            })
+        }
+    };
+}
+
 /// The log accessors of a test driver whose field `env` is a [`Recorder`] of `$record`: both
 /// layers' drivers (and the test FMU's own harnesses) share them.
 #[doc(hidden)]
@@ -429,33 +466,7 @@ impl<M: Model> Driver<M> {
             unsafe { api::get_real_status::<M>(self.c, fmi2StatusKind::fmi2LastSuccessfulTime as i32, &mut v) };
         checked(status, v)
     }
-    /// fmi2GetFMUstate into a new snapshot.
-    pub fn get_state(&self) -> Result<fmi2FMUstate, fmi2Status> {
-        new_state(|s| unsafe { snapshot::get_fmu_state::<M>(self.c, s) })
-    }
-    /// `fmi2SetFMUstate`.
-    pub fn set_state(&self, s: fmi2FMUstate) -> fmi2Status {
-        unsafe { snapshot::set_fmu_state::<M>(self.c, s) }
-    }
-    /// `fmi2FreeFMUstate`.
-    pub fn free_state(&self, mut s: fmi2FMUstate) -> fmi2Status {
-        unsafe { snapshot::free_fmu_state::<M>(self.c, &mut s) }
-    }
-    /// The serialized bytes of a snapshot.
-    pub fn serialize(&self, s: fmi2FMUstate) -> Result<Vec<u8>, fmi2Status> {
-        serialized(
-            |n| unsafe { snapshot::serialized_fmu_state_size::<M>(self.c, s, n) },
-            |buf| unsafe {
-                snapshot::serialize_fmu_state::<M>(self.c, s, buf.as_mut_ptr() as *mut fmi2Byte, buf.len())
-            },
-        )
-    }
-    /// A new snapshot from serialized bytes.
-    pub fn deserialize(&self, bytes: &[u8]) -> Result<fmi2FMUstate, fmi2Status> {
-        new_state(|s| unsafe {
-            snapshot::deserialize_fmu_state::<M>(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), s)
-        })
-    }
+    crate::driver_fmu_state_methods!(fmi2FMUstate, fmi2Status, fmi2Byte);
 }
 
 impl<M: Model> Drop for Driver<M> {

@@ -19,7 +19,7 @@ use crate::api;
 use crate::ffi::*;
 use crate::layout::Layout;
 use crate::snapshot;
-use fmi2::testing::{checked, new_state, serialized, text, texts, Message, Recorder, Status};
+use fmi2::testing::{checked, text, texts, Message, Recorder, Status};
 use fmi2::Model;
 use std::ffi::{c_void, CString};
 use std::marker::PhantomData;
@@ -237,29 +237,7 @@ impl<M: Model> Driver<M> {
         let status = unsafe { api::get_string::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) };
         checked(status, unsafe { texts(&out) })
     }
-    /// fmi3GetFMUState into a new snapshot.
-    pub fn get_state(&self) -> Result<fmi3FMUState, fmi3Status> {
-        new_state(|s| unsafe { snapshot::get_fmu_state::<M>(self.c, s) })
-    }
-    /// `fmi3SetFMUState`.
-    pub fn set_state(&self, s: fmi3FMUState) -> fmi3Status {
-        unsafe { snapshot::set_fmu_state::<M>(self.c, s) }
-    }
-    /// `fmi3FreeFMUState`.
-    pub fn free_state(&self, mut s: fmi3FMUState) -> fmi3Status {
-        unsafe { snapshot::free_fmu_state::<M>(self.c, &mut s) }
-    }
-    /// The serialized bytes of a snapshot.
-    pub fn serialize(&self, s: fmi3FMUState) -> Result<Vec<u8>, fmi3Status> {
-        serialized(
-            |n| unsafe { snapshot::serialized_fmu_state_size::<M>(self.c, s, n) },
-            |buf| unsafe { snapshot::serialize_fmu_state::<M>(self.c, s, buf.as_mut_ptr(), buf.len()) },
-        )
-    }
-    /// A new snapshot from serialized bytes.
-    pub fn deserialize(&self, bytes: &[u8]) -> Result<fmi3FMUState, fmi3Status> {
-        new_state(|s| unsafe { snapshot::deserialize_fmu_state::<M>(self.c, bytes.as_ptr(), bytes.len(), s) })
-    }
+    fmi2::driver_fmu_state_methods!(fmi3FMUState, fmi3Status, fmi3Byte);
 }
 
 impl<M: Model> Drop for Driver<M> {
