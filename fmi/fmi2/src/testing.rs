@@ -198,6 +198,11 @@ macro_rules! recorded_log_methods {
             &self.env
         }
 
+        /// The address of the recorder: the environment pointer every log call must pass back.
+        pub fn env_ptr(&self) -> usize {
+            self.recorder() as *const $crate::testing::Recorder<$record> as usize
+        }
+
         /// Every log call so far.
         pub fn logs(&self) -> Vec<$record> {
             self.env.logs()

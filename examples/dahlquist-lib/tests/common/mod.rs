@@ -69,10 +69,6 @@ impl Fmu {
         self.logs()
     }
 
-    pub fn env_ptr(&self) -> usize {
-        &*self.env as *const Env as usize
-    }
-
     fmi2::recorded_log_methods!(Rec);
 
     pub fn setup(&self, t0: f64) -> fmi2Status {

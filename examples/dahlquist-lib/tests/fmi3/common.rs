@@ -122,9 +122,6 @@ impl Fmu {
         self.logs()
     }
 
-    pub fn env_ptr(&self) -> usize {
-        &*self.env as *const Env as usize
-    }
     fmi2::recorded_log_methods!(Rec);
 
     pub fn enter(&self, t0: f64) -> fmi3Status {
