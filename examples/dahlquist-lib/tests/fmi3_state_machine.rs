@@ -45,6 +45,25 @@ fn reach(s: S) -> Fmu {
 
 type Call = fn(&Fmu) -> fmi3Status;
 
+/// An fmi3GetDirectionalDerivative / fmi3GetAdjointDerivative (the same arguments).
+type Derivative = unsafe extern "C" fn(
+    fmi3Instance,
+    *const fmi3ValueReference,
+    usize,
+    *const fmi3ValueReference,
+    usize,
+    *const f64,
+    usize,
+    *mut f64,
+    usize,
+) -> fmi3Status;
+
+/// The derivative of x by u for the seed 1.
+fn seeded_derivative(f: &Fmu, derivative: Derivative) -> fmi3Status {
+    let mut out = [0.0];
+    unsafe { derivative(f.c, [vr::X].as_ptr(), 1, [vr::U].as_ptr(), 1, [1.0].as_ptr(), 1, out.as_mut_ptr(), 1) }
+}
+
 const NO: *const u32 = std::ptr::null();
 
 /// (function, allowed in [Instantiated, InitializationMode, StepMode, Terminated, Terminated
@@ -108,34 +127,8 @@ fn rows() -> Vec<Row> {
         ("fmi3SerializedFMUStateSize", "xxxxx", fmi3OK, |f| size_donor_state(f, fmi3SerializedFMUStateSize)),
         ("fmi3SerializeFMUState", "xxxxx", fmi3OK, |f| serialize_donor_state(f, fmi3SerializeFMUState)),
         ("fmi3DeserializeFMUState", "xxxxx", fmi3OK, deserialize_donor_bytes),
-        ("fmi3GetDirectionalDerivative", ".xxxx", fmi3Error, |f| unsafe {
-            let mut out = [0.0];
-            fmi3GetDirectionalDerivative(
-                f.c,
-                [vr::X].as_ptr(),
-                1,
-                [vr::U].as_ptr(),
-                1,
-                [1.0].as_ptr(),
-                1,
-                out.as_mut_ptr(),
-                1,
-            )
-        }),
-        ("fmi3GetAdjointDerivative", ".xxxx", fmi3Error, |f| unsafe {
-            let mut out = [0.0];
-            fmi3GetAdjointDerivative(
-                f.c,
-                [vr::X].as_ptr(),
-                1,
-                [vr::U].as_ptr(),
-                1,
-                [1.0].as_ptr(),
-                1,
-                out.as_mut_ptr(),
-                1,
-            )
-        }),
+        ("fmi3GetDirectionalDerivative", ".xxxx", fmi3Error, |f| seeded_derivative(f, fmi3GetDirectionalDerivative)),
+        ("fmi3GetAdjointDerivative", ".xxxx", fmi3Error, |f| seeded_derivative(f, fmi3GetAdjointDerivative)),
         ("fmi3EnterConfigurationMode", "x.x..", fmi3Error, |f| unsafe { fmi3EnterConfigurationMode(f.c) }),
         ("fmi3ExitConfigurationMode", ".....", fmi3Error, |f| unsafe { fmi3ExitConfigurationMode(f.c) }),
         ("fmi3GetIntervalDecimal", "xxxxx", fmi3OK, |f| unsafe {
