@@ -4,21 +4,17 @@
 //! why; the Co-Simulation functions are refused in every state, naming the interface. The
 //! expected table is written from the standard, independently of the layer's masks.
 mod common;
+#[path = "shared/fmi2_rows.rs"]
+mod fmi2_rows;
+#[path = "shared/state_table.rs"]
+mod state_table;
 use common::*;
 use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi2::ffi::*;
+use state_table::{Row, Table, S};
 use std::ffi::CString;
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum S {
-    Instantiated,
-    InitializationMode,
-    EventMode,
-    ContinuousTimeMode,
-    Terminated,
-    Error,
-}
 const STATES: [S; 6] =
     [S::Instantiated, S::InitializationMode, S::EventMode, S::ContinuousTimeMode, S::Terminated, S::Error];
 
@@ -51,71 +47,27 @@ fn reach(s: S) -> Fmu {
             to_event_mode(&f);
             assert_eq!(f.step(0.0, 0.1), fmi2Status::fmi2Error);
         }
+        s => unreachable!("{s:?}: not a state of this table"),
     }
-    f.clear();
+    f.clear_logs();
     f
 }
-
-/// A snapshot from another Model Exchange instance, for the FMU-state rows.
-fn with_donor_state(body: impl FnOnce(fmi2FMUstate) -> (fmi2Status, bool)) -> fmi2Status {
-    let donor = Fmu::new_model_exchange(false);
-    let s = donor.get_state();
-    let (status, freed) = body(s);
-    if !freed {
-        donor.free_state(s);
-    }
-    status
-}
-
-type Call = fn(&Fmu) -> fmi2Status;
 
 /// (function, allowed in [Instantiated, InitializationMode, EventMode, ContinuousTimeMode,
 /// Terminated, Error] ('x'), or '!' in none, refused as a Co-Simulation function; the status of
 /// an allowed call; the call).
-fn rows() -> Vec<(&'static str, &'static str, fmi2Status, Call)> {
+fn rows() -> Vec<Row> {
     use fmi2Status::*;
-    vec![
+    let mut r: Vec<Row> = vec![
         ("fmi2SetDebugLogging", "xxxxxx", fmi2OK, |f| {
             let cat = CString::new("logEvents").unwrap();
             let cats = [cat.as_ptr()];
             unsafe { fmi2SetDebugLogging(f.c, 1, 1, cats.as_ptr()) }
         }),
-        ("fmi2SetupExperiment", "x.....", fmi2OK, |f| f.setup(0.0)),
-        ("fmi2EnterInitializationMode", "x.....", fmi2OK, |f| f.enter()),
-        ("fmi2ExitInitializationMode", ".x....", fmi2OK, |f| f.exit()),
-        ("fmi2Terminate", "..xx..", fmi2OK, |f| unsafe { fmi2Terminate(f.c) }),
-        ("fmi2Reset", "xxxxxx", fmi2OK, |f| unsafe { fmi2Reset(f.c) }),
         ("fmi2GetReal", ".xxxxx", fmi2OK, |f| f.get_real(&[vr::X, vr::DER_X, vr::Z]).err().unwrap_or(fmi2OK)),
         ("fmi2GetInteger", ".xxxxx", fmi2OK, |f| f.get_integer(&[vr::STEPS, vr::EVENTS]).err().unwrap_or(fmi2OK)),
-        ("fmi2GetBoolean", ".xxxxx", fmi2OK, |f| f.get_boolean(&[vr::PANIC_ON_STEP]).err().unwrap_or(fmi2OK)),
-        ("fmi2GetString", ".xxxxx", fmi2OK, |f| f.get_string(&[vr::LABEL]).err().unwrap_or(fmi2OK)),
         // u is a continuous input: settable in Continuous-Time Mode too (note 4 of the table)
         ("fmi2SetReal", "xxxx..", fmi2OK, |f| f.set_real(&[vr::U], &[0.5])),
-        // logEvery is a tunable parameter: not in Continuous-Time Mode
-        ("fmi2SetInteger", "xxx...", fmi2OK, |f| f.set_integer(&[vr::LOG_EVERY], &[2])),
-        ("fmi2SetBoolean", "xxx...", fmi2OK, |f| f.set_boolean(&[vr::PANIC_ON_STEP], &[false])),
-        ("fmi2SetString", "xxx...", fmi2OK, |f| f.set_string(&[], &[])),
-        ("fmi2GetFMUstate", "xxxxxx", fmi2OK, |f| {
-            let mut s: fmi2FMUstate = std::ptr::null_mut();
-            let st = unsafe { fmi2GetFMUstate(f.c, &mut s) };
-            if !s.is_null() {
-                Fmu::new_model_exchange(false).free_state(s);
-            }
-            st
-        }),
-        ("fmi2SetFMUstate", "xxxxxx", fmi2OK, |f| with_donor_state(|s| (unsafe { fmi2SetFMUstate(f.c, s) }, false))),
-        ("fmi2FreeFMUstate", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(|mut s| {
-                let st = unsafe { fmi2FreeFMUstate(f.c, &mut s) };
-                (st, s.is_null())
-            })
-        }),
-        ("fmi2SerializedFMUstateSize", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(|s| {
-                let mut n = 0;
-                (unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut n) }, false)
-            })
-        }),
         ("fmi2GetDirectionalDerivative", ".xxxxx", fmi2Error, |f| unsafe {
             let (u, x, dv) = ([vr::DER_X], [vr::X], [1.0]);
             let mut out = [0.0];
@@ -161,48 +113,39 @@ fn rows() -> Vec<(&'static str, &'static str, fmi2Status, Call)> {
             let mut out = [0.0];
             fmi2GetRealOutputDerivatives(f.c, [vr::X].as_ptr(), 1, [1].as_ptr(), out.as_mut_ptr())
         }),
-    ]
+    ];
+    r.extend(fmi2_rows::rows());
+    r
+}
+
+fn table() -> Table {
+    Table {
+        rows: rows(),
+        states: &STATES,
+        reach,
+        other_interface: |fname| {
+            format!("{fname}: a Co-Simulation function, but this instance was instantiated for Model Exchange")
+        },
+    }
 }
 
 #[test]
 fn every_cell_of_the_model_exchange_state_table() {
-    let mut cells = 0;
-    let rows = rows();
-    for (fname, allowed, ok_status, call) in &rows {
-        for (i, s) in STATES.iter().enumerate() {
-            let f = reach(*s);
-            let status = call(&f);
-            let refusal = format!("{fname}: not allowed in state {s:?}");
-            match allowed.as_bytes()[i] {
-                b'x' => {
-                    assert!(!f.logged(&refusal), "{fname} in {s:?} must be allowed; log: {:#?}", f.logs());
-                    assert_eq!(status, *ok_status, "{fname} in {s:?}; log: {:#?}", f.logs());
-                }
-                b'!' => f.assert_refused(
-                    status,
-                    &format!(
-                        "{fname}: a Co-Simulation function, but this instance was instantiated for Model Exchange"
-                    ),
-                ),
-                _ => {
-                    f.assert_refused(status, &refusal);
-                    assert!(f.logged("illegal call sequence"), "{fname} in {s:?}: the log says why");
-                    // the allowed states named are Model Exchange states only
-                    assert!(!f.logged("StepComplete"), "{fname} in {s:?}: {:#?}", f.logs());
-                }
-            }
-            cells += 1;
+    let table = table();
+    let cells = table.run(|c| {
+        if c.mark == b'.' {
+            let (fname, s, f) = (c.function, c.state, c.f);
+            assert!(f.logged("illegal call sequence"), "{fname} in {s:?}: the log says why");
+            // the allowed states named are Model Exchange states only
+            assert!(!f.logged("StepComplete"), "{fname} in {s:?}: {:#?}", f.logs());
         }
-    }
-    assert_eq!(cells, rows.len() * 6);
+    });
+    assert_eq!(cells, table.rows.len() * 6);
 }
 
 #[test]
 fn free_instance_is_allowed_in_every_state_and_logs_no_error() {
-    for s in STATES {
-        let logs = reach(s).free();
-        assert!(logs.iter().all(|r| r.status != fmi2Status::fmi2Error), "{s:?}: {logs:#?}");
-    }
+    table().free_instance_in_every_state();
 }
 
 #[test]

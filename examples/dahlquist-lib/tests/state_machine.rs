@@ -7,21 +7,17 @@
 //! the layer's masks. Not reachable with this FMU (no asynchronous steps, no
 //! fatal errors): StepInProgress, StepCanceled, Fatal.
 mod common;
+#[path = "shared/fmi2_rows.rs"]
+mod fmi2_rows;
+#[path = "shared/state_table.rs"]
+mod state_table;
 use common::*;
 use dahlquist::description::vr;
 use dahlquist_lib::*;
 use fmi2::ffi::*;
+use state_table::{deserialize_donor_bytes, serialize_donor_state, Row, Table, S};
 use std::ffi::CString;
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-enum S {
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-}
 const STATES: [S; 6] =
     [S::Instantiated, S::InitializationMode, S::StepComplete, S::StepFailed, S::Terminated, S::Error];
 
@@ -36,8 +32,7 @@ fn reach(s: S) -> Fmu {
         }
         S::StepComplete => f.init(0.0),
         S::StepFailed => {
-            unstable(&f);
-            f.init(0.0);
+            start_unstable(&f);
             assert_eq!(f.step(0.0, 1.0), fmi2Status::fmi2Discard);
         }
         S::Terminated => {
@@ -48,87 +43,27 @@ fn reach(s: S) -> Fmu {
             f.init(0.0);
             assert_eq!(f.step(0.0, -1.0), fmi2Status::fmi2Error);
         }
+        s => unreachable!("{s:?}: not a state of this table"),
     }
-    f.clear();
+    f.clear_logs();
     f
 }
 
-/// A snapshot from another instance of the same FMU, for the FMU-state rows.
-fn with_donor_state(body: impl FnOnce(fmi2FMUstate) -> (fmi2Status, bool)) -> fmi2Status {
-    let donor = Fmu::new(false);
-    let s = donor.get_state();
-    let (status, freed) = body(s);
-    if !freed {
-        donor.free_state(s);
-    }
-    status
-}
-
-type Call = fn(&Fmu) -> fmi2Status;
-
 /// (function, allowed in [Instantiated, InitializationMode, StepComplete,
 /// StepFailed, Terminated, Error], the status of an allowed call, the call).
-fn rows() -> Vec<(&'static str, &'static str, fmi2Status, Call)> {
+fn rows() -> Vec<Row> {
     use fmi2Status::*;
-    vec![
+    let mut r: Vec<Row> = vec![
         ("fmi2SetDebugLogging", "xxxxxx", fmi2OK, |f| {
             let cat = CString::new("logSolver").unwrap();
             let cats = [cat.as_ptr()];
             unsafe { fmi2SetDebugLogging(f.c, 1, 1, cats.as_ptr()) }
         }),
-        ("fmi2SetupExperiment", "x.....", fmi2OK, |f| f.setup(0.0)),
-        ("fmi2EnterInitializationMode", "x.....", fmi2OK, |f| f.enter()),
-        ("fmi2ExitInitializationMode", ".x....", fmi2OK, |f| f.exit()),
-        ("fmi2Terminate", "..xx..", fmi2OK, |f| unsafe { fmi2Terminate(f.c) }),
-        ("fmi2Reset", "xxxxxx", fmi2OK, |f| unsafe { fmi2Reset(f.c) }),
         ("fmi2GetReal", ".xxxxx", fmi2OK, |f| f.get_real(&[vr::X]).err().unwrap_or(fmi2OK)),
         ("fmi2GetInteger", ".xxxxx", fmi2OK, |f| f.get_integer(&[vr::STEPS]).err().unwrap_or(fmi2OK)),
-        ("fmi2GetBoolean", ".xxxxx", fmi2OK, |f| f.get_boolean(&[vr::PANIC_ON_STEP]).err().unwrap_or(fmi2OK)),
-        ("fmi2GetString", ".xxxxx", fmi2OK, |f| f.get_string(&[vr::LABEL]).err().unwrap_or(fmi2OK)),
         ("fmi2SetReal", "xxx...", fmi2OK, |f| f.set_real(&[vr::U], &[0.5])),
-        ("fmi2SetInteger", "xxx...", fmi2OK, |f| f.set_integer(&[vr::LOG_EVERY], &[2])),
-        ("fmi2SetBoolean", "xxx...", fmi2OK, |f| f.set_boolean(&[vr::PANIC_ON_STEP], &[false])),
-        // per-variable permissions are tested apart; nvr = 0 isolates the state rule
-        ("fmi2SetString", "xxx...", fmi2OK, |f| f.set_string(&[], &[])),
-        ("fmi2GetFMUstate", "xxxxxx", fmi2OK, |f| {
-            let mut s: fmi2FMUstate = std::ptr::null_mut();
-            let st = unsafe { fmi2GetFMUstate(f.c, &mut s) };
-            if !s.is_null() {
-                let donor = Fmu::new(false);
-                donor.free_state(s);
-            }
-            st
-        }),
-        ("fmi2SetFMUstate", "xxxxxx", fmi2OK, |f| with_donor_state(|s| (unsafe { fmi2SetFMUstate(f.c, s) }, false))),
-        ("fmi2FreeFMUstate", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(|mut s| {
-                let st = unsafe { fmi2FreeFMUstate(f.c, &mut s) };
-                (st, s.is_null())
-            })
-        }),
-        ("fmi2SerializedFMUstateSize", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(|s| {
-                let mut n = 0;
-                (unsafe { fmi2SerializedFMUstateSize(f.c, s, &mut n) }, false)
-            })
-        }),
-        ("fmi2SerializeFMUstate", "xxxxxx", fmi2OK, |f| {
-            with_donor_state(|s| {
-                let mut buf = vec![0u8; 4096];
-                (unsafe { fmi2SerializeFMUstate(f.c, s, buf.as_mut_ptr() as *mut fmi2Byte, buf.len()) }, false)
-            })
-        }),
-        ("fmi2DeSerializeFMUstate", "xxxxxx", fmi2OK, |f| {
-            let donor = Fmu::new(false);
-            let s = donor.get_state();
-            let bytes = donor.serialize(s);
-            donor.free_state(s);
-            let (st, s2) = f.deserialize(&bytes);
-            if !s2.is_null() {
-                donor.free_state(s2);
-            }
-            st
-        }),
+        ("fmi2SerializeFMUstate", "xxxxxx", fmi2OK, |f| serialize_donor_state(f, fmi2SerializeFMUstate)),
+        ("fmi2DeSerializeFMUstate", "xxxxxx", fmi2OK, deserialize_donor_bytes),
         ("fmi2GetDirectionalDerivative", ".xxxxx", fmi2Error, |f| unsafe {
             let (u, x, dv) = ([vr::X], [vr::U], [1.0]);
             let mut out = [0.0];
@@ -160,41 +95,29 @@ fn rows() -> Vec<(&'static str, &'static str, fmi2Status, Call)> {
             let mut v = std::ptr::null();
             fmi2GetStringStatus(f.c, fmi2StatusKind::fmi2PendingStatus as i32, &mut v)
         }),
-    ]
+    ];
+    r.extend(fmi2_rows::rows());
+    r
 }
 
-fn state_name(s: S) -> String {
-    format!("{s:?}")
+/// The table (no row is marked '!': a Co-Simulation instance has every function of the table).
+fn table() -> Table {
+    Table { rows: rows(), states: &STATES, reach, other_interface: |f| unreachable!("{f} is marked '!'") }
 }
 
 #[test]
 fn every_cell_of_the_state_table() {
-    let mut cells = 0;
-    for (fname, allowed, ok_status, call) in rows() {
-        for (i, s) in STATES.iter().enumerate() {
-            let f = reach(*s);
-            let status = call(&f);
-            let refusal = format!("{fname}: not allowed in state {}", state_name(*s));
-            if allowed.as_bytes()[i] == b'x' {
-                assert!(!f.logged(&refusal), "{fname} in {s:?} must be allowed; log: {:#?}", f.logs());
-                assert_eq!(status, ok_status, "{fname} in {s:?}; log: {:#?}", f.logs());
-            } else {
-                f.assert_refused(status, &refusal);
-                assert!(f.logged("illegal call sequence"), "{fname} in {s:?}: the log says why");
-            }
-            cells += 1;
+    let cells = table().run(|c| {
+        if c.mark != b'x' {
+            assert!(c.f.logged("illegal call sequence"), "{} in {:?}: the log says why", c.function, c.state);
         }
-    }
+    });
     assert_eq!(cells, 30 * 6);
 }
 
 #[test]
 fn free_instance_is_allowed_in_every_state_and_logs_no_error() {
-    for s in STATES {
-        let f = reach(s);
-        let logs = f.free();
-        assert!(logs.iter().all(|r| r.status != fmi2Status::fmi2Error), "{s:?}: {logs:#?}");
-    }
+    table().free_instance_in_every_state();
 }
 
 #[test]
