@@ -21,7 +21,7 @@
 //!   declared [`Type::Enumeration`].
 //! - **ModelStructure.** `Output` and `InitialUnknown` by value reference, the outputs with
 //!   `dependencies=""` unless [`ModelDescription::direct_feedthrough`].
-use crate::xml::{attr, bool_str, causality, initial, opt, real, variability};
+use crate::xml::{attr, bool_str, causality, initial, opt, real, variability, write_item, write_list};
 use crate::{Causality, ModelDescription, Type, Variable};
 use std::fmt::Write;
 use std::ops::Range;
@@ -151,90 +151,16 @@ impl ModelDescription {
     /// The instantiation token: a v5 UUID over the FMI 3.0 XML without it, in the namespace
     /// of [`ModelDescription::guid_namespace`] (as [`ModelDescription::guid`] for FMI 2.0).
     pub fn fmi3_instantiation_token(&self) -> String {
-        self.uuid_of(&self.write_fmi3_xml(None))
+        self.uuid_of(&self.write_document(true, None))
     }
 
     /// The FMI 3.0 `modelDescription.xml`: deterministic, escaped.
     pub fn to_fmi3_xml(&self) -> String {
-        self.write_fmi3_xml(Some(&self.fmi3_instantiation_token()))
-    }
-
-    fn write_fmi3_xml(&self, token: Option<&str>) -> String {
-        let vars = self.fmi3_variables();
-        let mut x = String::with_capacity(4096 + 300 * self.variables.len());
-        self.write_header(&mut x, "3.0", "instantiationToken", token);
-        self.write_fmi3_model_exchange(&mut x);
-        self.write_fmi3_cosim(&mut x);
-        self.write_units(&mut x);
-        self.write_fmi3_types(&mut x);
-        self.write_log_categories(&mut x, true);
-        self.write_default_experiment(&mut x);
-        x.push_str("  <ModelVariables>\n");
-        for v in &vars {
-            self.write_fmi3_variable(&mut x, v);
-        }
-        x.push_str("  </ModelVariables>\n");
-        self.write_fmi3_structure(&mut x, &vars);
-        x.push_str("</fmiModelDescription>\n");
-        x
-    }
-
-    /// The FMI 3.0 ModelExchange element (before CoSimulation, as the schema orders them).
-    fn write_fmi3_model_exchange(&self, x: &mut String) {
-        let Some(me) = &self.model_exchange else { return };
-        let c = &self.capabilities;
-        x.push_str("  <ModelExchange");
-        attr(x, "modelIdentifier", self.model_identifier);
-        let flags = [
-            ("needsExecutionTool", c.needs_execution_tool),
-            ("canBeInstantiatedOnlyOncePerProcess", c.can_be_instantiated_only_once_per_process),
-            ("canGetAndSetFMUState", c.can_get_and_set_fmu_state),
-            ("canSerializeFMUState", c.can_serialize_fmu_state),
-            ("providesDirectionalDerivatives", c.provides_directional_derivative),
-            ("providesAdjointDerivatives", false),
-            ("providesPerElementDependencies", false),
-            ("needsCompletedIntegratorStep", me.needs_completed_integrator_step),
-            ("providesEvaluateDiscreteStates", false),
-        ];
-        for (n, v) in flags {
-            attr(x, n, bool_str(v));
-        }
-        x.push_str("/>\n");
-    }
-
-    fn write_fmi3_cosim(&self, x: &mut String) {
-        let c = &self.capabilities;
-        x.push_str("  <CoSimulation");
-        attr(x, "modelIdentifier", self.model_identifier);
-        let flags = [
-            ("needsExecutionTool", c.needs_execution_tool),
-            ("canBeInstantiatedOnlyOncePerProcess", c.can_be_instantiated_only_once_per_process),
-            ("canGetAndSetFMUState", c.can_get_and_set_fmu_state),
-            ("canSerializeFMUState", c.can_serialize_fmu_state),
-            ("providesDirectionalDerivatives", c.provides_directional_derivative),
-            ("providesAdjointDerivatives", false),
-            ("providesPerElementDependencies", false),
-            ("canHandleVariableCommunicationStepSize", c.can_handle_variable_communication_step_size),
-        ];
-        for (n, v) in flags {
-            attr(x, n, bool_str(v));
-        }
-        attr(x, "maxOutputDerivativeOrder", &c.max_output_derivative_order.to_string());
-        // the fmi3 layer returns early (earlyReturn = true) from a step that ends the simulation,
-        // where the importer allows it
-        attr(x, "mightReturnEarlyFromDoStep", "true");
-        for n in ["providesIntermediateUpdate", "canReturnEarlyAfterIntermediateUpdate", "hasEventMode"] {
-            attr(x, n, "false");
-        }
-        x.push_str("/>\n");
+        self.write_document(true, Some(&self.fmi3_instantiation_token()))
     }
 
     /// The EnumerationTypes: one per choice (`<name>Type`) and each declared Enumeration type.
-    fn write_fmi3_types(&self, x: &mut String) {
-        if self.choices.is_empty() && self.enum_types.is_empty() {
-            return;
-        }
-        x.push_str("  <TypeDefinitions>\n");
+    pub(crate) fn write_fmi3_types(&self, x: &mut String) {
         let declared = self.enum_types.iter().map(|e| {
             (e.name.to_string(), e.items.iter().map(|(n, v, d)| (n.to_string(), *v, d.to_string())).collect::<Vec<_>>())
         });
@@ -242,22 +168,24 @@ impl ModelDescription {
             .choices
             .iter()
             .map(|c| (choice_type(&self.variables[c.value_reference as usize].name), c.items.clone()));
-        for (name, items) in choices.chain(declared) {
+        write_list(x, "TypeDefinitions", choices.chain(declared), |x, (name, items)| {
             x.push_str("    <EnumerationType");
             attr(x, "name", &name);
             x.push_str(">\n");
             for (n, v, d) in items {
-                x.push_str("      <Item");
-                attr(x, "name", &n);
-                attr(x, "value", &v.to_string());
-                if !d.is_empty() {
-                    attr(x, "description", &d);
-                }
-                x.push_str("/>\n");
+                write_item(x, "      ", &n, v, &d);
             }
             x.push_str("    </EnumerationType>\n");
+        });
+    }
+
+    /// ModelVariables: each FMI 3.0 variable of `vars`.
+    pub(crate) fn write_fmi3_variables(&self, x: &mut String, vars: &[Fmi3Variable]) {
+        x.push_str("  <ModelVariables>\n");
+        for v in vars {
+            self.write_fmi3_variable(x, v);
         }
-        x.push_str("  </TypeDefinitions>\n");
+        x.push_str("  </ModelVariables>\n");
     }
 
     fn write_fmi3_variable(&self, x: &mut String, fv: &Fmi3Variable) {
@@ -363,7 +291,7 @@ impl ModelDescription {
         let _ = writeln!(x, "    </{element}>");
     }
 
-    fn write_fmi3_structure(&self, x: &mut String, vars: &[Fmi3Variable]) {
+    pub(crate) fn write_fmi3_structure(&self, x: &mut String, vars: &[Fmi3Variable]) {
         x.push_str("  <ModelStructure>\n");
         let deps = if self.direct_feedthrough { "" } else { " dependencies=\"\"" };
         for v in vars.iter().filter(|v| v.first(self).causality == Causality::Output) {

@@ -1,4 +1,5 @@
-//! `modelDescription.xml` (FMI 2.0 schema, co-simulation) and the GUID derived from it.
+//! `modelDescription.xml`: the document both versions share (FMI 2.0 here, what FMI 3.0 says
+//! otherwise in `fmi3.rs`) and the GUID derived from it.
 use crate::{BaseUnit, Causality, Initial, ModelDescription, Type, Variability};
 use std::fmt::Write;
 
@@ -23,30 +24,46 @@ impl ModelDescription {
     }
 
     pub(crate) fn write_xml(&self, guid: Option<&str>) -> String {
+        self.write_document(false, guid)
+    }
+
+    /// The whole document of FMI 3.0 (`fmi3`) or FMI 2.0, its elements in the schema's order;
+    /// `token`: the GUID or instantiation token, left out when `None` (the text it is derived from).
+    pub(crate) fn write_document(&self, fmi3: bool, token: Option<&str>) -> String {
         let mut x = String::with_capacity(4096 + 300 * self.variables.len());
-        self.write_header(&mut x, "2.0", "guid", guid);
-        self.write_model_exchange(&mut x);
-        self.write_cosim(&mut x);
+        self.write_header(&mut x, fmi3, token);
+        self.write_model_exchange(&mut x, fmi3);
+        self.write_cosim(&mut x, fmi3);
         self.write_units(&mut x);
-        self.write_types(&mut x);
-        self.write_log_categories(&mut x, false);
+        if fmi3 {
+            self.write_fmi3_types(&mut x);
+        } else {
+            self.write_types(&mut x);
+        }
+        self.write_log_categories(&mut x, fmi3);
         self.write_default_experiment(&mut x);
-        self.write_variables(&mut x);
-        self.write_structure(&mut x);
+        if fmi3 {
+            let vars = self.fmi3_variables();
+            self.write_fmi3_variables(&mut x, &vars);
+            self.write_fmi3_structure(&mut x, &vars);
+        } else {
+            self.write_variables(&mut x);
+            self.write_structure(&mut x);
+        }
         x.push_str("</fmiModelDescription>\n");
         x
     }
 
-    /// The XML declaration and the fmiModelDescription start tag: `fmi_version`, the FMU's
-    /// identity (`token_name` = `guid` in FMI 2.0, `instantiationToken` in 3.0, left out when
-    /// `None`: the text a GUID or token is derived from) and the common attributes.
-    pub(crate) fn write_header(&self, x: &mut String, fmi_version: &str, token_name: &str, token: Option<&str>) {
+    /// The XML declaration and the fmiModelDescription start tag: the FMI version, the FMU's
+    /// identity (`guid` in FMI 2.0, `instantiationToken` in 3.0, left out when `None`) and the
+    /// common attributes.
+    fn write_header(&self, x: &mut String, fmi3: bool, token: Option<&str>) {
         x.push_str("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
         x.push_str("<fmiModelDescription");
-        attr(x, "fmiVersion", fmi_version);
+        attr(x, "fmiVersion", if fmi3 { "3.0" } else { "2.0" });
         attr(x, "modelName", self.model_name);
         if let Some(g) = token {
-            attr(x, token_name, g);
+            attr(x, if fmi3 { "instantiationToken" } else { "guid" }, g);
         }
         attr(x, "description", self.description);
         for (name, value) in [("author", self.author), ("version", self.version)] {
@@ -56,31 +73,93 @@ impl ModelDescription {
         }
         attr(x, "generationTool", self.generation_tool);
         attr(x, "variableNamingConvention", "structured");
-        if let (Some(me), "2.0") = (&self.model_exchange, fmi_version) {
+        if let (Some(me), false) = (&self.model_exchange, fmi3) {
             // FMI 2.0 counts the event indicators here; FMI 3.0 lists them in ModelStructure
             attr(x, "numberOfEventIndicators", &me.event_indicators.len().to_string());
         }
         x.push_str(">\n");
     }
 
-    /// The FMI 2.0 ModelExchange element (before CoSimulation, as the schema orders them).
-    fn write_model_exchange(&self, x: &mut String) {
+    /// The ModelExchange element, if the FMU has one (before CoSimulation, as the schema orders
+    /// them).
+    fn write_model_exchange(&self, x: &mut String, fmi3: bool) {
         let Some(me) = &self.model_exchange else { return };
-        let c = &self.capabilities;
-        x.push_str("  <ModelExchange");
-        attr(x, "modelIdentifier", self.model_identifier);
-        let flags = [
+        let needs_tool = ("needsExecutionTool", bool_str(self.capabilities.needs_execution_tool));
+        if fmi3 {
+            let last = [
+                ("needsCompletedIntegratorStep", bool_str(me.needs_completed_integrator_step)),
+                ("providesEvaluateDiscreteStates", "false"),
+            ];
+            self.write_interface(x, "ModelExchange", true, &[needs_tool], &last);
+        } else {
             // FMI 2.0 says it the other way round (FMI 3.0: needsCompletedIntegratorStep)
-            ("completedIntegratorStepNotNeeded", !me.needs_completed_integrator_step),
-            ("needsExecutionTool", c.needs_execution_tool),
-            ("canBeInstantiatedOnlyOncePerProcess", c.can_be_instantiated_only_once_per_process),
-            ("canNotUseMemoryManagementFunctions", c.can_not_use_memory_management_functions),
-            ("canGetAndSetFMUstate", c.can_get_and_set_fmu_state),
-            ("canSerializeFMUstate", c.can_serialize_fmu_state),
-            ("providesDirectionalDerivative", c.provides_directional_derivative),
+            let first =
+                [("completedIntegratorStepNotNeeded", bool_str(!me.needs_completed_integrator_step)), needs_tool];
+            self.write_interface(x, "ModelExchange", false, &first, &[]);
+        }
+    }
+
+    /// The CoSimulation element.
+    fn write_cosim(&self, x: &mut String, fmi3: bool) {
+        let c = &self.capabilities;
+        let needs_tool = ("needsExecutionTool", bool_str(c.needs_execution_tool));
+        let variable_step =
+            ("canHandleVariableCommunicationStepSize", bool_str(c.can_handle_variable_communication_step_size));
+        let order = c.max_output_derivative_order.to_string();
+        let order = ("maxOutputDerivativeOrder", order.as_str());
+        if fmi3 {
+            let last = [
+                variable_step,
+                order,
+                // the fmi3 layer returns early (earlyReturn = true) from a step that ends the
+                // simulation, where the importer allows it
+                ("mightReturnEarlyFromDoStep", "true"),
+                ("providesIntermediateUpdate", "false"),
+                ("canReturnEarlyAfterIntermediateUpdate", "false"),
+                ("hasEventMode", "false"),
+            ];
+            self.write_interface(x, "CoSimulation", true, &[needs_tool], &last);
+        } else {
+            let first = [
+                needs_tool,
+                variable_step,
+                ("canInterpolateInputs", bool_str(c.can_interpolate_inputs)),
+                order,
+                ("canRunAsynchronuously", bool_str(c.can_run_asynchronuously)),
+            ];
+            self.write_interface(x, "CoSimulation", false, &first, &[]);
+        }
+    }
+
+    /// A ModelExchange or CoSimulation element: its modelIdentifier, the attributes `first`,
+    /// the capability flags both elements carry (as FMI 3.0 (`fmi3`) or FMI 2.0 names them),
+    /// then the attributes `last`.
+    fn write_interface(
+        &self,
+        x: &mut String,
+        element: &str,
+        fmi3: bool,
+        first: &[(&str, &str)],
+        last: &[(&str, &str)],
+    ) {
+        let _ = write!(x, "  <{element}");
+        attr(x, "modelIdentifier", self.model_identifier);
+        let c = &self.capabilities;
+        // (FMI 2.0 name, FMI 3.0 name, value): FMI 2.0 ends both elements with these flags,
+        // FMI 3.0 starts both with them after needsExecutionTool; "" where a version has none
+        let once = "canBeInstantiatedOnlyOncePerProcess";
+        let shared = [
+            (once, once, c.can_be_instantiated_only_once_per_process),
+            ("canNotUseMemoryManagementFunctions", "", c.can_not_use_memory_management_functions),
+            ("canGetAndSetFMUstate", "canGetAndSetFMUState", c.can_get_and_set_fmu_state),
+            ("canSerializeFMUstate", "canSerializeFMUState", c.can_serialize_fmu_state),
+            ("providesDirectionalDerivative", "providesDirectionalDerivatives", c.provides_directional_derivative),
+            ("", "providesAdjointDerivatives", false),
+            ("", "providesPerElementDependencies", false),
         ];
-        for (n, v) in flags {
-            attr(x, n, bool_str(v));
+        let shared = shared.map(|(fmi2_name, fmi3_name, v)| (if fmi3 { fmi3_name } else { fmi2_name }, bool_str(v)));
+        for (n, v) in first.iter().chain(shared.iter().filter(|(n, _)| !n.is_empty())).chain(last) {
+            attr(x, n, v);
         }
         x.push_str("/>\n");
     }
@@ -97,47 +176,15 @@ impl ModelDescription {
         }
     }
 
-    fn write_cosim(&self, x: &mut String) {
-        let c = &self.capabilities;
-        x.push_str("  <CoSimulation");
-        attr(x, "modelIdentifier", self.model_identifier);
-        let flags = [
-            ("needsExecutionTool", c.needs_execution_tool),
-            ("canHandleVariableCommunicationStepSize", c.can_handle_variable_communication_step_size),
-            ("canInterpolateInputs", c.can_interpolate_inputs),
-        ];
-        for (n, v) in flags {
-            attr(x, n, bool_str(v));
-        }
-        attr(x, "maxOutputDerivativeOrder", &c.max_output_derivative_order.to_string());
-        let flags = [
-            ("canRunAsynchronuously", c.can_run_asynchronuously),
-            ("canBeInstantiatedOnlyOncePerProcess", c.can_be_instantiated_only_once_per_process),
-            ("canNotUseMemoryManagementFunctions", c.can_not_use_memory_management_functions),
-            ("canGetAndSetFMUstate", c.can_get_and_set_fmu_state),
-            ("canSerializeFMUstate", c.can_serialize_fmu_state),
-            ("providesDirectionalDerivative", c.provides_directional_derivative),
-        ];
-        for (n, v) in flags {
-            attr(x, n, bool_str(v));
-        }
-        x.push_str("/>\n");
-    }
-
-    /// LogCategories (the same element in FMI 2.0 and 3.0).
+    /// LogCategories (the same element in FMI 2.0 and 3.0 but for the status names).
     pub(crate) fn write_log_categories(&self, x: &mut String, fmi3: bool) {
-        if self.log_categories.is_empty() {
-            return;
-        }
-        x.push_str("  <LogCategories>\n");
-        for c in &self.log_categories {
+        write_list(x, "LogCategories", &self.log_categories, |x, c| {
             x.push_str("    <Category");
             attr(x, "name", c.name);
             let description = if fmi3 { crate::defaults::fmi3_category_description(c) } else { c.description };
             attr(x, "description", description);
             x.push_str("/>\n");
-        }
-        x.push_str("  </LogCategories>\n");
+        });
     }
 
     /// DefaultExperiment (the same element in FMI 2.0 and 3.0).
@@ -157,11 +204,7 @@ impl ModelDescription {
 
     /// UnitDefinitions (the same element in FMI 2.0 and 3.0).
     pub(crate) fn write_units(&self, x: &mut String) {
-        if self.units.is_empty() {
-            return;
-        }
-        x.push_str("  <UnitDefinitions>\n");
-        for u in &self.units {
+        write_list(x, "UnitDefinitions", &self.units, |x, u| {
             x.push_str("    <Unit");
             attr(x, "name", u.name);
             x.push_str(">\n      <BaseUnit");
@@ -178,31 +221,20 @@ impl ModelDescription {
                 attr(x, "offset", &real(u.offset));
             }
             x.push_str("/>\n    </Unit>\n");
-        }
-        x.push_str("  </UnitDefinitions>\n");
+        });
     }
 
+    /// The FMI 2.0 TypeDefinitions: each declared Enumeration type as a SimpleType.
     fn write_types(&self, x: &mut String) {
-        if self.enum_types.is_empty() {
-            return;
-        }
-        x.push_str("  <TypeDefinitions>\n");
-        for e in &self.enum_types {
+        write_list(x, "TypeDefinitions", &self.enum_types, |x, e| {
             x.push_str("    <SimpleType");
             attr(x, "name", e.name);
             x.push_str(">\n      <Enumeration>\n");
             for (n, v, d) in &e.items {
-                x.push_str("        <Item");
-                attr(x, "name", n);
-                attr(x, "value", &v.to_string());
-                if !d.is_empty() {
-                    attr(x, "description", d);
-                }
-                x.push_str("/>\n");
+                write_item(x, "        ", n, *v, d);
             }
             x.push_str("      </Enumeration>\n    </SimpleType>\n");
-        }
-        x.push_str("  </TypeDefinitions>\n");
+        });
     }
 
     fn write_variables(&self, x: &mut String) {
@@ -289,6 +321,37 @@ impl ModelDescription {
         }
         x.push_str("  </ModelStructure>\n");
     }
+}
+
+/// A list element (UnitDefinitions, TypeDefinitions, LogCategories): left out without
+/// `items`, else its start tag, each item as `write_item` writes it, and its end tag.
+pub(crate) fn write_list<T>(
+    x: &mut String,
+    element: &str,
+    items: impl IntoIterator<Item = T>,
+    mut write_item: impl FnMut(&mut String, T),
+) {
+    let mut items = items.into_iter().peekable();
+    if items.peek().is_none() {
+        return;
+    }
+    let _ = writeln!(x, "  <{element}>");
+    for item in items {
+        write_item(x, item);
+    }
+    let _ = writeln!(x, "  </{element}>");
+}
+
+/// An enumeration's `Item`, `indent` in: its name, value and description (left out when empty).
+pub(crate) fn write_item(x: &mut String, indent: &str, name: &str, value: i32, description: &str) {
+    x.push_str(indent);
+    x.push_str("<Item");
+    attr(x, "name", name);
+    attr(x, "value", &value.to_string());
+    if !description.is_empty() {
+        attr(x, "description", description);
+    }
+    x.push_str("/>\n");
 }
 
 pub(crate) fn attr(x: &mut String, name: &str, value: &str) {
