@@ -332,6 +332,7 @@ fn array_description(elements: &[Variable]) -> String {
 
 #[cfg(test)]
 mod tests {
+    use crate::tests::{top_level_elements, CO_SIMULATION_ELEMENTS};
     use crate::*;
 
     /// Vectors of every kind: homogeneous (an array), of mixed units (scalars), cut by
@@ -398,19 +399,7 @@ mod tests {
         assert_eq!(root.attribute("fmiVersion"), Some("3.0"));
         assert_eq!(root.attribute("instantiationToken"), Some(md.fmi3_instantiation_token().as_str()));
         assert_ne!(md.fmi3_instantiation_token(), md.guid(), "the FMI 3.0 FMU is another FMU");
-        let order: Vec<&str> = root.children().filter(|c| c.is_element()).map(|c| c.tag_name().name()).collect();
-        assert_eq!(
-            order,
-            [
-                "CoSimulation",
-                "UnitDefinitions",
-                "TypeDefinitions",
-                "LogCategories",
-                "DefaultExperiment",
-                "ModelVariables",
-                "ModelStructure"
-            ]
-        );
+        assert_eq!(top_level_elements(root), CO_SIMULATION_ELEMENTS);
         let cs = root.children().find(|c| c.has_tag_name("CoSimulation")).unwrap();
         assert_eq!(cs.attribute("canGetAndSetFMUState"), Some("true"));
         assert_eq!(cs.attribute("canSerializeFMUState"), Some("true"));

@@ -24,6 +24,23 @@ fn parse(xml: &str) -> roxmltree::Document<'_> {
     roxmltree::Document::parse(xml).expect("well-formed XML")
 }
 
+/// The child elements of a Co-Simulation-only description's root with every list element present,
+/// in the order both versions' schemas prescribe.
+pub(crate) const CO_SIMULATION_ELEMENTS: [&str; 7] = [
+    "CoSimulation",
+    "UnitDefinitions",
+    "TypeDefinitions",
+    "LogCategories",
+    "DefaultExperiment",
+    "ModelVariables",
+    "ModelStructure",
+];
+
+/// The names of `root`'s child elements, in document order.
+pub(crate) fn top_level_elements<'a>(root: roxmltree::Node<'a, '_>) -> Vec<&'a str> {
+    root.children().filter(|c| c.is_element()).map(|c| c.tag_name().name()).collect()
+}
+
 #[test]
 fn xml_is_well_formed_and_complete() {
     let md = sample();
@@ -37,19 +54,7 @@ fn xml_is_well_formed_and_complete() {
     assert_eq!(root.attribute("variableNamingConvention"), Some("structured"));
     assert_eq!(root.attribute("numberOfEventIndicators"), None);
     let child = |n: &str| root.children().find(|c| c.has_tag_name(n)).unwrap_or_else(|| panic!("{n}"));
-    let order: Vec<&str> = root.children().filter(|c| c.is_element()).map(|c| c.tag_name().name()).collect();
-    assert_eq!(
-        order,
-        [
-            "CoSimulation",
-            "UnitDefinitions",
-            "TypeDefinitions",
-            "LogCategories",
-            "DefaultExperiment",
-            "ModelVariables",
-            "ModelStructure"
-        ]
-    );
+    assert_eq!(top_level_elements(root), CO_SIMULATION_ELEMENTS);
     let cs = child("CoSimulation");
     assert_eq!(cs.attribute("modelIdentifier"), Some("sample"));
     assert_eq!(cs.attribute("canGetAndSetFMUstate"), Some("true"));
