@@ -184,6 +184,24 @@ impl Builder {
         self
     }
 
+    /// A parameter: no initial attribute (exact, the default), the start value in `ty`.
+    fn parameter(&mut self, name: &str, description: &str, variability: Variability, ty: Type) -> u32 {
+        self.add(name, description, Causality::Parameter, variability, None, ty)
+    }
+
+    /// A variable the FMU computes (calculated parameter, output, local): initial calculated, no
+    /// start value.
+    fn calculated(
+        &mut self,
+        name: &str,
+        description: &str,
+        causality: Causality,
+        variability: Variability,
+        ty: Type,
+    ) -> u32 {
+        self.add(name, description, causality, variability, Some(Initial::Calculated), ty)
+    }
+
     /// A Real parameter (initial exact). `unit` "" for none.
     pub fn parameter_real(
         &mut self,
@@ -193,19 +211,12 @@ impl Builder {
         description: &str,
         variability: Variability,
     ) -> u32 {
-        self.add(name, description, Causality::Parameter, variability, None, real(Some(start), unit))
+        self.parameter(name, description, variability, real(Some(start), unit))
     }
 
     /// An Integer parameter (initial exact).
     pub fn parameter_integer(&mut self, name: &str, start: i32, description: &str, variability: Variability) -> u32 {
-        self.add(
-            name,
-            description,
-            Causality::Parameter,
-            variability,
-            None,
-            Type::Integer { start: Some(start), min: None, max: None },
-        )
+        self.parameter(name, description, variability, integer(Some(start)))
     }
 
     /// A fixed Integer parameter whose values name items (name, value, description): what an
@@ -235,44 +246,24 @@ impl Builder {
 
     /// A Boolean parameter (initial exact).
     pub fn parameter_boolean(&mut self, name: &str, start: bool, description: &str, variability: Variability) -> u32 {
-        self.add(name, description, Causality::Parameter, variability, None, Type::Boolean { start: Some(start) })
+        self.parameter(name, description, variability, Type::Boolean { start: Some(start) })
     }
 
     /// A String parameter (initial exact).
     pub fn parameter_string(&mut self, name: &str, start: &str, description: &str, variability: Variability) -> u32 {
-        self.add(
-            name,
-            description,
-            Causality::Parameter,
-            variability,
-            None,
-            Type::String { start: Some(start.to_string()) },
-        )
+        self.parameter(name, description, variability, Type::String { start: Some(start.to_string()) })
     }
 
     /// A fixed Enumeration parameter of type `declared_type` (declare it with
     /// [`Builder::enumeration`]).
     pub fn parameter_enum(&mut self, name: &str, declared_type: &'static str, start: i32, description: &str) -> u32 {
-        self.add(
-            name,
-            description,
-            Causality::Parameter,
-            Variability::Fixed,
-            None,
-            Type::Enumeration { declared_type, start: Some(start) },
-        )
+        let ty = Type::Enumeration { declared_type, start: Some(start) };
+        self.parameter(name, description, Variability::Fixed, ty)
     }
 
     /// A calculated parameter (computed at initialization from parameters).
     pub fn calculated_parameter_real(&mut self, name: &str, unit: &'static str, description: &str) -> u32 {
-        self.add(
-            name,
-            description,
-            Causality::CalculatedParameter,
-            Variability::Fixed,
-            Some(Initial::Calculated),
-            real(None, unit),
-        )
+        self.calculated(name, description, Causality::CalculatedParameter, Variability::Fixed, real(None, unit))
     }
 
     /// A continuous Real input with its start value.
@@ -282,14 +273,7 @@ impl Builder {
 
     /// A discrete Integer input with its start value.
     pub fn input_integer(&mut self, name: &str, start: i32, description: &str) -> u32 {
-        self.add(
-            name,
-            description,
-            Causality::Input,
-            Variability::Discrete,
-            None,
-            Type::Integer { start: Some(start), min: None, max: None },
-        )
+        self.add(name, description, Causality::Input, Variability::Discrete, None, integer(Some(start)))
     }
 
     /// A discrete Boolean input with its start value.
@@ -305,74 +289,32 @@ impl Builder {
 
     /// A continuous Real output, initial calculated.
     pub fn output_real(&mut self, name: &str, unit: &'static str, description: &str) -> u32 {
-        self.add(
-            name,
-            description,
-            Causality::Output,
-            Variability::Continuous,
-            Some(Initial::Calculated),
-            real(None, unit),
-        )
+        self.calculated(name, description, Causality::Output, Variability::Continuous, real(None, unit))
     }
 
     /// A discrete Real output (changes only at communication points), initial calculated.
     pub fn output_real_discrete(&mut self, name: &str, unit: &'static str, description: &str) -> u32 {
-        self.add(
-            name,
-            description,
-            Causality::Output,
-            Variability::Discrete,
-            Some(Initial::Calculated),
-            real(None, unit),
-        )
+        self.calculated(name, description, Causality::Output, Variability::Discrete, real(None, unit))
     }
 
     /// A discrete Integer output, initial calculated.
     pub fn output_integer(&mut self, name: &str, description: &str) -> u32 {
-        self.add(
-            name,
-            description,
-            Causality::Output,
-            Variability::Discrete,
-            Some(Initial::Calculated),
-            Type::Integer { start: None, min: None, max: None },
-        )
+        self.calculated(name, description, Causality::Output, Variability::Discrete, integer(None))
     }
 
     /// A discrete Boolean output, initial calculated.
     pub fn output_boolean(&mut self, name: &str, description: &str) -> u32 {
-        self.add(
-            name,
-            description,
-            Causality::Output,
-            Variability::Discrete,
-            Some(Initial::Calculated),
-            Type::Boolean { start: None },
-        )
+        self.calculated(name, description, Causality::Output, Variability::Discrete, Type::Boolean { start: None })
     }
 
     /// A continuous Real local (internal, readable), initial calculated.
     pub fn local_real(&mut self, name: &str, unit: &'static str, description: &str) -> u32 {
-        self.add(
-            name,
-            description,
-            Causality::Local,
-            Variability::Continuous,
-            Some(Initial::Calculated),
-            real(None, unit),
-        )
+        self.calculated(name, description, Causality::Local, Variability::Continuous, real(None, unit))
     }
 
     /// A discrete Integer local, initial calculated.
     pub fn local_integer(&mut self, name: &str, description: &str) -> u32 {
-        self.add(
-            name,
-            description,
-            Causality::Local,
-            Variability::Discrete,
-            Some(Initial::Calculated),
-            Type::Integer { start: None, min: None, max: None },
-        )
+        self.calculated(name, description, Causality::Local, Variability::Discrete, integer(None))
     }
 
     /// The value reference of the variable `name` added before (panics naming it if none is).
@@ -431,6 +373,12 @@ impl Builder {
     }
 }
 
+/// A Real in `unit` ("" for none) with no range.
 fn real(start: Option<f64>, unit: &'static str) -> Type {
     Type::Real { start, unit: (!unit.is_empty()).then_some(unit), min: None, max: None }
+}
+
+/// An Integer with no range.
+fn integer(start: Option<i32>) -> Type {
+    Type::Integer { start, min: None, max: None }
 }
