@@ -168,12 +168,25 @@ mod tests {
         b.build()
     }
 
-    #[test]
-    fn writes_the_standard_layout_deterministically() {
-        let dir = std::env::temp_dir().join(format!("build-fmu-test-{}", std::process::id()));
+    /// A fresh folder for the test `name` holding a stand-in library: (folder, library).
+    fn scratch(name: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+        let dir = std::env::temp_dir().join(format!("build-fmu-{name}-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let so = dir.join("libt.so");
         std::fs::write(&so, b"not really a library").unwrap();
+        (dir, so)
+    }
+
+    /// The text of the member `name` of the zip `z`.
+    fn member<R: std::io::Read + std::io::Seek>(z: &mut zip::ZipArchive<R>, name: &str) -> String {
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut z.by_name(name).unwrap(), &mut text).unwrap();
+        text
+    }
+
+    #[test]
+    fn writes_the_standard_layout_deterministically() {
+        let (dir, so) = scratch("test");
         std::fs::write(dir.join("MODEL.md"), b"# model").unwrap();
         let a = dir.join("a.fmu");
         let b = dir.join("b.fmu");
@@ -188,9 +201,7 @@ mod tests {
         {
             assert!(names.iter().any(|x| x == n), "{n} missing: {names:?}");
         }
-        let mut xml = String::new();
-        std::io::Read::read_to_string(&mut z.by_name("modelDescription.xml").unwrap(), &mut xml).unwrap();
-        assert_eq!(xml, md().to_xml());
+        assert_eq!(member(&mut z, "modelDescription.xml"), md().to_xml());
         let so_entry = z.by_name("binaries/linux64/t_fmu.so").unwrap();
         assert_eq!(so_entry.unix_mode().map(|m| m & 0o777), Some(0o755));
         let missing = write_fmu(&a, &md(), &so, &dir, &["NOPE.md"]);
@@ -200,23 +211,18 @@ mod tests {
 
     #[test]
     fn writes_the_fmi3_layout() {
-        let dir = std::env::temp_dir().join(format!("build-fmu-test3-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let so = dir.join("libt.so");
-        std::fs::write(&so, b"not really a library").unwrap();
+        let (dir, so) = scratch("test3");
         let a = dir.join("a.fmu");
         write_fmu_version(Version::Fmi3, &a, &md(), &so, &dir, &[]).unwrap();
         let mut z = zip::ZipArchive::new(std::fs::File::open(&a).unwrap()).unwrap();
         let mut names: Vec<String> = z.file_names().map(|n| n.unwrap().to_string()).collect();
         names.sort();
         assert_eq!(names, ["binaries/x86_64-linux/t_fmu.so", "documentation/index.html", "modelDescription.xml"]);
-        let mut xml = String::new();
-        std::io::Read::read_to_string(&mut z.by_name("modelDescription.xml").unwrap(), &mut xml).unwrap();
+        let xml = member(&mut z, "modelDescription.xml");
         assert_eq!(xml, md().to_fmi3_xml());
         let doc = roxmltree::Document::parse(&xml).unwrap();
         assert_eq!(doc.root_element().attribute("fmiVersion"), Some("3.0"));
-        let mut html = String::new();
-        std::io::Read::read_to_string(&mut z.by_name("documentation/index.html").unwrap(), &mut html).unwrap();
+        let html = member(&mut z, "documentation/index.html");
         assert!(html.contains("FMI 3.0 co-simulation") && html.contains(&md().fmi3_instantiation_token()));
         std::fs::remove_dir_all(&dir).unwrap();
     }
