@@ -3,116 +3,66 @@
 //! plant's 7 inputs, [`CONTROL_INPUTS`]). Both sides' variable tables and the runner read the
 //! names from here.
 
+use crate::outputs::Outputs;
 use serde::{Deserialize, Serialize};
 
-/// The plant outputs in the order of [`MEASURED_NAMES`].
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
-pub struct Measured {
-    pub mrt_x: f64,
-    pub mrt_y: f64,
-    pub mrt_psi: f64,
-    pub mrt_u: f64,
-    pub mrt_v: f64,
-    pub mrt_r: f64,
-    pub mrt_sinkage: f64,
-    pub trov_u: f64,
-    pub trov_v: f64,
-    pub trov_r: f64,
-    pub trov_delta: f64,
-    pub hrov_x: f64,
-    pub hrov_y: f64,
-    pub hrov_z: f64,
-    pub hrov_psi: f64,
-    pub hrov_u: f64,
-    pub hrov_v: f64,
-    pub hrov_w: f64,
-    pub hrov_r: f64,
-    pub link_phi: f64,
-    pub link_theta: f64,
-    pub link_tension: f64,
+macro_rules! define_measured {
+    ($( ($field:ident, $name:literal) ),* $(,)?) => {
+        /// The plant outputs in the order of [`MEASURED_NAMES`].
+        #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+        pub struct Measured { $( pub $field: f64, )* }
+
+        /// FMI names of the measured values (= the plant's outputs), in field order.
+        pub const MEASURED_NAMES: [&str; 22] = [ $( $name, )* ];
+
+        impl Measured {
+            pub fn to_array(&self) -> [f64; 22] {
+                [ $( self.$field, )* ]
+            }
+
+            pub fn from_array(a: &[f64; 22]) -> Self {
+                let [ $( $field, )* ] = *a;
+                Self { $( $field, )* }
+            }
+        }
+
+        impl Outputs {
+            /// The coupling signals `m` in the outputs of the same name, every other output 0
+            /// (the plant's outputs fill those in).
+            pub fn from_measured(m: &Measured) -> Self {
+                Outputs { $( $field: m.$field, )* ..Outputs::default() }
+            }
+        }
+    };
 }
 
-/// FMI names of the measured values (= the plant's outputs), in field order.
-pub const MEASURED_NAMES: [&str; 22] = [
-    "mrt.x",
-    "mrt.y",
-    "mrt.psi",
-    "mrt.u",
-    "mrt.v",
-    "mrt.r",
-    "mrt.sinkage",
-    "trov.u",
-    "trov.v",
-    "trov.r",
-    "trov.delta",
-    "hrov.x",
-    "hrov.y",
-    "hrov.z",
-    "hrov.psi",
-    "hrov.u",
-    "hrov.v",
-    "hrov.w",
-    "hrov.r",
-    "link.phi",
-    "link.theta",
-    "link.tension",
-];
+// the measured values: the field of [`Measured`] and of [`Outputs`], and the plant output's FMI name
+define_measured! {
+    (mrt_x, "mrt.x"),
+    (mrt_y, "mrt.y"),
+    (mrt_psi, "mrt.psi"),
+    (mrt_u, "mrt.u"),
+    (mrt_v, "mrt.v"),
+    (mrt_r, "mrt.r"),
+    (mrt_sinkage, "mrt.sinkage"),
+    (trov_u, "trov.u"),
+    (trov_v, "trov.v"),
+    (trov_r, "trov.r"),
+    (trov_delta, "trov.delta"),
+    (hrov_x, "hrov.x"),
+    (hrov_y, "hrov.y"),
+    (hrov_z, "hrov.z"),
+    (hrov_psi, "hrov.psi"),
+    (hrov_u, "hrov.u"),
+    (hrov_v, "hrov.v"),
+    (hrov_w, "hrov.w"),
+    (hrov_r, "hrov.r"),
+    (link_phi, "link.phi"),
+    (link_theta, "link.theta"),
+    (link_tension, "link.tension"),
+}
 
 impl Measured {
-    pub fn to_array(&self) -> [f64; 22] {
-        [
-            self.mrt_x,
-            self.mrt_y,
-            self.mrt_psi,
-            self.mrt_u,
-            self.mrt_v,
-            self.mrt_r,
-            self.mrt_sinkage,
-            self.trov_u,
-            self.trov_v,
-            self.trov_r,
-            self.trov_delta,
-            self.hrov_x,
-            self.hrov_y,
-            self.hrov_z,
-            self.hrov_psi,
-            self.hrov_u,
-            self.hrov_v,
-            self.hrov_w,
-            self.hrov_r,
-            self.link_phi,
-            self.link_theta,
-            self.link_tension,
-        ]
-    }
-
-    pub fn from_array(a: &[f64; 22]) -> Self {
-        Self {
-            mrt_x: a[0],
-            mrt_y: a[1],
-            mrt_psi: a[2],
-            mrt_u: a[3],
-            mrt_v: a[4],
-            mrt_r: a[5],
-            mrt_sinkage: a[6],
-            trov_u: a[7],
-            trov_v: a[8],
-            trov_r: a[9],
-            trov_delta: a[10],
-            hrov_x: a[11],
-            hrov_y: a[12],
-            hrov_z: a[13],
-            hrov_psi: a[14],
-            hrov_u: a[15],
-            hrov_v: a[16],
-            hrov_w: a[17],
-            hrov_r: a[18],
-            link_phi: a[19],
-            link_theta: a[20],
-            link_tension: a[21],
-        }
-    }
-
     /// Read by FMI name.
     pub fn from_fn(get: impl Fn(&str) -> f64) -> Self {
         let a: [f64; 22] = core::array::from_fn(|i| get(MEASURED_NAMES[i]));

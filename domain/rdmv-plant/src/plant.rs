@@ -493,7 +493,8 @@ impl Plant {
         let p = &self.params;
         let x = &self.x;
         let a = self.aux();
-        // the coupling signals: rdmv_model::state::measured, what the controllers are told
+        // the coupling signals (rdmv_model::state::measured, what the controllers are told) fill
+        // the outputs of their names
         let m = state::measured_with(p, x, &a);
         let (f2, f3) = self.true_f();
         let (he2, he3) = self.current();
@@ -501,28 +502,6 @@ impl Plant {
         let (w2, w3) = (self.noise2, self.noise3);
         Outputs {
             time: self.t,
-            mrt_x: m.mrt_x,
-            mrt_y: m.mrt_y,
-            mrt_psi: m.mrt_psi,
-            mrt_u: m.mrt_u,
-            mrt_v: m.mrt_v,
-            mrt_r: m.mrt_r,
-            mrt_sinkage: m.mrt_sinkage,
-            trov_u: m.trov_u,
-            trov_v: m.trov_v,
-            trov_r: m.trov_r,
-            trov_delta: m.trov_delta,
-            hrov_x: m.hrov_x,
-            hrov_y: m.hrov_y,
-            hrov_z: m.hrov_z,
-            hrov_psi: m.hrov_psi,
-            hrov_u: m.hrov_u,
-            hrov_v: m.hrov_v,
-            hrov_w: m.hrov_w,
-            hrov_r: m.hrov_r,
-            link_phi: m.link_phi,
-            link_theta: m.link_theta,
-            link_tension: m.link_tension,
             link_p: x[ix::P],
             link_q: x[ix::Q],
             soil_support: a.support,
@@ -555,6 +534,7 @@ impl Plant {
             current3_3: tp * he3[2],
             current3_4: tp * he3[3],
             current3_5: tp * he3[4],
+            ..Outputs::from_measured(&m)
         }
     }
 }
