@@ -11,15 +11,7 @@ use nalgebra::{SMatrix, SVector};
 /// B2 = t M2^-1 [I3; 0]. State (u2, v2, w2, delta), input (FX2, FY2, TN2).
 pub fn trov_ab(p: &PlantParams, t: f64) -> (SMatrix<f64, 4, 4>, SMatrix<f64, 4, 3>) {
     let m = trov::mass(p);
-    let d = trov::linear_damping(p);
-    let mut a = SMatrix::<f64, 4, 4>::identity();
-    let mut b = SMatrix::<f64, 4, 3>::zeros();
-    for i in 0..3 {
-        a[(i, i)] = 1.0 + t * d[i] / m[i];
-        b[(i, i)] = t / m[i];
-    }
-    a[(3, 2)] = t;
-    (a, b)
+    (euler_a(&m, &trov::linear_damping(p), t), euler_b(&m, t, [0, 1, 2]))
 }
 
 /// Eq. 29 (explicit Euler reading): A3 = I + t M3^-1 D3_lin with z(k+1) = z(k) + t w,
@@ -27,19 +19,30 @@ pub fn trov_ab(p: &PlantParams, t: f64) -> (SMatrix<f64, 4, 4>, SMatrix<f64, 4, 
 /// State (u3, v3, w3, w, z), input (FX3, FY3, FZ, TN3).
 pub fn hrov_ab(p: &PlantParams, t: f64) -> (SMatrix<f64, 5, 5>, SMatrix<f64, 5, 4>) {
     let m = hrov::mass(p);
-    let d = hrov::linear_damping(p);
-    let mut a = SMatrix::<f64, 5, 5>::identity();
-    let mut b = SMatrix::<f64, 5, 4>::zeros();
-    for i in 0..4 {
+    // input columns: 0 FX3 -> u3, 1 FY3 -> v3, 2 FZ -> w (row 3), 3 TN3 -> w3 (row 2)
+    (euler_a(&m, &hrov::linear_damping(p), t), euler_b(&m, t, [0, 1, 3, 2]))
+}
+
+/// The A of eqs. 28-29 (explicit Euler at period t): I + t M^-1 D_lin on the N - 1 velocity
+/// rows (masses `m`, linear damping `d`), and the last row (delta, z) integrating the last
+/// velocity (w2, w): x_N(k+1) = x_N(k) + t x_(N-1)(k).
+fn euler_a<const N: usize>(m: &[f64], d: &[f64], t: f64) -> SMatrix<f64, N, N> {
+    let mut a = SMatrix::<f64, N, N>::identity();
+    for i in 0..N - 1 {
         a[(i, i)] = 1.0 + t * d[i] / m[i];
     }
-    a[(4, 3)] = t;
-    // input columns: 0 FX3 -> u3, 1 FY3 -> v3, 2 FZ -> w (row 3), 3 TN3 -> w3 (row 2)
-    b[(0, 0)] = t / m[0];
-    b[(1, 1)] = t / m[1];
-    b[(3, 2)] = t / m[3];
-    b[(2, 3)] = t / m[2];
-    (a, b)
+    a[(N - 1, N - 2)] = t;
+    a
+}
+
+/// The B of eqs. 28-29 (explicit Euler at period t): t M^-1, input column j driving the
+/// velocity row `rows[j]`.
+fn euler_b<const N: usize, const M: usize>(m: &[f64], t: f64, rows: [usize; M]) -> SMatrix<f64, N, M> {
+    let mut b = SMatrix::<f64, N, M>::zeros();
+    for (j, i) in rows.into_iter().enumerate() {
+        b[(i, j)] = t / m[i];
+    }
+    b
 }
 
 /// Nominal TROV forces from a measurement.
@@ -77,16 +80,18 @@ pub fn hrov_g(p: &PlantParams, m: &Measured) -> SVector<f64, 5> {
 
 /// The nominal discrete increment t [M2^-1; 0] g2 (eq. 30 without mismatch and current).
 pub fn trov_f_nominal(p: &PlantParams, m: &Measured, t: f64) -> SVector<f64, 4> {
-    let mass = trov::mass(p);
-    let g = trov_g(p, m);
-    SVector::<f64, 4>::from_fn(|i, _| if i < 3 { t * g[i] / mass[i] } else { 0.0 })
+    euler_increment(&trov::mass(p), &trov_g(p, m), t)
 }
 
 /// The nominal discrete increment t [M3^-1; 0] g3 (eq. 32 without mismatch and current).
 pub fn hrov_f_nominal(p: &PlantParams, m: &Measured, t: f64) -> SVector<f64, 5> {
-    let mass = hrov::mass(p);
-    let g = hrov_g(p, m);
-    SVector::<f64, 5>::from_fn(|i, _| if i < 4 { t * g[i] / mass[i] } else { 0.0 })
+    euler_increment(&hrov::mass(p), &hrov_g(p, m), t)
+}
+
+/// t [M^-1; 0] g of eqs. 30, 32: the forces g over the masses on the N - 1 velocity rows, 0 on
+/// the last row (delta, z).
+fn euler_increment<const N: usize>(mass: &[f64], g: &SVector<f64, N>, t: f64) -> SVector<f64, N> {
+    SVector::<f64, N>::from_fn(|i, _| if i < N - 1 { t * g[i] / mass[i] } else { 0.0 })
 }
 
 /// Support force of the soil on the MRT at a measured state (N): W - T cos(phi) cos(theta).
