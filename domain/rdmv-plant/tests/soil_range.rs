@@ -4,7 +4,7 @@
 //! plant running its default experiment at the ends of the range.
 mod common;
 use common::*;
-use rdmv_plant::{soil, Case, PlantParams};
+use rdmv_plant::{soil, Case, Outputs, PlantError, PlantParams, NX};
 
 /// The modelling range of each soil parameter (MODEL.md 3.11): (name, low, high).
 const RANGES: [(&str, f64, f64); 3] = [("c", 2.7, 10.8), ("Phi", 3.1 * DEG, 12.4 * DEG), ("r_s", 11_000.0, 15_000.0)];
@@ -110,6 +110,31 @@ fn the_trim_tension_is_smooth_and_falls_with_the_sediments_strength() {
     assert!((ts[4] - 82.44).abs() < 0.01, "Table 3's trim is kept");
 }
 
+/// The plant with parameters `p` at its default initial state, run `periods` periods T under
+/// its trim inputs (no current, no noise), or refused: it starts exactly when the trim tension
+/// is within `hrov.FZ_max`, and then keeps its sinkage. `what` names the case in the messages.
+/// The initial state, the trim inputs and the final outputs, or the refusal.
+fn held_at_rest(p: &PlantParams, what: &str, periods: usize) -> Result<([f64; NX], [f64; 4], Outputs), PlantError> {
+    let needs = t_eq(p, p.init_sinkage);
+    match rdmv_plant::Plant::new(p.clone(), Case::NoOcdRan, 1, &rdmv_plant::Initial::from_params(p)) {
+        Ok(mut pl) => {
+            assert!(needs.abs() <= p.hrov_fz_max, "{what}: started with a trim tension {needs} N beyond the reach");
+            let x0 = *pl.state();
+            let (t2, t3) = pl.equilibrium_inputs();
+            for _ in 0..periods {
+                pl.step(t2, t3, 0.05).unwrap();
+            }
+            let o = pl.outputs();
+            assert!((o.mrt_sinkage - p.init_sinkage).abs() < 1e-9, "{what}: sinkage moved to {}", o.mrt_sinkage);
+            Ok((x0, t3, o))
+        }
+        Err(e) => {
+            assert!(needs.abs() > p.hrov_fz_max, "{what}: refused within reach: {e}");
+            Err(e)
+        }
+    }
+}
+
 /// Every sediment of the range, at the default initial state: either the plant holds it at rest
 /// under its trim inputs (no motion beyond rounding over 150 s without current and noise), or
 /// it is refused because its trim needs more heave thrust than `hrov.FZ_max`, and says so.
@@ -122,32 +147,12 @@ fn a_plant_in_any_sediment_of_the_range_starts_at_rest_or_is_refused_with_the_li
                 let mut p = with("c", c);
                 p.phi_soil = phi;
                 p.r_s = r_s;
-                let needs = t_eq(&p, p.init_sinkage);
-                match rdmv_plant::Plant::new(p.clone(), Case::NoOcdRan, 1, &rdmv_plant::Initial::from_params(&p)) {
-                    Ok(mut pl) => {
-                        assert!(
-                            needs.abs() <= p.hrov_fz_max,
-                            "c = {c}: started with a trim tension {needs} beyond the reach"
-                        );
-                        let x0 = *pl.state();
-                        let (t2, t3) = pl.equilibrium_inputs();
-                        for _ in 0..3000 {
-                            pl.step(t2, t3, 0.05).unwrap();
-                        }
-                        let o = pl.outputs();
-                        assert!(
-                            (o.mrt_sinkage - p.init_sinkage).abs() < 1e-9,
-                            "c = {c}: sinkage moved to {}",
-                            o.mrt_sinkage
-                        );
+                match held_at_rest(&p, &format!("c = {c}, Phi = {phi}, r_s = {r_s}"), 3000) {
+                    Ok((x0, _, o)) => {
                         assert!((o.mrt_u - x0[0]).abs() < 1e-9 && o.link_phi.abs() < 1e-9 && o.link_theta.abs() < 1e-9);
                         started += 1;
                     }
                     Err(e) => {
-                        assert!(
-                            needs.abs() > p.hrov_fz_max,
-                            "c = {c}, Phi = {phi}, r_s = {r_s}: refused within reach: {e}"
-                        );
                         assert!(e.message.contains("hrov.FZ_max") && e.message.contains("init.sinkage"), "{e}");
                         refused += 1;
                     }
@@ -230,23 +235,12 @@ fn the_start_follows_the_vehicles_parameters_or_is_refused_with_the_limit() {
             let v = p.get(name).unwrap() * f;
             assert!(p.set(name, v));
             let needs = t_eq(&p, p.init_sinkage);
-            match rdmv_plant::Plant::new(p.clone(), Case::NoOcdRan, 1, &rdmv_plant::Initial::from_params(&p)) {
-                Ok(mut pl) => {
-                    assert!(needs.abs() <= p.hrov_fz_max, "{name} x {f}: started beyond the reach ({needs} N)");
-                    let (t2, t3) = pl.equilibrium_inputs();
+            match held_at_rest(&p, &format!("{name} x {f}"), 1200) {
+                Ok((_, t3, o)) => {
                     assert!(
                         (t3[2] - needs).abs() < 1e-9,
                         "{name} x {f}: FZ trim {} against the tension {needs}",
                         t3[2]
-                    );
-                    for _ in 0..1200 {
-                        pl.step(t2, t3, 0.05).unwrap();
-                    }
-                    let o = pl.outputs();
-                    assert!(
-                        (o.mrt_sinkage - p.init_sinkage).abs() < 1e-9,
-                        "{name} x {f}: sinkage moved to {}",
-                        o.mrt_sinkage
                     );
                     assert!(
                         (o.link_tension - needs).abs() < 1e-6 && o.link_phi.abs() < 1e-9 && o.link_theta.abs() < 1e-9
@@ -254,7 +248,6 @@ fn the_start_follows_the_vehicles_parameters_or_is_refused_with_the_limit() {
                     started += 1;
                 }
                 Err(e) => {
-                    assert!(needs.abs() > p.hrov_fz_max, "{name} x {f}: refused within reach: {e}");
                     assert!(e.message.contains("hrov.FZ_max"), "{e}");
                     refused += 1;
                 }
