@@ -9,9 +9,9 @@
 //! differ between the two: a master swaps them without rewiring.
 use model_description::ModelDescription;
 use rdmv_control::{param_table, Variant, MEASURED_NAMES};
-use rdmv_description::{builder, controller_outputs, parameter_rows};
+use rdmv_description::{builder, controller_outputs, finish_controller, parameter_rows};
 use rdmv_model::CONTROL_INPUTS as PLANT_INPUTS;
-use rdmv_model::{OUTPUTS as PLANT_OUTPUTS, PLANT_PARAMS};
+use rdmv_model::OUTPUTS as PLANT_OUTPUTS;
 
 /// Real diagnostic outputs: name, unit, description (in the order the glue writes them).
 pub const DIAGNOSTICS: &[(&str, &str, &str)] = &[
@@ -108,12 +108,8 @@ pub fn build(variant: Variant) -> ModelDescription {
     }
     controller_outputs(&mut b, &PLANT_INPUTS, DIAGNOSTICS, INT_DIAGNOSTICS);
     parameter_rows(&mut b, &param_table(variant), "", "");
-    parameter_rows(&mut b, PLANT_PARAMS, "model.", "controller's model: ");
-    // last: the value references of the variables above do not depend on it
-    b.time();
-    // the layer's own settings (the Warning status of DoStep), after the model's variables
-    fmi2::policy::declare(&mut b);
-    b.build()
+    // the layer's own settings: the Warning status of DoStep
+    finish_controller(b, fmi2::policy::declare)
 }
 
 #[cfg(test)]

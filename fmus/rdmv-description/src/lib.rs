@@ -2,10 +2,14 @@
 //! generic layer, not on each other: the project's identity ([`builder`]: author, version,
 //! generation tool, the GUID namespace the GUIDs have always been derived in) and the
 //! documented parameter rows of rdmv-model's tables as typed FMI parameters
-//! ([`parameter_rows`]: a row's [`Domain`] gives its type and `min`/`max`).
+//! ([`parameter_rows`]: a row's [`Domain`] gives its type and `min`/`max`), the parts the
+//! controllers' tables share ([`controller_outputs`], [`finish_controller`]) and the glue's
+//! lookup of its value references in its table ([`value_references`]).
 #![warn(missing_docs)]
-use model_description::{Builder, Variability};
-use rdmv_model::{Domain, Param};
+use model_description::{Builder, ModelDescription, Variability};
+use rdmv_model::{Domain, Param, PLANT_PARAMS};
+use std::borrow::Borrow;
+use std::sync::OnceLock;
 
 /// A [`Builder`] with the project's identity, for every rdmv FMU's table: author and version,
 /// generation tool and GUID namespace (the one the GUIDs have always been derived in).
@@ -59,4 +63,31 @@ pub fn controller_outputs(
     for (name, desc) in integers {
         b.output_integer(name, desc);
     }
+}
+
+/// The end of a controller's table, after its own variables: its nominal model's parameters
+/// `model.<name>` (the plant's [`PLANT_PARAMS`]), then `time` (last of the model's variables, so
+/// that the value references above do not depend on it), then the FMI layer's own settings,
+/// which `declare_layer` appends (`fmi2::policy::declare`: this crate knows the description
+/// builder only).
+pub fn finish_controller(mut b: Builder, declare_layer: impl FnOnce(&mut Builder) -> u32) -> ModelDescription {
+    parameter_rows(&mut b, PLANT_PARAMS, "model.", "controller's model: ");
+    b.time();
+    declare_layer(&mut b);
+    b.build()
+}
+
+/// The glue's value references, resolved by name once and kept in `cell`: `resolve` gets its
+/// FMU's table (made by `table`) and the lookup `vr(name)`, a value reference as an index of
+/// the layer's value arrays (panicking on a name the table lacks: glue and table disagree).
+pub fn value_references<T: Send + Sync, D: Borrow<ModelDescription>>(
+    cell: &'static OnceLock<T>,
+    table: impl FnOnce() -> D,
+    resolve: impl FnOnce(&ModelDescription, &dyn Fn(&str) -> usize) -> T,
+) -> &'static T {
+    cell.get_or_init(|| {
+        let md = table();
+        let md = md.borrow();
+        resolve(md, &|n: &str| md.vr(n) as usize)
+    })
 }

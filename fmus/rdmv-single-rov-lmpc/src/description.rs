@@ -3,10 +3,9 @@
 //! (`rdmv_model::coupling::single_rov::STATE_VARS`), its outputs the plant's inputs
 //! (`rdmv_model::coupling::single_rov::CONTROL_INPUTS`), coupled by names.
 use model_description::{ModelDescription, Variability};
-use rdmv_description::{builder, controller_outputs, parameter_rows};
+use rdmv_description::{builder, controller_outputs, finish_controller};
 use rdmv_model::coupling::single_rov::CONTROL_INPUTS as INPUTS;
 use rdmv_model::coupling::single_rov::STATE_VARS;
-use rdmv_model::PLANT_PARAMS;
 
 /// The controller's Real diagnostics: name, unit, description (in the order the glue writes them).
 pub const DIAGNOSTICS: [(&str, &str, &str); 2] = [
@@ -57,12 +56,8 @@ pub fn description() -> ModelDescription {
         "depth reference angular frequency z_omega (our choice)",
         Variability::Fixed,
     );
-    parameter_rows(&mut b, PLANT_PARAMS, "model.", "controller's model: ");
-    // last: the value references of the variables above do not depend on it
-    b.time();
-    // the layer's own settings (the Warning status of DoStep), after the model's variables
-    fmi2::policy::declare(&mut b);
-    b.build()
+    // the layer's own settings: the Warning status of DoStep
+    finish_controller(b, fmi2::policy::declare)
 }
 
 #[cfg(test)]
