@@ -67,16 +67,16 @@ struct Vrs {
 
 fn vrs() -> &'static Vrs {
     static V: OnceLock<Vrs> = OnceLock::new();
-    V.get_or_init(|| {
-        let md = table::build(Variant::Lmpc);
-        let vr = |n: &str| md.vr(n) as usize;
-        Vrs {
+    rdmv_description::value_references(
+        &V,
+        || table::build(Variant::Lmpc),
+        |_, vr| Vrs {
             measured: MEASURED_NAMES.map(vr),
             tau: INPUTS.map(|(n, _, _)| vr(n)),
             diag: table::DIAGNOSTICS.iter().map(|(n, _, _)| vr(n)).collect(),
             int_diag: table::INT_DIAGNOSTICS.iter().map(|(n, _)| vr(n)).collect(),
-        }
-    })
+        },
+    )
 }
 
 /// Controller and model parameters from the FMU's parameter values (by table name).

@@ -12,8 +12,9 @@
 use model_description::{Builder, ModelDescription, Variability};
 use rdmv_plant::{Case, Integrator, OUTPUTS, PLANT_PARAMS};
 
-/// The project's identity and the parameter rows, shared by every rdmv FMU's table.
-pub use rdmv_description::{builder, parameter_rows};
+/// The project's identity and the parameter rows, shared by every rdmv FMU's table, and the
+/// glue's lookup of its value references in its table.
+pub use rdmv_description::{builder, parameter_rows, value_references};
 
 /// The control inputs (eq. 27): name, unit, description: the coupling contract, written once in
 /// rdmv-model.

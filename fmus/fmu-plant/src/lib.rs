@@ -33,20 +33,16 @@ struct Vrs {
 
 fn vrs() -> &'static Vrs {
     static V: OnceLock<Vrs> = OnceLock::new();
-    V.get_or_init(|| {
-        let md = PlantFmu::description();
-        let vr = |n: &str| md.vr(n) as usize;
-        Vrs {
-            inputs: table::INPUTS.map(|(n, _, _)| vr(n)),
-            outputs: OUTPUTS.iter().map(|o| md.variable(o.name).map(|v| v.value_reference as usize)).collect(),
-            case: vr("case"),
-            seed: vr("seed"),
-            integrator: vr("integrator"),
-            time: vr("time"),
-            states: rdmv_model::state::STATE_VARIABLES.map(|s| vr(s.name)),
-            derivatives: rdmv_model::state::STATE_VARIABLES.map(|s| vr(&format!("der({})", s.name))),
-            indicators: table::BOUNDARY_INDICATORS.map(|(n, _, _)| vr(n)),
-        }
+    table::value_references(&V, PlantFmu::description, |md, vr| Vrs {
+        inputs: table::INPUTS.map(|(n, _, _)| vr(n)),
+        outputs: OUTPUTS.iter().map(|o| md.variable(o.name).map(|v| v.value_reference as usize)).collect(),
+        case: vr("case"),
+        seed: vr("seed"),
+        integrator: vr("integrator"),
+        time: vr("time"),
+        states: rdmv_model::state::STATE_VARIABLES.map(|s| vr(s.name)),
+        derivatives: rdmv_model::state::STATE_VARIABLES.map(|s| vr(&format!("der({})", s.name))),
+        indicators: table::BOUNDARY_INDICATORS.map(|(n, _, _)| vr(n)),
     })
 }
 

@@ -28,18 +28,14 @@ struct Vrs {
 
 fn vrs() -> &'static Vrs {
     static V: OnceLock<Vrs> = OnceLock::new();
-    V.get_or_init(|| {
-        let md = <SingleRovSampled as SampledModel>::description();
-        let vr = |n: &str| md.vr(n) as usize;
-        Vrs {
-            measured: STATE_VARS.map(|(n, _, _)| vr(n)),
-            tau: INPUTS.map(|(n, _, _)| vr(n)),
-            diag: table::DIAGNOSTICS.map(|(n, _, _)| vr(n)),
-            int_diag: table::INT_DIAGNOSTICS.map(|(n, _)| vr(n)),
-            variant: vr("variant"),
-            z_amp: vr("ref.z_amp"),
-            z_omega: vr("ref.z_omega"),
-        }
+    rdmv_description::value_references(&V, <SingleRovSampled as SampledModel>::description, |_, vr| Vrs {
+        measured: STATE_VARS.map(|(n, _, _)| vr(n)),
+        tau: INPUTS.map(|(n, _, _)| vr(n)),
+        diag: table::DIAGNOSTICS.map(|(n, _, _)| vr(n)),
+        int_diag: table::INT_DIAGNOSTICS.map(|(n, _)| vr(n)),
+        variant: vr("variant"),
+        z_amp: vr("ref.z_amp"),
+        z_omega: vr("ref.z_omega"),
     })
 }
 

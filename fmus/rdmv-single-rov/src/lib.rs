@@ -22,17 +22,13 @@ struct Vrs {
 
 fn vrs() -> &'static Vrs {
     static V: OnceLock<Vrs> = OnceLock::new();
-    V.get_or_init(|| {
-        let md = SingleRovFmu::description();
-        let vr = |n: &str| md.vr(n) as usize;
-        Vrs {
-            inputs: table::INPUTS.map(|(n, _, _)| vr(n)),
-            outputs: STATE_VARS.map(|(n, _, _)| vr(n)),
-            case: vr("case"),
-            seed: vr("seed"),
-            z0: vr("z0"),
-            psi0: vr("psi0"),
-        }
+    fmu_plant::description::value_references(&V, SingleRovFmu::description, |_, vr| Vrs {
+        inputs: table::INPUTS.map(|(n, _, _)| vr(n)),
+        outputs: STATE_VARS.map(|(n, _, _)| vr(n)),
+        case: vr("case"),
+        seed: vr("seed"),
+        z0: vr("z0"),
+        psi0: vr("psi0"),
     })
 }
 
