@@ -172,8 +172,6 @@ class _Port:
                 inst.call("set inputs", g.put, c, g.vrs, g.n, g.buf)
 
 
-#: the typed port for the package's other runners (me_master: the Model Exchange plant's loop)
-Port = _Port
 
 
 def _with_count(fn, n_values: int):
@@ -227,25 +225,9 @@ class Coupling:
             step = self.controller.default_step or self.plant.default_step
         if step is None or not step > 0:
             raise CosimError(f"communication step must be positive, got {step}")
-        n = int(round(duration / step))
-        if n < 1 or abs(n * step - duration) > 1e-9 * max(1.0, duration):
-            raise CosimError(f"duration {duration} is not a positive multiple of the step {step}")
+        n = steps(duration, step)
         self.check_parameters(plant_params, ctrl_params)
-
-        # every non-String output of both FMUs is recorded
-        p_out = [n_ for n_ in self.plant.outputs if self.plant.variable(n_).type != "String"]
-        c_out = [n_ for n_ in self.controller.outputs if self.controller.variable(n_).type != "String"]
-        to_ctrl = [c.name for c in self.wiring if c.source == "plant"]
-        to_plant = [c.name for c in self.wiring if c.source == "controller"]
-        p_cols = [e for n_ in p_out for e in self.plant.elements(n_)]
-        c_cols = [e for n_ in c_out for e in self.controller.elements(n_)]
-        columns = p_cols + [("controller." + c if c in p_cols else c) for c in c_cols]
-        data = np.empty((n + 1, len(columns)))
-        time = np.empty(n + 1)
-        # positions of the exchanged values within the recorded rows
-        i_to_ctrl = np.array([p_cols.index(e) for x in to_ctrl for e in self.plant.elements(x)])
-        i_to_plant = np.array([c_cols.index(e) for x in to_plant for e in self.controller.elements(x)])
-        np_ = len(p_cols)
+        rec = Recording(self, n)
 
         plant = ctrl = None
         bar = None
@@ -253,16 +235,8 @@ class Coupling:
         try:
             plant = Instance(self.plant, "plant", unzipdir=self.plant_unzipdir)
             ctrl = Instance(self.controller, "controller", unzipdir=self.controller_unzipdir)
-            for inst, params in ((plant, plant_params), (ctrl, ctrl_params)):
-                for name, value in params.items():
-                    inst.set(name, value)
-            for inst in (plant, ctrl):
-                inst.setup(start_time)
-                inst.enter_init()
-            for inst in (plant, ctrl):
-                inst.exit_init()
-            P_out, C_out = _Port(plant, p_out), _Port(ctrl, c_out)
-            C_in, P_in = _Port(ctrl, to_ctrl), _Port(plant, to_plant)
+            initialize(plant, ctrl, plant_params, ctrl_params, start_time)
+            P_out, C_out, C_in, P_in = rec.ports(plant, ctrl)
             if progress:
                 from tqdm import tqdm
                 # shown on a terminal only, once a run has taken 2 s
@@ -273,27 +247,23 @@ class Coupling:
             stepping = True
             for k in range(n):
                 y = P_out.get()
-                C_in.set(y[i_to_ctrl])
+                C_in.set(y[rec.i_to_ctrl])
                 if gs:
                     ctrl.do_step(t, step)
                     u = C_out.get()
-                    P_in.set(u[i_to_plant])
+                    P_in.set(u[rec.i_to_plant])
                 else:
                     u = C_out.get()
-                    P_in.set(u[i_to_plant])
+                    P_in.set(u[rec.i_to_plant])
                     ctrl.do_step(t, step)
                 plant.do_step(t, step)
-                time[k] = t
-                data[k, :np_] = y
-                data[k, np_:] = u
+                rec.record(k, t, y, u)
                 t = t + step  # what the FMUs compute as the next communication point
                 if bar is not None:
                     bar.update(1)
                 if on_step is not None:
                     on_step(k)
-            time[n] = t
-            data[n, :np_] = P_out.get()
-            data[n, np_:] = C_out.get()
+            rec.record(n, t, P_out.get(), C_out.get())
             warnings = {"plant": plant.warnings, "controller": ctrl.warnings}
         except CosimError as e:
             e.stepping = stepping  # failed before the first step, or stopped on the way
@@ -309,4 +279,66 @@ class Coupling:
                     plant_fmu=str(self.plant_fmu), controller_fmu=str(self.controller_fmu),
                     plant_params=plant_params, ctrl_params=ctrl_params,
                     fmu_warnings=warnings)
-        return Result(time=time, columns=columns, data=data, meta=info)
+        return rec.result(info)
+
+
+def steps(duration: float, step: float) -> int:
+    """The number of communication steps in `duration`; CosimError unless it is a positive
+    whole number of steps."""
+    n = int(round(duration / step))
+    if n < 1 or abs(n * step - duration) > 1e-9 * max(1.0, duration):
+        raise CosimError(f"duration {duration} is not a positive multiple of the step {step}")
+    return n
+
+
+def initialize(plant: Instance, ctrl: Instance, plant_params: dict, ctrl_params: dict, start_time: float):
+    """Set the given parameters and take both instances through initialization (both set up
+    and in Initialization Mode before either leaves it)."""
+    for inst, params in ((plant, plant_params), (ctrl, ctrl_params)):
+        for name, value in params.items():
+            inst.set(name, value)
+    for inst in (plant, ctrl):
+        inst.setup(start_time)
+        inst.enter_init()
+    for inst in (plant, ctrl):
+        inst.exit_init()
+
+
+class Recording:
+    """The recording of one closed loop of n steps (the module doc's rows), shared by the
+    package's runners: every non-String output of both FMUs, a column per element (a
+    controller column whose name the plant also has is prefixed `controller.`), and where the
+    exchanged values stand within a recorded row."""
+
+    def __init__(self, coupling: Coupling, n: int):
+        plant_d, ctrl_d = coupling.plant, coupling.controller
+        self.p_out = [x for x in plant_d.outputs if plant_d.variable(x).type != "String"]
+        self.c_out = [x for x in ctrl_d.outputs if ctrl_d.variable(x).type != "String"]
+        self.to_ctrl = [c.name for c in coupling.wiring if c.source == "plant"]
+        self.to_plant = [c.name for c in coupling.wiring if c.source == "controller"]
+        p_cols = [e for x in self.p_out for e in plant_d.elements(x)]
+        c_cols = [e for x in self.c_out for e in ctrl_d.elements(x)]
+        self.columns = p_cols + [("controller." + c if c in p_cols else c) for c in c_cols]
+        #: positions of the values the plant gives the controller within the plant's part of a
+        #: row, and of those the controller gives the plant within the controller's part
+        self.i_to_ctrl = np.array([p_cols.index(e) for x in self.to_ctrl for e in plant_d.elements(x)])
+        self.i_to_plant = np.array([c_cols.index(e) for x in self.to_plant for e in ctrl_d.elements(x)])
+        self.n_plant = len(p_cols)
+        self.time = np.empty(n + 1)
+        self.data = np.empty((n + 1, len(self.columns)))
+
+    def ports(self, plant: Instance, ctrl: Instance) -> tuple[_Port, _Port, _Port, _Port]:
+        """The typed ports of the loop: the plant's and the controller's recorded outputs, the
+        controller's and the plant's coupled inputs."""
+        return (_Port(plant, self.p_out), _Port(ctrl, self.c_out),
+                _Port(ctrl, self.to_ctrl), _Port(plant, self.to_plant))
+
+    def record(self, k: int, t: float, y: np.ndarray, u: np.ndarray):
+        """Row k: time t, the plant's outputs y and the controller's outputs u."""
+        self.time[k] = t
+        self.data[k, :self.n_plant] = y
+        self.data[k, self.n_plant:] = u
+
+    def result(self, meta: dict) -> Result:
+        """The recorded rows as a Result with `meta`."""
+        return Result(time=self.time, columns=self.columns, data=self.data, meta=meta)

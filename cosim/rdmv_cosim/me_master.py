@@ -34,7 +34,7 @@ from fmpy.fmi2 import FMU2Model
 from fmpy.fmi3 import FMU3Model
 
 from .fmu import CosimError, Description, Instance
-from .master import Coupling, Port
+from .master import Coupling, Recording, initialize, steps
 from .result import Result
 
 SOLVERS = ("dopri", "cvode")
@@ -285,50 +285,29 @@ def run_model_exchange(plant_fmu, controller_fmu, duration: float, step: float |
     plant_params, ctrl_params = dict(plant_params or {}), dict(ctrl_params or {})
     coupling.check_parameters(plant_params, ctrl_params)
     step = step or ctrl_d.default_step or plant_d.default_step
-    n = int(round(duration / step))
-    if n < 1 or abs(n * step - duration) > 1e-9 * max(1.0, duration):
-        raise CosimError(f"duration {duration} is not a positive multiple of the step {step}")
-    p_out = [x for x in plant_d.outputs if plant_d.variable(x).type != "String"]
-    c_out = [x for x in ctrl_d.outputs if ctrl_d.variable(x).type != "String"]
-    to_ctrl = [c.name for c in coupling.wiring if c.source == "plant"]
-    to_plant = [c.name for c in coupling.wiring if c.source == "controller"]
-    p_cols = [e for x in p_out for e in plant_d.elements(x)]
-    c_cols = [e for x in c_out for e in ctrl_d.elements(x)]
-    columns = p_cols + [("controller." + c if c in p_cols else c) for c in c_cols]
-    i_to_ctrl = np.array([p_cols.index(e) for x in to_ctrl for e in plant_d.elements(x)])
-    i_to_plant = np.array([c_cols.index(e) for x in to_plant for e in ctrl_d.elements(x)])
-    data = np.empty((n + 1, len(columns)))
-    time = np.empty(n + 1)
-    np_ = len(p_cols)
+    n = steps(duration, step)
+    rec = Recording(coupling, n)
     plant = ctrl = None
     stats = {}
     try:
         plant = ModelExchangeInstance(plant_d, "plant")
         ctrl = Instance(ctrl_d, "controller")
-        for inst, params in ((plant, plant_params), (ctrl, ctrl_params)):
-            for name, value in params.items():
-                inst.set(name, value)
-        for inst in (plant, ctrl):
-            inst.setup(start_time)
-            inst.enter_init()
-        for inst in (plant, ctrl):
-            inst.exit_init()
+        initialize(plant, ctrl, plant_params, ctrl_params, start_time)
         t = start_time
         # the initial event iteration: the plant is in Event Mode after initialization
         if plant.event_update():
             plant.end(t, "initial event update")
-        P_out, C_out = Port(plant, p_out), Port(ctrl, c_out)
-        C_in, P_in = Port(ctrl, to_ctrl), Port(plant, to_plant)
+        P_out, C_out, C_in, P_in = rec.ports(plant, ctrl)
         integrator = None
         for k in range(n):
             y = P_out.get()
-            C_in.set(y[i_to_ctrl])
+            C_in.set(y[rec.i_to_ctrl])
             ctrl.do_step(t, step)
             u = C_out.get()
-            P_in.set(u[i_to_plant])
+            P_in.set(u[rec.i_to_plant])
             if plant.event_update():
                 plant.end(t, "event update after the inputs")
-            time[k], data[k, :np_], data[k, np_:] = t, y, u
+            rec.record(k, t, y, u)
             t_end = start_time + (k + 1) * step
             plant.enter_continuous_time_mode()
             if integrator is None:
@@ -351,9 +330,7 @@ def run_model_exchange(plant_fmu, controller_fmu, duration: float, step: float |
                     integrator.reset(t)
             t = t_end
             plant.set_time(t)
-        time[n] = t
-        data[n, :np_] = P_out.get()
-        data[n, np_:] = C_out.get()
+        rec.record(n, t, P_out.get(), C_out.get())
         if solver == "dopri":
             stats = {"steps": integrator.steps, "rejected": integrator.rejected}
         warnings = {"plant": plant.warnings, "controller": ctrl.warnings}
@@ -366,7 +343,7 @@ def run_model_exchange(plant_fmu, controller_fmu, duration: float, step: float |
                 duration=duration, start_time=start_time, plant_fmu=str(plant_fmu),
                 controller_fmu=str(controller_fmu), plant_params=plant_params, ctrl_params=ctrl_params,
                 fmu_warnings=warnings, solver_stats=stats)
-    return Result(time=time, columns=columns, data=data, meta=info)
+    return rec.result(info)
 
 
 def run_scenario_model_exchange(sc, *, solver: str = "dopri", rtol: float = 1e-6, fmu_dir=None,
