@@ -109,7 +109,7 @@ pub fn build(variant: Variant) -> ModelDescription {
     controller_outputs(&mut b, &PLANT_INPUTS, DIAGNOSTICS, INT_DIAGNOSTICS);
     parameter_rows(&mut b, &param_table(variant), "", "");
     // the layer's own settings: the Warning status of DoStep
-    finish_controller(b, fmi2::policy::declare)
+    finish_controller(b)
 }
 
 #[cfg(test)]

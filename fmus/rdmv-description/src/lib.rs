@@ -67,13 +67,12 @@ pub fn controller_outputs(
 
 /// The end of a controller's table, after its own variables: its nominal model's parameters
 /// `model.<name>` (the plant's [`PLANT_PARAMS`]), then `time` (last of the model's variables, so
-/// that the value references above do not depend on it), then the FMI layer's own settings,
-/// which `declare_layer` appends (`fmi2::policy::declare`: this crate knows the description
-/// builder only).
-pub fn finish_controller(mut b: Builder, declare_layer: impl FnOnce(&mut Builder) -> u32) -> ModelDescription {
+/// that the value references above do not depend on it), then the FMI layer's own settings
+/// ([`fmi2::policy::declare`]).
+pub fn finish_controller(mut b: Builder) -> ModelDescription {
     parameter_rows(&mut b, PLANT_PARAMS, "model.", "controller's model: ");
     b.time();
-    declare_layer(&mut b);
+    fmi2::policy::declare(&mut b);
     b.build()
 }
 

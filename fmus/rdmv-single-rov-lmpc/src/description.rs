@@ -57,7 +57,7 @@ pub fn description() -> ModelDescription {
         Variability::Fixed,
     );
     // the layer's own settings: the Warning status of DoStep
-    finish_controller(b, fmi2::policy::declare)
+    finish_controller(b)
 }
 
 #[cfg(test)]
