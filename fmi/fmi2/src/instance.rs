@@ -4,6 +4,7 @@
 
 use crate::access;
 use crate::ffi::{fmi2Component, fmi2Status};
+use crate::layer::{LayerInstance, Status};
 use crate::logging::{Emit, Logger};
 use crate::model::{Log, Model, StepOutcome, Values};
 use crate::state::{MachineState, Mask, State};
@@ -273,13 +274,6 @@ impl<M: Model> Instance<M> {
         self.state = State::Instantiated;
         self.terminated = false;
     }
-
-    /// Moves to Error after a failed call (Fatal stays Fatal).
-    pub(crate) fn fail(&mut self) {
-        if self.state != State::Fatal {
-            self.state = State::Error;
-        }
-    }
 }
 
 /// The states an instance of `interface` can be in.
@@ -322,14 +316,111 @@ pub unsafe fn by_magic<'a, T>(p: *mut std::os::raw::c_void, magic: u64) -> Optio
     (*(p as *const u64) == magic).then(|| &mut *(p as *mut T))
 }
 
-/// Runs `body` for the function `fname` on the instance behind `c`.
+/// An instance of either version as the entry guard ([`guarded`]) sees it: its magic, its
+/// state, what a failed call does to it and the version's messages.
+pub trait Guarded<M: Model>: LayerInstance<M> + Sized {
+    /// The first word of a live instance (the struct is `#[repr(C)]` with it first).
+    const MAGIC: u64;
+    /// The end of the log line of a panic: "the instance is now in state ...".
+    const AFTER_PANIC: &'static str;
+    /// The current state.
+    fn state(&self) -> Self::State;
+    /// Moves to the version's state after an error (Fatal stays Fatal).
+    fn fail(&mut self);
+    /// The log line of `fname` called in a state outside `mask`.
+    fn not_allowed(&self, fname: &str, mask: Mask<Self::State>) -> String;
+}
+
+/// Runs `body` for the function `fname` on the instance behind `c`, for both versions.
 ///
-/// NULL or foreign `c` -> fmi2Error without a log (there is nobody to log to);
-/// a state outside `mask` -> fmi2Error with a log naming the function, the
-/// state and the allowed states (in StepFailed also whether fmi2Terminated is set); `Err(msg)` from `body` -> log
-/// "fname: msg", state Error, fmi2Error; a panic in `body` -> log, state
-/// Error, fmi2Error (a panic stays inside its instance, which fmi2Reset or
-/// fmi2SetFMUstate can recover, so it is an instance error, not fmi2Fatal).
+/// NULL or foreign `c` -> the Error status without a log (there is nobody to log to); a
+/// function of the other interface (`interface` given and not the instance's) or a state
+/// outside `mask` -> logged, [`Guarded::fail`], Error; `Err(msg)` from `body` -> log
+/// "fname: msg", fail, Error; a panic in `body` -> logged, fail, Error (a panic stays inside
+/// its instance, which Reset or SetFMUState recovers, so it is an instance error, not Fatal).
+///
+/// # Safety
+/// `c` must be NULL or a pointer to a live instance of some layer (its first word a magic),
+/// one of type `I` if that word is [`Guarded::MAGIC`].
+pub unsafe fn guarded<M: Model, I: Guarded<M>>(
+    c: *mut std::os::raw::c_void,
+    fname: &'static str,
+    interface: Option<Interface>,
+    mask: Mask<I::State>,
+    body: impl FnOnce(&mut I) -> Result<I::Status, String>,
+) -> I::Status {
+    let Some(inst) = by_magic::<I>(c, I::MAGIC) else {
+        return Status::ERROR;
+    };
+    let own = inst.core().interface();
+    let refusal = match interface.filter(|i| *i != own) {
+        Some(i) => Some(format!(
+            "{fname}: a {} function, but this instance was instantiated for {}; illegal call sequence",
+            i.name(),
+            own.name()
+        )),
+        None => (!mask.contains(inst.state())).then(|| inst.not_allowed(fname, mask)),
+    };
+    if let Some(msg) = refusal {
+        inst.log().error(&msg);
+        inst.fail();
+        return Status::ERROR;
+    }
+    let result = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));
+    // re-borrow: the closure's borrow ended with the unwind
+    let inst = &mut *(c as *mut I);
+    let msg = match result {
+        Ok(Ok(status)) => return status,
+        Ok(Err(msg)) => format!("{fname}: {msg}"),
+        Err(payload) => format!(
+            "{fname}: internal error (panic: {}); the instance is now in state {}",
+            panic_message(&*payload),
+            I::AFTER_PANIC
+        ),
+    };
+    let _ = catch_unwind(AssertUnwindSafe(|| inst.log().error(&msg)));
+    inst.fail();
+    Status::ERROR
+}
+
+impl<M: Model> Guarded<M> for Instance<M> {
+    const MAGIC: u64 = INSTANCE_MAGIC;
+    const AFTER_PANIC: &'static str = "Error, fmi2Reset or fmi2SetFMUstate recovers it";
+
+    fn state(&self) -> State {
+        self.state
+    }
+
+    fn fail(&mut self) {
+        if self.state != State::Fatal {
+            self.state = State::Error;
+        }
+    }
+
+    /// The states allowed of this instance's interface only; in StepFailed also whether
+    /// fmi2Terminated is set.
+    fn not_allowed(&self, fname: &str, mask: Mask) -> String {
+        let states = states_of(self.core.interface());
+        let mut msg = format!(
+            "{fname}: not allowed in state {} (allowed in: {}); illegal call sequence",
+            self.state.name(),
+            mask.intersect(states).names()
+        );
+        if self.state == State::StepFailed {
+            // what a master that went on after the discard needs to know
+            msg.push_str(if self.terminated {
+                "; the last fmi2DoStep was discarded with fmi2Terminated = true: the simulation cannot \
+                 continue (its logStatusDiscard message says why)"
+            } else {
+                "; the last fmi2DoStep was discarded (fmi2Terminated = false: restore an FMU state or \
+                 reset, and retry, e.g. with a shorter step)"
+            });
+        }
+        msg
+    }
+}
+
+/// [`guarded`] for an FMI 2.0 function of both interfaces.
 ///
 /// # Safety
 /// As [`instance`].
@@ -339,7 +430,7 @@ pub(crate) unsafe fn guard<M: Model>(
     mask: Mask,
     body: impl FnOnce(&mut Instance<M>) -> Result<fmi2Status, String>,
 ) -> fmi2Status {
-    guard_of(c, fname, None, mask, body)
+    guarded(c, fname, None, mask, body)
 }
 
 /// As [`guard`], for a function of one interface only (`Some(interface)`): called on an instance
@@ -354,62 +445,7 @@ pub(crate) unsafe fn guard_of<M: Model>(
     mask: Mask,
     body: impl FnOnce(&mut Instance<M>) -> Result<fmi2Status, String>,
 ) -> fmi2Status {
-    let Some(inst) = instance::<M>(c) else {
-        return fmi2Status::fmi2Error;
-    };
-    if let Some(i) = interface.filter(|i| *i != inst.core.interface()) {
-        inst.log.error(&format!(
-            "{fname}: a {} function, but this instance was instantiated for {}; illegal call sequence",
-            i.name(),
-            inst.core.interface().name()
-        ));
-        inst.fail();
-        return fmi2Status::fmi2Error;
-    }
-    if !mask.contains(inst.state) {
-        // the states of this instance's interface only
-        let states = states_of(inst.core.interface());
-        let mut msg = format!(
-            "{fname}: not allowed in state {} (allowed in: {}); illegal call sequence",
-            inst.state.name(),
-            mask.intersect(states).names()
-        );
-        if inst.state == State::StepFailed {
-            // what a master that went on after the discard needs to know
-            msg.push_str(if inst.terminated {
-                "; the last fmi2DoStep was discarded with fmi2Terminated = true: the simulation cannot \
-                 continue (its logStatusDiscard message says why)"
-            } else {
-                "; the last fmi2DoStep was discarded (fmi2Terminated = false: restore an FMU state or \
-                 reset, and retry, e.g. with a shorter step)"
-            });
-        }
-        inst.log.error(&msg);
-        inst.fail();
-        return fmi2Status::fmi2Error;
-    }
-    let result = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));
-    // re-borrow: the closure's borrow ended with the unwind
-    let inst = &mut *(c as *mut Instance<M>);
-    match result {
-        Ok(Ok(status)) => status,
-        Ok(Err(msg)) => {
-            inst.log.error(&format!("{fname}: {msg}"));
-            inst.fail();
-            fmi2Status::fmi2Error
-        }
-        Err(payload) => {
-            let msg = panic_message(&*payload);
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                inst.log.error(&format!(
-                    "{fname}: internal error (panic: {msg}); the instance is now in state Error, \
-                     fmi2Reset or fmi2SetFMUstate recovers it"
-                ))
-            }));
-            inst.fail();
-            fmi2Status::fmi2Error
-        }
-    }
+    guarded(c, fname, interface, mask, body)
 }
 
 /// A slice from a C array; NULL is refused unless `n == 0`.

@@ -17,6 +17,8 @@ pub trait Status: Copy {
     const OK: Self;
     /// Not done; the instance is as before the call.
     const DISCARD: Self;
+    /// The call failed (the instance moves to the version's error state).
+    const ERROR: Self;
 }
 
 /// The version's names of the Model Exchange array arguments, for the messages.
@@ -35,11 +37,13 @@ pub struct ArgNames {
 pub trait LayerInstance<M: Model> {
     /// The version's status type (`fmi2Status`, `fmi3Status`).
     type Status: Status;
+    /// The version's state machine.
+    type State: ModeState;
     /// The version's names of the array arguments.
     const NAMES: ArgNames;
 
     /// The version-independent part, the logger and the state.
-    fn parts(&mut self) -> (&mut Core<M>, &mut (impl Emit + Log), &mut impl ModeState);
+    fn parts(&mut self) -> (&mut Core<M>, &mut (impl Emit + Log), &mut Self::State);
 
     /// The version-independent part.
     fn core(&mut self) -> &mut Core<M> {

@@ -13,7 +13,7 @@ use crate::instance::{guard_of, Core, Instance, Interface};
 use crate::layer::{ArgNames, LayerInstance, ModelExchange, Status};
 use crate::logging::Emit;
 use crate::model::{Log, Model};
-use crate::state::{self, ModeState};
+use crate::state;
 use std::os::raw::c_int;
 
 /// The names of the Model Exchange functions `export_fmi2!(M, model_exchange)` adds.
@@ -35,13 +35,15 @@ const ME: Option<Interface> = Some(Interface::ModelExchange);
 impl Status for fmi2Status {
     const OK: fmi2Status = fmi2Status::fmi2OK;
     const DISCARD: fmi2Status = fmi2Status::fmi2Discard;
+    const ERROR: fmi2Status = fmi2Status::fmi2Error;
 }
 
 /// The FMI 2.0 instance as the bodies written for both versions ([`crate::layer`]) see it.
 impl<M: Model> LayerInstance<M> for Instance<M> {
     type Status = fmi2Status;
+    type State = crate::state::State;
     const NAMES: ArgNames = ArgNames { n_states: "nx", n_indicators: "ni", states: "x", nominals: "x_nominal" };
-    fn parts(&mut self) -> (&mut Core<M>, &mut (impl Emit + Log), &mut impl ModeState) {
+    fn parts(&mut self) -> (&mut Core<M>, &mut (impl Emit + Log), &mut crate::state::State) {
         (&mut self.core, &mut self.log, &mut self.state)
     }
 }

@@ -504,49 +504,71 @@ impl<M: Model> FmuStates<M> for Instance<M> {
     }
 }
 
-/// `fmi2GetFMUstate`: a copy of the instance (a new one, or the given one updated in place).
-pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
-    guard::<M>(c, "fmi2GetFMUstate", state::GET_FMU_STATE, |inst| fmu_state::get(inst, "fmi2GetFMUstate", s))
+crate::fmu_state_functions! {
+    guard: guard, instance: fmi2Component, status: fmi2Status, state: fmi2FMUstate, byte: fmi2Byte;
+    get: "fmi2GetFMUstate", state::GET_FMU_STATE;
+    set: "fmi2SetFMUstate", state::SET_FMU_STATE;
+    free: "fmi2FreeFMUstate", state::FREE_FMU_STATE;
+    size: "fmi2SerializedFMUstateSize", state::SERIALIZED_FMU_STATE_SIZE;
+    serialize: "fmi2SerializeFMUstate", state::SERIALIZE_FMU_STATE;
+    deserialize: "fmi2DeSerializeFMUstate", state::DESERIALIZE_FMU_STATE;
 }
 
-/// `fmi2SetFMUstate`: the instance as it was when the state was taken.
-pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
-    guard::<M>(c, "fmi2SetFMUstate", state::SET_FMU_STATE, |inst| fmu_state::set(inst, "fmi2SetFMUstate", s))
-}
+/// Defines a version's six FMU-state functions (`get_fmu_state` .. `deserialize_fmu_state`),
+/// each the body of [`fmu_state`] run inside the version's `guard` (a function in scope) with
+/// the version's function name and mask; the version's C types name the arguments. Used by
+/// this module and by `fmi3::snapshot`.
+#[macro_export]
+macro_rules! fmu_state_functions {
+    (
+        guard: $guard:ident, instance: $c:ty, status: $st:ty, state: $s:ty, byte: $byte:ty;
+        get: $get:literal, $get_mask:expr;
+        set: $set:literal, $set_mask:expr;
+        free: $free:literal, $free_mask:expr;
+        size: $size:literal, $size_mask:expr;
+        serialize: $ser:literal, $ser_mask:expr;
+        deserialize: $de:literal, $de_mask:expr;
+    ) => {
+        #[doc = concat!("`", $get, "`: a copy of the instance (a new one, or the given one updated in place).")]
+        pub unsafe fn get_fmu_state<M: $crate::Model>(c: $c, s: *mut $s) -> $st {
+            $guard::<M>(c, $get, $get_mask, |inst| $crate::snapshot::fmu_state::get(inst, $get, s))
+        }
 
-/// `fmi2FreeFMUstate` (a NULL state is ignored).
-pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, s: *mut fmi2FMUstate) -> fmi2Status {
-    guard::<M>(c, "fmi2FreeFMUstate", state::FREE_FMU_STATE, |inst| fmu_state::free(inst, "fmi2FreeFMUstate", s))
-}
+        #[doc = concat!("`", $set, "`: the instance as it was when the state was taken.")]
+        pub unsafe fn set_fmu_state<M: $crate::Model>(c: $c, s: $s) -> $st {
+            $guard::<M>(c, $set, $set_mask, |inst| $crate::snapshot::fmu_state::set(inst, $set, s))
+        }
 
-/// `fmi2SerializedFMUstateSize`: the length of the serialized form (module doc).
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, s: fmi2FMUstate, size: *mut usize) -> fmi2Status {
-    guard::<M>(c, "fmi2SerializedFMUstateSize", state::SERIALIZED_FMU_STATE_SIZE, |inst| fmu_state::size(inst, s, size))
-}
+        #[doc = concat!("`", $free, "` (a NULL state is ignored).")]
+        pub unsafe fn free_fmu_state<M: $crate::Model>(c: $c, s: *mut $s) -> $st {
+            $guard::<M>(c, $free, $free_mask, |inst| $crate::snapshot::fmu_state::free(inst, $free, s))
+        }
 
-/// `fmi2SerializeFMUstate`: the state in the serialized form (module doc).
-pub unsafe fn serialize_fmu_state<M: Model>(
-    c: fmi2Component,
-    s: fmi2FMUstate,
-    buf: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status {
-    guard::<M>(c, "fmi2SerializeFMUstate", state::SERIALIZE_FMU_STATE, |inst| {
-        fmu_state::serialize_into(inst, s, buf as *mut u8, size, "fmi2SerializedFMUstateSize")
-    })
-}
+        #[doc = concat!("`", $size, "`: the length of the serialized form (module doc).")]
+        pub unsafe fn serialized_fmu_state_size<M: $crate::Model>(c: $c, s: $s, size: *mut usize) -> $st {
+            $guard::<M>(c, $size, $size_mask, |inst| $crate::snapshot::fmu_state::size(inst, s, size))
+        }
 
-/// `fmi2DeSerializeFMUstate`: a state from its serialized form, checked (magic, version,
-/// this FMU's GUID, length, checksum, fitting values) before it is used.
-pub unsafe fn deserialize_fmu_state<M: Model>(
-    c: fmi2Component,
-    buf: *const fmi2Byte,
-    size: usize,
-    s: *mut fmi2FMUstate,
-) -> fmi2Status {
-    guard::<M>(c, "fmi2DeSerializeFMUstate", state::DESERIALIZE_FMU_STATE, |inst| {
-        fmu_state::deserialize_from(inst, buf as *const u8, size, s)
-    })
+        #[doc = concat!("`", $ser, "`: the state in the serialized form (module doc).")]
+        pub unsafe fn serialize_fmu_state<M: $crate::Model>(c: $c, s: $s, buf: *mut $byte, size: usize) -> $st {
+            $guard::<M>(c, $ser, $ser_mask, |inst| {
+                $crate::snapshot::fmu_state::serialize_into(inst, s, buf.cast::<u8>(), size, $size)
+            })
+        }
+
+        #[doc = concat!("`", $de, "`: a state from its serialized form, checked (magic, version, this")]
+        #[doc = "FMU's GUID or instantiation token, length, checksum, fitting values) before it is used."]
+        pub unsafe fn deserialize_fmu_state<M: $crate::Model>(
+            c: $c,
+            buf: *const $byte,
+            size: usize,
+            s: *mut $s,
+        ) -> $st {
+            $guard::<M>(c, $de, $de_mask, |inst| {
+                $crate::snapshot::fmu_state::deserialize_from(inst, buf.cast::<u8>(), size, s)
+            })
+        }
+    };
 }
 
 #[cfg(test)]

@@ -6,57 +6,98 @@
 //! is also accepted in `Fatal`, since refusing it would only leak the instance
 //! (our memory is never corrupted: a panic is caught before it unwinds out).
 
-use serde::{Deserialize, Serialize};
 use std::marker::PhantomData;
 
-/// One state of the co-simulation state machine. `StartAndEnd` has no
-/// instance; `StepInProgress`/`StepCanceled` are never reached (no
-/// asynchronous steps) but are kept so the masks read like the table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[repr(u16)]
-pub enum State {
-    /// No instance (before `fmi2Instantiate`, after `fmi2FreeInstance`).
-    StartAndEnd = 1 << 0,
-    /// After `fmi2Instantiate` or `fmi2Reset`: start values may be set.
-    Instantiated = 1 << 1,
-    /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
-    InitializationMode = 1 << 2,
-    /// Ready for the next `fmi2DoStep`.
-    StepComplete = 1 << 3,
-    /// During an asynchronous step (never reached).
-    StepInProgress = 1 << 4,
-    /// After a discarded step: read, reset, restore a state or terminate.
-    StepFailed = 1 << 5,
-    /// After `fmi2CancelStep` (never reached).
-    StepCanceled = 1 << 6,
-    /// After `fmi2Terminate`.
-    Terminated = 1 << 7,
-    /// After an fmi2Error: only reads, `fmi2Reset`, `fmi2SetFMUstate` and `fmi2FreeInstance`.
-    Error = 1 << 8,
-    /// After an fmi2Fatal: only `fmi2FreeInstance`.
-    Fatal = 1 << 9,
-    /// Model Exchange (FMI 2.0, 3.2.3): between `fmi2ExitInitializationMode` or
-    /// `fmi2EnterEventMode` and `fmi2EnterContinuousTimeMode`: event iteration.
-    EventMode = 1 << 10,
-    /// Model Exchange: the importer's solver integrates the continuous states.
-    ContinuousTimeMode = 1 << 11,
+/// Declares the state machine of an FMI version from its list of states: the `#[repr(u16)]`
+/// enum (one bit per state, in the standard's order, each named as the standard names it),
+/// `ALL_STATES` in that order, its [`MachineState`] and [`ModeState`] impls, and the const fn
+/// `m` that makes a [`Mask`] of a list of its states. Used by this module and by `fmi3::state`.
+#[macro_export]
+macro_rules! machine_states {
+    (
+        $(#[$meta:meta])*
+        pub enum $name:ident { $($(#[$vmeta:meta])* $v:ident = $bit:expr,)* }
+        $(#[$all_meta:meta])*
+        all: ALL_STATES;
+    ) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ::serde::Serialize, ::serde::Deserialize)]
+        #[repr(u16)]
+        pub enum $name {
+            $($(#[$vmeta])* $v = $bit,)*
+        }
+
+        $(#[$all_meta])*
+        pub const ALL_STATES: [$name; [$(stringify!($v)),*].len()] = [$($name::$v),*];
+
+        impl $crate::state::MachineState for $name {
+            const ALL: &'static [$name] = &ALL_STATES;
+
+            fn bit(self) -> u16 {
+                self as u16
+            }
+
+            /// The standard's name of the state, e.g. `"InitializationMode"`.
+            fn name(self) -> &'static str {
+                match self {
+                    $($name::$v => stringify!($v),)*
+                }
+            }
+        }
+
+        impl $crate::state::ModeState for $name {
+            const INITIALIZATION: $name = $name::InitializationMode;
+            const EVENT: $name = $name::EventMode;
+            const CONTINUOUS_TIME: $name = $name::ContinuousTimeMode;
+        }
+
+        /// The set of `states`.
+        const fn m(states: &[$name]) -> $crate::state::Mask<$name> {
+            let mut bits = 0u16;
+            let mut i = 0;
+            while i < states.len() {
+                bits |= states[i] as u16;
+                i += 1;
+            }
+            $crate::state::Mask::from_bits(bits)
+        }
+    };
 }
 
-/// All states: the co-simulation table's, in its order, then the two of Model Exchange.
-pub const ALL_STATES: [State; 12] = [
-    State::StartAndEnd,
-    State::Instantiated,
-    State::InitializationMode,
-    State::StepComplete,
-    State::StepInProgress,
-    State::StepFailed,
-    State::StepCanceled,
-    State::Terminated,
-    State::Error,
-    State::Fatal,
-    State::EventMode,
-    State::ContinuousTimeMode,
-];
+crate::machine_states! {
+    /// One state of the co-simulation state machine. `StartAndEnd` has no
+    /// instance; `StepInProgress`/`StepCanceled` are never reached (no
+    /// asynchronous steps) but are kept so the masks read like the table.
+    pub enum State {
+        /// No instance (before `fmi2Instantiate`, after `fmi2FreeInstance`).
+        StartAndEnd = 1 << 0,
+        /// After `fmi2Instantiate` or `fmi2Reset`: start values may be set.
+        Instantiated = 1 << 1,
+        /// Between `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode`.
+        InitializationMode = 1 << 2,
+        /// Ready for the next `fmi2DoStep`.
+        StepComplete = 1 << 3,
+        /// During an asynchronous step (never reached).
+        StepInProgress = 1 << 4,
+        /// After a discarded step: read, reset, restore a state or terminate.
+        StepFailed = 1 << 5,
+        /// After `fmi2CancelStep` (never reached).
+        StepCanceled = 1 << 6,
+        /// After `fmi2Terminate`.
+        Terminated = 1 << 7,
+        /// After an fmi2Error: only reads, `fmi2Reset`, `fmi2SetFMUstate` and `fmi2FreeInstance`.
+        Error = 1 << 8,
+        /// After an fmi2Fatal: only `fmi2FreeInstance`.
+        Fatal = 1 << 9,
+        /// Model Exchange (FMI 2.0, 3.2.3): between `fmi2ExitInitializationMode` or
+        /// `fmi2EnterEventMode` and `fmi2EnterContinuousTimeMode`: event iteration.
+        EventMode = 1 << 10,
+        /// Model Exchange: the importer's solver integrates the continuous states.
+        ContinuousTimeMode = 1 << 11,
+    }
+    /// All states: the co-simulation table's, in its order, then the two of Model Exchange.
+    all: ALL_STATES;
+}
 
 /// A state of an FMI state machine, for [`Mask`]: its bit, its name, and every state in the
 /// standard's order. The FMI 2.0 [`State`] and the FMI 3.0 one (crate `fmi3`) implement it.
@@ -77,38 +118,6 @@ pub trait ModeState: MachineState + PartialEq {
     const EVENT: Self;
     /// Continuous-Time Mode: the importer's solver integrates the continuous states.
     const CONTINUOUS_TIME: Self;
-}
-
-impl ModeState for State {
-    const INITIALIZATION: State = State::InitializationMode;
-    const EVENT: State = State::EventMode;
-    const CONTINUOUS_TIME: State = State::ContinuousTimeMode;
-}
-
-impl MachineState for State {
-    const ALL: &'static [State] = &ALL_STATES;
-
-    fn bit(self) -> u16 {
-        self as u16
-    }
-
-    /// The standard's name of the state, e.g. `"StepComplete"`.
-    fn name(self) -> &'static str {
-        match self {
-            State::StartAndEnd => "StartAndEnd",
-            State::Instantiated => "Instantiated",
-            State::InitializationMode => "InitializationMode",
-            State::StepComplete => "StepComplete",
-            State::StepInProgress => "StepInProgress",
-            State::StepFailed => "StepFailed",
-            State::StepCanceled => "StepCanceled",
-            State::Terminated => "Terminated",
-            State::Error => "Error",
-            State::Fatal => "Fatal",
-            State::EventMode => "EventMode",
-            State::ContinuousTimeMode => "ContinuousTimeMode",
-        }
-    }
 }
 
 /// A set of states of the state machine `S` (bit mask): where a function may be called.
@@ -134,6 +143,11 @@ impl<S: MachineState> Mask<S> {
         Self::from_bits(self.bits | other.bits)
     }
 
+    /// The states of this set that are not in `other`.
+    pub const fn without(self, other: Self) -> Self {
+        Self::from_bits(self.bits & !other.bits)
+    }
+
     /// The states of this set that are also in `other`.
     pub const fn intersect(self, other: Self) -> Self {
         Self::from_bits(self.bits & other.bits)
@@ -154,16 +168,6 @@ impl<S: MachineState> Mask<S> {
             v.join(", ")
         }
     }
-}
-
-const fn m(states: &[State]) -> Mask {
-    let mut bits = 0u16;
-    let mut i = 0;
-    while i < states.len() {
-        bits |= states[i] as u16;
-        i += 1;
-    }
-    Mask::from_bits(bits)
 }
 
 use State::*;

@@ -4,12 +4,11 @@
 use crate::ffi::{fmi3Instance, fmi3Status};
 use crate::layout::Layout;
 use crate::logging::Logger;
-use crate::state::{MachineState, Mask, ModeState, State};
-use fmi2::instance::{by_magic, panic_message, Core, Interface};
+use crate::state::{MachineState, Mask, State};
+use fmi2::instance::{by_magic, guarded, Core, Guarded, Interface};
 use fmi2::layer::{ArgNames, LayerInstance, Status};
 use fmi2::logging::Emit;
 use fmi2::{Log, Model};
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// First word of every live instance ("fmi3INST"): a cheap guard against a pointer that is not
 /// one of our instances (e.g. an fmi3FMUState, or an fmi2 instance).
@@ -58,31 +57,25 @@ impl<M: Model> Instance<M> {
         self.terminate_simulation = false;
         self.failed = false;
     }
-
-    /// Moves to Terminated after an fmi3Error (FMI 3.0, 2.3.1; Fatal stays Fatal).
-    pub(crate) fn fail(&mut self) {
-        if self.state != State::Fatal {
-            self.state = State::Terminated;
-            self.failed = true;
-        }
-    }
 }
 
 impl Status for fmi3Status {
     const OK: fmi3Status = fmi3Status::fmi3OK;
     const DISCARD: fmi3Status = fmi3Status::fmi3Discard;
+    const ERROR: fmi3Status = fmi3Status::fmi3Error;
 }
 
 /// The FMI 3.0 instance as the bodies written for both versions ([`fmi2::layer`]) see it.
 impl<M: Model> LayerInstance<M> for Instance<M> {
     type Status = fmi3Status;
+    type State = State;
     const NAMES: ArgNames = ArgNames {
         n_states: "nContinuousStates",
         n_indicators: "nEventIndicators",
         states: "continuousStates",
         nominals: "nominals",
     };
-    fn parts(&mut self) -> (&mut Core<M>, &mut (impl Emit + Log), &mut impl ModeState) {
+    fn parts(&mut self) -> (&mut Core<M>, &mut (impl Emit + Log), &mut State) {
         (&mut self.core, &mut self.log, &mut self.state)
     }
 }
@@ -96,12 +89,45 @@ pub(crate) unsafe fn instance<'a, M: Model>(c: fmi3Instance) -> Option<&'a mut I
     by_magic(c, INSTANCE_MAGIC)
 }
 
-/// Runs `body` for the function `fname` on the instance behind `c`.
-///
-/// NULL or foreign `c` -> fmi3Error without a log (nobody to log to); a state outside `mask`
-/// -> fmi3Error with a log naming the function, the state and the allowed states; `Err(msg)`
-/// from `body` -> log "fname: msg", state Terminated, fmi3Error; a panic in `body` -> log,
-/// state Terminated, fmi3Error (the other instances are unaffected; fmi3Reset or
+impl<M: Model> Guarded<M> for Instance<M> {
+    const MAGIC: u64 = INSTANCE_MAGIC;
+    const AFTER_PANIC: &'static str = "Terminated, fmi3Reset or fmi3SetFMUState recovers it";
+
+    fn state(&self) -> State {
+        self.state
+    }
+
+    /// To Terminated after an fmi3Error (FMI 3.0, 2.3.1; Fatal stays Fatal).
+    fn fail(&mut self) {
+        if self.state != State::Fatal {
+            self.state = State::Terminated;
+            self.failed = true;
+        }
+    }
+
+    fn not_allowed(&self, fname: &str, mask: Mask) -> String {
+        let mut msg = if mask == crate::state::OTHER_INTERFACE {
+            format!(
+                "{fname}: not a Co-Simulation function (Model Exchange / Scheduled Execution only; \
+                 this FMU is Co-Simulation only); illegal call sequence"
+            )
+        } else {
+            let states = crate::state::states_of(self.core.interface());
+            format!(
+                "{fname}: not allowed in state {} (allowed in: {}); illegal call sequence",
+                self.state.name(),
+                mask.intersect(states).names()
+            )
+        };
+        if self.state == State::Terminated && self.failed {
+            msg.push_str("; Terminated was entered by an earlier fmi3Error (fmi3Reset or fmi3SetFMUState recovers)");
+        }
+        msg
+    }
+}
+
+/// [`guarded`] for an FMI 3.0 function of both interfaces: a refused call or an error moves
+/// the instance to Terminated (the other instances are unaffected; fmi3Reset or
 /// fmi3SetFMUState recovers it).
 ///
 /// # Safety
@@ -112,7 +138,7 @@ pub(crate) unsafe fn guard<M: Model>(
     mask: Mask,
     body: impl FnOnce(&mut Instance<M>) -> Result<fmi3Status, String>,
 ) -> fmi3Status {
-    guard_of(c, fname, None, mask, body)
+    guarded(c, fname, None, mask, body)
 }
 
 /// The interface the instance behind `c` was instantiated for, `None` for NULL or a foreign
@@ -136,61 +162,7 @@ pub(crate) unsafe fn guard_of<M: Model>(
     mask: Mask,
     body: impl FnOnce(&mut Instance<M>) -> Result<fmi3Status, String>,
 ) -> fmi3Status {
-    let Some(inst) = instance::<M>(c) else {
-        return fmi3Status::fmi3Error;
-    };
-    if let Some(i) = interface.filter(|i| *i != inst.core.interface()) {
-        inst.log.error(&format!(
-            "{fname}: a {} function, but this instance was instantiated for {}; illegal call sequence",
-            i.name(),
-            inst.core.interface().name()
-        ));
-        inst.fail();
-        return fmi3Status::fmi3Error;
-    }
-    if !mask.contains(inst.state) {
-        let mut msg = if mask == crate::state::OTHER_INTERFACE {
-            format!(
-                "{fname}: not a Co-Simulation function (Model Exchange / Scheduled Execution only; \
-                 this FMU is Co-Simulation only); illegal call sequence"
-            )
-        } else {
-            let states = crate::state::states_of(inst.core.interface());
-            format!(
-                "{fname}: not allowed in state {} (allowed in: {}); illegal call sequence",
-                inst.state.name(),
-                mask.intersect(states).names()
-            )
-        };
-        if inst.state == State::Terminated && inst.failed {
-            msg.push_str("; Terminated was entered by an earlier fmi3Error (fmi3Reset or fmi3SetFMUState recovers)");
-        }
-        inst.log.error(&msg);
-        inst.fail();
-        return fmi3Status::fmi3Error;
-    }
-    let result = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));
-    // re-borrow: the closure's borrow ended with the unwind
-    let inst = &mut *(c as *mut Instance<M>);
-    match result {
-        Ok(Ok(status)) => status,
-        Ok(Err(msg)) => {
-            let _ = catch_unwind(AssertUnwindSafe(|| inst.log.error(&format!("{fname}: {msg}"))));
-            inst.fail();
-            fmi3Status::fmi3Error
-        }
-        Err(payload) => {
-            let msg = panic_message(&*payload);
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                inst.log.error(&format!(
-                    "{fname}: internal error (panic: {msg}); the instance is now in state Terminated, \
-                     fmi3Reset or fmi3SetFMUState recovers it"
-                ))
-            }));
-            inst.fail();
-            fmi3Status::fmi3Error
-        }
-    }
+    guarded(c, fname, interface, mask, body)
 }
 
 /// Clears the magic before an instance is dropped (a stale pointer used afterwards then fails

@@ -14,7 +14,7 @@ use crate::ffi::*;
 use crate::instance::{guard, Instance};
 use crate::state::{self, State};
 use fmi2::access::values_fit;
-use fmi2::snapshot::{fmu_state, taken_in, CoreSnapshot, FmuStates, StateBoxes};
+use fmi2::snapshot::{taken_in, CoreSnapshot, FmuStates, StateBoxes};
 use fmi2::Model;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
@@ -111,47 +111,14 @@ impl<M: Model> FmuStates<M> for Instance<M> {
     }
 }
 
-/// `fmi3GetFMUState`: a copy of the instance (a new one, or the given one updated in place).
-pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, s: *mut fmi3FMUState) -> fmi3Status {
-    guard::<M>(c, "fmi3GetFMUState", state::FMU_STATE, |inst| fmu_state::get(inst, "fmi3GetFMUState", s))
-}
-
-/// `fmi3SetFMUState`: the instance as it was when the state was taken.
-pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, s: fmi3FMUState) -> fmi3Status {
-    guard::<M>(c, "fmi3SetFMUState", state::FMU_STATE, |inst| fmu_state::set(inst, "fmi3SetFMUState", s))
-}
-
-/// `fmi3FreeFMUState` (a NULL state is ignored).
-pub unsafe fn free_fmu_state<M: Model>(c: fmi3Instance, s: *mut fmi3FMUState) -> fmi3Status {
-    guard::<M>(c, "fmi3FreeFMUState", state::FMU_STATE, |inst| fmu_state::free(inst, "fmi3FreeFMUState", s))
-}
-
-/// `fmi3SerializedFMUStateSize`: the length of the serialized form (module doc).
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi3Instance, s: fmi3FMUState, size: *mut usize) -> fmi3Status {
-    guard::<M>(c, "fmi3SerializedFMUStateSize", state::FMU_STATE, |inst| fmu_state::size(inst, s, size))
-}
-
-/// `fmi3SerializeFMUState`: the state in the serialized form (module doc).
-pub unsafe fn serialize_fmu_state<M: Model>(
-    c: fmi3Instance,
-    s: fmi3FMUState,
-    buf: *mut fmi3Byte,
-    size: usize,
-) -> fmi3Status {
-    guard::<M>(c, "fmi3SerializeFMUState", state::FMU_STATE, |inst| {
-        fmu_state::serialize_into(inst, s, buf, size, "fmi3SerializedFMUStateSize")
-    })
-}
-
-/// `fmi3DeserializeFMUState`: a state from its serialized form, checked (magic, version, this
-/// FMU's token, length, checksum, fitting values) before it is used.
-pub unsafe fn deserialize_fmu_state<M: Model>(
-    c: fmi3Instance,
-    buf: *const fmi3Byte,
-    size: usize,
-    s: *mut fmi3FMUState,
-) -> fmi3Status {
-    guard::<M>(c, "fmi3DeserializeFMUState", state::FMU_STATE, |inst| fmu_state::deserialize_from(inst, buf, size, s))
+fmi2::fmu_state_functions! {
+    guard: guard, instance: fmi3Instance, status: fmi3Status, state: fmi3FMUState, byte: fmi3Byte;
+    get: "fmi3GetFMUState", state::FMU_STATE;
+    set: "fmi3SetFMUState", state::FMU_STATE;
+    free: "fmi3FreeFMUState", state::FMU_STATE;
+    size: "fmi3SerializedFMUStateSize", state::FMU_STATE;
+    serialize: "fmi3SerializeFMUState", state::FMU_STATE;
+    deserialize: "fmi3DeserializeFMUState", state::FMU_STATE;
 }
 
 #[cfg(test)]

@@ -14,51 +14,37 @@
 //! `fmi3FreeInstance` is accepted in Fatal too (never reached: refusing would only leak).
 
 pub use fmi2::state::{MachineState, ModeState};
-use serde::{Deserialize, Serialize};
 
-/// One state of the FMI 3.0 co-simulation state machine.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[repr(u16)]
-pub enum State {
-    /// No instance.
-    StartAndEnd = 1 << 0,
-    /// After `fmi3InstantiateCoSimulation` or `fmi3Reset`: start values may be set.
-    Instantiated = 1 << 1,
-    /// After `fmi3EnterConfigurationMode` (never reached: no structural parameters).
-    ConfigurationMode = 1 << 2,
-    /// Between `fmi3EnterInitializationMode` and `fmi3ExitInitializationMode`.
-    InitializationMode = 1 << 3,
-    /// Event handling (never reached: `hasEventMode = false`).
-    EventMode = 1 << 4,
-    /// Ready for the next `fmi3DoStep`.
-    StepMode = 1 << 5,
-    /// Inside an intermediate update callback (never reached).
-    IntermediateUpdateMode = 1 << 6,
-    /// After `fmi3EnterConfigurationMode` in StepMode (never reached).
-    ReconfigurationMode = 1 << 7,
-    /// After `fmi3Terminate` or an fmi3Error.
-    Terminated = 1 << 8,
-    /// After an fmi3Fatal (never reached).
-    Fatal = 1 << 9,
-    /// Model Exchange (FMI 3.0, 3.2): the importer's solver integrates the continuous states.
-    ContinuousTimeMode = 1 << 10,
+fmi2::machine_states! {
+    /// One state of the FMI 3.0 co-simulation state machine.
+    pub enum State {
+        /// No instance.
+        StartAndEnd = 1 << 0,
+        /// After `fmi3InstantiateCoSimulation` or `fmi3Reset`: start values may be set.
+        Instantiated = 1 << 1,
+        /// After `fmi3EnterConfigurationMode` (never reached: no structural parameters).
+        ConfigurationMode = 1 << 2,
+        /// Between `fmi3EnterInitializationMode` and `fmi3ExitInitializationMode`.
+        InitializationMode = 1 << 3,
+        /// Event handling (never reached: `hasEventMode = false`).
+        EventMode = 1 << 4,
+        /// Ready for the next `fmi3DoStep`.
+        StepMode = 1 << 5,
+        /// Inside an intermediate update callback (never reached).
+        IntermediateUpdateMode = 1 << 6,
+        /// After `fmi3EnterConfigurationMode` in StepMode (never reached).
+        ReconfigurationMode = 1 << 7,
+        /// After `fmi3Terminate` or an fmi3Error.
+        Terminated = 1 << 8,
+        /// After an fmi3Fatal (never reached).
+        Fatal = 1 << 9,
+        /// Model Exchange (FMI 3.0, 3.2): the importer's solver integrates the continuous states.
+        ContinuousTimeMode = 1 << 10,
+    }
+    /// All states, in the order of the standard's chapters (Model Exchange's Continuous-Time Mode
+    /// last).
+    all: ALL_STATES;
 }
-
-/// All states, in the order of the standard's chapters (Model Exchange's Continuous-Time Mode
-/// last).
-pub const ALL_STATES: [State; 11] = [
-    State::StartAndEnd,
-    State::Instantiated,
-    State::ConfigurationMode,
-    State::InitializationMode,
-    State::EventMode,
-    State::StepMode,
-    State::IntermediateUpdateMode,
-    State::ReconfigurationMode,
-    State::Terminated,
-    State::Fatal,
-    State::ContinuousTimeMode,
-];
 
 impl State {
     /// The FMI 2.0 state whose set permissions ([`fmi2::access::may_set_named`]) this state
@@ -78,55 +64,14 @@ impl State {
     }
 }
 
-impl ModeState for State {
-    const INITIALIZATION: State = State::InitializationMode;
-    const EVENT: State = State::EventMode;
-    const CONTINUOUS_TIME: State = State::ContinuousTimeMode;
-}
-
-impl MachineState for State {
-    const ALL: &'static [State] = &ALL_STATES;
-
-    fn bit(self) -> u16 {
-        self as u16
-    }
-
-    /// The standard's name of the state, e.g. `"StepMode"`.
-    fn name(self) -> &'static str {
-        match self {
-            State::StartAndEnd => "StartAndEnd",
-            State::Instantiated => "Instantiated",
-            State::ConfigurationMode => "ConfigurationMode",
-            State::InitializationMode => "InitializationMode",
-            State::EventMode => "EventMode",
-            State::StepMode => "StepMode",
-            State::IntermediateUpdateMode => "IntermediateUpdateMode",
-            State::ReconfigurationMode => "ReconfigurationMode",
-            State::Terminated => "Terminated",
-            State::Fatal => "Fatal",
-            State::ContinuousTimeMode => "ContinuousTimeMode",
-        }
-    }
-}
-
 /// A set of FMI 3.0 states (bit mask, [`fmi2::state::Mask`] over this machine): where a
 /// function may be called.
 pub type Mask = fmi2::state::Mask<State>;
 
-const fn m(states: &[State]) -> Mask {
-    let mut bits = 0u16;
-    let mut i = 0;
-    while i < states.len() {
-        bits |= states[i] as u16;
-        i += 1;
-    }
-    Mask::from_bits(bits)
-}
-
 use State::*;
 
-/// Super state FMUStateSettable: every state of a live, not fatal instance.
-const SETTABLE: Mask = m(&[
+/// The states of a live, not fatal Co-Simulation instance.
+const CO_SIMULATION_LIVE: Mask = m(&[
     Instantiated,
     ConfigurationMode,
     InitializationMode,
@@ -135,22 +80,12 @@ const SETTABLE: Mask = m(&[
     IntermediateUpdateMode,
     ReconfigurationMode,
     Terminated,
-    ContinuousTimeMode,
 ]);
+/// Super state FMUStateSettable: every state of a live, not fatal instance.
+const SETTABLE: Mask = CO_SIMULATION_LIVE.union(m(&[ContinuousTimeMode]));
 
 /// The states a Co-Simulation instance can be in.
-pub const CO_SIMULATION_STATES: Mask = m(&[
-    StartAndEnd,
-    Instantiated,
-    ConfigurationMode,
-    InitializationMode,
-    EventMode,
-    StepMode,
-    IntermediateUpdateMode,
-    ReconfigurationMode,
-    Terminated,
-    Fatal,
-]);
+pub const CO_SIMULATION_STATES: Mask = CO_SIMULATION_LIVE.union(m(&[StartAndEnd, Fatal]));
 /// The states a Model Exchange instance can be in (FMI 3.0, 3.2).
 pub const MODEL_EXCHANGE_STATES: Mask = m(&[
     StartAndEnd,
@@ -193,15 +128,7 @@ pub const RESET: Mask = SETTABLE;
 pub const GET: Mask = SETTABLE;
 /// Where the `fmi3Set{VariableType}` functions may be called; which variables may be set in
 /// which state is decided per element by [`fmi2::access::may_set_named`].
-pub const SET: Mask = m(&[
-    Instantiated,
-    ConfigurationMode,
-    InitializationMode,
-    EventMode,
-    StepMode,
-    IntermediateUpdateMode,
-    ReconfigurationMode,
-]);
+pub const SET: Mask = CO_SIMULATION_LIVE.without(m(&[Terminated]));
 /// Where `fmi3SetFloat64` may be called: [`SET`] and, for continuous inputs, Model Exchange's
 /// ContinuousTimeMode.
 pub const SET_FLOAT64: Mask = SET.union(m(&[ContinuousTimeMode]));
