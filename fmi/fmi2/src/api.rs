@@ -16,8 +16,8 @@ use crate::instance::{
 };
 use crate::layer::LayerInstance;
 use crate::logging::{cstring, log_without_instance, Emit, Logger};
-use crate::model::{Model, Severity, StepOutcome};
-use crate::state::{self, MachineState, State};
+use crate::model::{Model, Severity, StepOutcome, Values};
+use crate::state::{self, MachineState, Mask, State};
 use model_description::{BaseType, Type, Variable};
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_int};
@@ -51,9 +51,10 @@ pub unsafe fn instantiate<M: Model>(
 }
 
 /// fmi2Instantiate for either interface: `model_exchange` makes the core of a Model Exchange
-/// instance (`None`: the FMU is Co-Simulation only and refuses fmi2ModelExchange).
+/// instance (`None`: the FMU is Co-Simulation only and refuses fmi2ModelExchange;
+/// `export_fmi2!(M, model_exchange)` passes `Some(Core::new_continuous)`).
 #[allow(clippy::too_many_arguments)]
-pub(crate) unsafe fn instantiate_as<M: Model>(
+pub unsafe fn instantiate_as<M: Model>(
     instance_name: fmi2String,
     fmu_type: c_int,
     fmu_guid: fmi2String,
@@ -318,6 +319,37 @@ pub unsafe fn get_string<M: Model>(
     })
 }
 
+/// A setter: checked whole (value references, base type, permission in the state, then each
+/// value by `check`, which gives what is written) before anything is written.
+#[allow(clippy::too_many_arguments)]
+unsafe fn set_values<M: Model, T: Copy, V>(
+    c: fmi2Component,
+    fname: &'static str,
+    mask: Mask,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    ty: BaseType,
+    check: impl Fn(usize, fmi2ValueReference, &Variable, T) -> Result<V, String>,
+    write: impl Fn(&mut Values, usize, V),
+) -> fmi2Status {
+    guard::<M>(c, fname, mask, |inst| {
+        inst.log.call(|| format!("{fname}(nvr={nvr})"));
+        let vrs = slice(vr, nvr, "vr")?;
+        let vals = slice(value, nvr, "value")?;
+        check_set(inst, vrs, ty)?;
+        let mut checked = Vec::with_capacity(nvr);
+        for (k, (r, x)) in vrs.iter().zip(vals).enumerate() {
+            checked.push(check(k, *r, &inst.core.md.variables[*r as usize], *x)?);
+        }
+        for (r, x) in vrs.iter().zip(checked) {
+            write(&mut inst.core.values, *r as usize, x);
+        }
+        inst.core.dirty = true;
+        Ok(fmi2Status::fmi2OK)
+    })
+}
+
 /// `fmi2SetReal`: checked whole (value references, base type, permission, finite values)
 /// before anything is written.
 pub unsafe fn set_real<M: Model>(
@@ -326,25 +358,17 @@ pub unsafe fn set_real<M: Model>(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    guard::<M>(c, "fmi2SetReal", state::SET_REAL, |inst| {
-        inst.log.call(|| format!("fmi2SetReal(nvr={nvr})"));
-        let vrs = slice(vr, nvr, "vr")?;
-        let vals = slice(value, nvr, "value")?;
-        check_set(inst, vrs, BaseType::Real)?;
-        for (k, (r, x)) in vrs.iter().zip(vals).enumerate() {
-            let v = &inst.core.md.variables[*r as usize];
-            if !x.is_finite() {
-                return Err(format!("value[{k}] = {x} for \"{}\" (vr {r}) is not finite; value unchanged", v.name));
-            }
-            if let Type::Real { min, max, .. } = v.ty {
-                in_range(k, v, *x, min, max)?;
-            }
+    let check = |k: usize, r: fmi2ValueReference, v: &Variable, x: f64| -> Result<f64, String> {
+        if !x.is_finite() {
+            return Err(format!("value[{k}] = {x} for \"{}\" (vr {r}) is not finite; value unchanged", v.name));
         }
-        for (r, x) in vrs.iter().zip(vals) {
-            inst.core.values.real[*r as usize] = *x;
+        if let Type::Real { min, max, .. } = v.ty {
+            in_range(k, v, x, min, max)?;
         }
-        inst.core.dirty = true;
-        Ok(fmi2Status::fmi2OK)
+        Ok(x)
+    };
+    set_values::<M, _, _>(c, "fmi2SetReal", state::SET_REAL, vr, nvr, value, BaseType::Real, check, |vals, i, x| {
+        vals.real[i] = x
     })
 }
 
@@ -355,22 +379,14 @@ pub unsafe fn set_integer<M: Model>(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    guard::<M>(c, "fmi2SetInteger", state::SET, |inst| {
-        inst.log.call(|| format!("fmi2SetInteger(nvr={nvr})"));
-        let vrs = slice(vr, nvr, "vr")?;
-        let vals = slice(value, nvr, "value")?;
-        check_set(inst, vrs, BaseType::Integer)?;
-        for (k, (r, x)) in vrs.iter().zip(vals).enumerate() {
-            let v = &inst.core.md.variables[*r as usize];
-            if let Type::Integer { min, max, .. } = v.ty {
-                in_range(k, v, *x, min, max)?;
-            }
+    let check = |k: usize, _: fmi2ValueReference, v: &Variable, x: i32| -> Result<i32, String> {
+        if let Type::Integer { min, max, .. } = v.ty {
+            in_range(k, v, x, min, max)?;
         }
-        for (r, x) in vrs.iter().zip(vals) {
-            inst.core.values.integer[*r as usize] = *x;
-        }
-        inst.core.dirty = true;
-        Ok(fmi2Status::fmi2OK)
+        Ok(x)
+    };
+    set_values::<M, _, _>(c, "fmi2SetInteger", state::SET, vr, nvr, value, BaseType::Integer, check, |vals, i, x| {
+        vals.integer[i] = x
     })
 }
 
@@ -381,16 +397,10 @@ pub unsafe fn set_boolean<M: Model>(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    guard::<M>(c, "fmi2SetBoolean", state::SET, |inst| {
-        inst.log.call(|| format!("fmi2SetBoolean(nvr={nvr})"));
-        let vrs = slice(vr, nvr, "vr")?;
-        let vals = slice(value, nvr, "value")?;
-        check_set(inst, vrs, BaseType::Boolean)?;
-        for (r, x) in vrs.iter().zip(vals) {
-            inst.core.values.boolean[*r as usize] = *x != fmi2False;
-        }
-        inst.core.dirty = true;
-        Ok(fmi2Status::fmi2OK)
+    let check =
+        |_: usize, _: fmi2ValueReference, _: &Variable, x: fmi2Boolean| -> Result<bool, String> { Ok(x != fmi2False) };
+    set_values::<M, _, _>(c, "fmi2SetBoolean", state::SET, vr, nvr, value, BaseType::Boolean, check, |vals, i, x| {
+        vals.boolean[i] = x
     })
 }
 
@@ -401,26 +411,17 @@ pub unsafe fn set_string<M: Model>(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    guard::<M>(c, "fmi2SetString", state::SET, |inst| {
-        inst.log.call(|| format!("fmi2SetString(nvr={nvr})"));
-        let vrs = slice(vr, nvr, "vr")?;
-        let ptrs = slice(value, nvr, "value")?;
-        check_set(inst, vrs, BaseType::String)?;
-        let mut texts = Vec::with_capacity(nvr);
-        for (k, p) in ptrs.iter().enumerate() {
-            if p.is_null() {
-                return Err(format!("value[{k}] is NULL"));
-            }
-            match CStr::from_ptr(*p).to_str() {
-                Ok(s) => texts.push(s.to_string()),
-                Err(_) => return Err(format!("value[{k}] is not valid UTF-8")),
-            }
+    let check = |k: usize, _: fmi2ValueReference, _: &Variable, p: fmi2String| -> Result<String, String> {
+        if p.is_null() {
+            return Err(format!("value[{k}] is NULL"));
         }
-        for (r, s) in vrs.iter().zip(texts) {
-            inst.core.values.string[*r as usize] = s;
+        match CStr::from_ptr(p).to_str() {
+            Ok(s) => Ok(s.to_string()),
+            Err(_) => Err(format!("value[{k}] is not valid UTF-8")),
         }
-        inst.core.dirty = true;
-        Ok(fmi2Status::fmi2OK)
+    };
+    set_values::<M, _, _>(c, "fmi2SetString", state::SET, vr, nvr, value, BaseType::String, check, |vals, i, s| {
+        vals.string[i] = s
     })
 }
 
@@ -501,64 +502,50 @@ fn unavailable<M: Model>(inst: &mut Instance<M>, fname: &str, kind: c_int) -> Re
     }
 }
 
-/// `fmi2GetStatus`: no status of this type is available (fmi2Discard).
-pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Status) -> fmi2Status {
-    guard_of::<M>(c, "fmi2GetStatus", Some(Interface::CoSimulation), state::GET_STATUS, |inst| {
+/// The status of `answered` read from the instance, if the function answers one.
+type Answer<M, T> = Option<(fmi2StatusKind, fn(&Instance<M>) -> T)>;
+
+impl<M: Model> Instance<M> {
+    /// The body of the fmi2Get*Status functions: `*value` the status `kind` if it is the one
+    /// the function answers, else [`unavailable`].
+    unsafe fn status<T>(
+        &mut self,
+        fname: &str,
+        kind: c_int,
+        value: *mut T,
+        answer: Answer<M, T>,
+    ) -> Result<fmi2Status, String> {
         if value.is_null() {
             return Err("argument value is NULL".to_string());
         }
-        unavailable(inst, "fmi2GetStatus", kind)
-    })
+        match answer {
+            Some((k, read)) if fmi2StatusKind::from_c(kind) == Some(k) => {
+                *value = read(self);
+                Ok(fmi2Status::fmi2OK)
+            }
+            _ => unavailable(self, fname, kind),
+        }
+    }
 }
 
-/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
-pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Real) -> fmi2Status {
-    guard_of::<M>(c, "fmi2GetRealStatus", Some(Interface::CoSimulation), state::GET_STATUS, |inst| {
-        if value.is_null() {
-            return Err("argument value is NULL".to_string());
-        }
-        if fmi2StatusKind::from_c(kind) == Some(fmi2StatusKind::fmi2LastSuccessfulTime) {
-            *value = inst.core.last_successful_time;
-            return Ok(fmi2Status::fmi2OK);
-        }
-        unavailable(inst, "fmi2GetRealStatus", kind)
-    })
-}
+const CS: Option<Interface> = Some(Interface::CoSimulation);
 
-/// `fmi2GetIntegerStatus`: no status of this type is available (fmi2Discard).
-pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Integer) -> fmi2Status {
-    guard_of::<M>(c, "fmi2GetIntegerStatus", Some(Interface::CoSimulation), state::GET_STATUS, |inst| {
-        if value.is_null() {
-            return Err("argument value is NULL".to_string());
-        }
-        unavailable(inst, "fmi2GetIntegerStatus", kind)
-    })
-}
-
-/// `fmi2GetBooleanStatus`: `fmi2Terminated`: true after a step the model ended with
-/// [`StepOutcome::Terminate`] (or the layer's non-finite-output discard), until fmi2Reset (or
-/// fmi2SetFMUstate to a state taken before).
-pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Boolean) -> fmi2Status {
-    guard_of::<M>(c, "fmi2GetBooleanStatus", Some(Interface::CoSimulation), state::GET_STATUS, |inst| {
-        if value.is_null() {
-            return Err("argument value is NULL".to_string());
-        }
-        if fmi2StatusKind::from_c(kind) == Some(fmi2StatusKind::fmi2Terminated) {
-            *value = inst.terminated as fmi2Boolean;
-            return Ok(fmi2Status::fmi2OK);
-        }
-        unavailable(inst, "fmi2GetBooleanStatus", kind)
-    })
-}
-
-/// `fmi2GetStringStatus`: no status of this type is available (fmi2Discard).
-pub unsafe fn get_string_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2String) -> fmi2Status {
-    guard_of::<M>(c, "fmi2GetStringStatus", Some(Interface::CoSimulation), state::GET_STATUS, |inst| {
-        if value.is_null() {
-            return Err("argument value is NULL".to_string());
-        }
-        unavailable(inst, "fmi2GetStringStatus", kind)
-    })
+crate::guarded_functions! {
+    guard: guard_of, instance: fmi2Component, status: fmi2Status, model: Model;
+    /// `fmi2GetStatus`: no status of this type is available (fmi2Discard).
+    fn get_status(kind: c_int, value: *mut fmi2Status) = status(None), "fmi2GetStatus", CS, state::GET_STATUS;
+    /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
+    fn get_real_status(kind: c_int, value: *mut fmi2Real)
+        = status(Some((fmi2StatusKind::fmi2LastSuccessfulTime, |i| i.core.last_successful_time))), "fmi2GetRealStatus", CS, state::GET_STATUS;
+    /// `fmi2GetIntegerStatus`: no status of this type is available (fmi2Discard).
+    fn get_integer_status(kind: c_int, value: *mut fmi2Integer) = status(None), "fmi2GetIntegerStatus", CS, state::GET_STATUS;
+    /// `fmi2GetBooleanStatus`: `fmi2Terminated`: true after a step the model ended with
+    /// [`StepOutcome::Terminate`] (or the layer's non-finite-output discard), until fmi2Reset (or
+    /// fmi2SetFMUstate to a state taken before).
+    fn get_boolean_status(kind: c_int, value: *mut fmi2Boolean)
+        = status(Some((fmi2StatusKind::fmi2Terminated, |i| i.terminated as fmi2Boolean))), "fmi2GetBooleanStatus", CS, state::GET_STATUS;
+    /// `fmi2GetStringStatus`: no status of this type is available (fmi2Discard).
+    fn get_string_status(kind: c_int, value: *mut fmi2String) = status(None), "fmi2GetStringStatus", CS, state::GET_STATUS;
 }
 
 /// `fmi2GetDirectionalDerivative`, like the other functions behind capability flags that

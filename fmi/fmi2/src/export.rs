@@ -19,10 +19,10 @@
 #[macro_export]
 macro_rules! export_fmi2 {
     ($model:ty) => {
-        $crate::export_fmi2!(@common $model, api);
+        $crate::export_fmi2!(@common $model, None);
     };
     ($model:ty, model_exchange) => {
-        $crate::export_fmi2!(@common $model, model_exchange);
+        $crate::export_fmi2!(@common $model, Some($crate::instance::Core::<$model>::new_continuous));
         #[allow(non_snake_case, clippy::missing_safety_doc)]
         mod __fmi2_model_exchange_exports {
             #[allow(unused_imports)]
@@ -83,7 +83,7 @@ macro_rules! export_fmi2 {
         }
         pub use __fmi2_model_exchange_exports::*;
     };
-    (@common $model:ty, $instantiate:ident) => {
+    (@common $model:ty, $model_exchange:expr) => {
         #[allow(non_snake_case, clippy::missing_safety_doc)]
         mod __fmi2_exports {
             #[allow(unused_imports)]
@@ -121,7 +121,7 @@ macro_rules! export_fmi2 {
                 visible: fmi2Boolean,
                 loggingOn: fmi2Boolean,
             ) -> fmi2Component {
-                $crate::$instantiate::instantiate::<__M>(
+                __a::instantiate_as::<__M>(
                     instanceName,
                     fmuType,
                     fmuGUID,
@@ -129,6 +129,7 @@ macro_rules! export_fmi2 {
                     functions,
                     visible,
                     loggingOn,
+                    $model_exchange,
                 )
             }
             #[no_mangle]

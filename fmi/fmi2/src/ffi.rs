@@ -51,49 +51,49 @@ pub enum fmi2Status {
     fmi2Pending = 5,
 }
 
-/// fmi2Type (argument of fmi2Instantiate).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum fmi2Type {
-    /// Model exchange (refused by this layer).
-    fmi2ModelExchange = 0,
-    /// Co-simulation.
-    fmi2CoSimulation = 1,
+/// Declares a C enumeration that arrives from the importer as a plain `c_int`, and its
+/// `from_c` (the value of the importer's `c_int`, `None` if out of range).
+macro_rules! c_enum {
+    ($(#[$meta:meta])* pub enum $name:ident { $($(#[$vmeta:meta])* $v:ident = $n:literal,)* }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        pub enum $name {
+            $($(#[$vmeta])* $v = $n,)*
+        }
+
+        impl $name {
+            /// The value of an importer's `c_int`, `None` if out of range.
+            pub fn from_c(v: c_int) -> Option<Self> {
+                match v {
+                    $($n => Some($name::$v),)*
+                    _ => None,
+                }
+            }
+        }
+    };
 }
 
-impl fmi2Type {
-    /// The value of an importer's `c_int`, `None` if out of range.
-    pub fn from_c(v: c_int) -> Option<Self> {
-        match v {
-            0 => Some(fmi2Type::fmi2ModelExchange),
-            1 => Some(fmi2Type::fmi2CoSimulation),
-            _ => None,
-        }
+c_enum! {
+    /// fmi2Type (argument of fmi2Instantiate).
+    pub enum fmi2Type {
+        /// Model exchange (refused by this layer).
+        fmi2ModelExchange = 0,
+        /// Co-simulation.
+        fmi2CoSimulation = 1,
     }
 }
 
-/// fmi2StatusKind (argument of the fmi2Get*Status functions).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum fmi2StatusKind {
-    /// The status of an asynchronous `fmi2DoStep` (`fmi2GetStatus`).
-    fmi2DoStepStatus = 0,
-    /// The text of a pending step (`fmi2GetStringStatus`).
-    fmi2PendingStatus = 1,
-    /// The last communication point reached without discard (`fmi2GetRealStatus`).
-    fmi2LastSuccessfulTime = 2,
-    /// Whether the FMU wants the simulation ended (`fmi2GetBooleanStatus`).
-    fmi2Terminated = 3,
-}
-
-impl fmi2StatusKind {
-    /// The value of an importer's `c_int`, `None` if out of range.
-    pub fn from_c(v: c_int) -> Option<Self> {
-        match v {
-            0 => Some(fmi2StatusKind::fmi2DoStepStatus),
-            1 => Some(fmi2StatusKind::fmi2PendingStatus),
-            2 => Some(fmi2StatusKind::fmi2LastSuccessfulTime),
-            3 => Some(fmi2StatusKind::fmi2Terminated),
-            _ => None,
-        }
+c_enum! {
+    /// fmi2StatusKind (argument of the fmi2Get*Status functions).
+    pub enum fmi2StatusKind {
+        /// The status of an asynchronous `fmi2DoStep` (`fmi2GetStatus`).
+        fmi2DoStepStatus = 0,
+        /// The text of a pending step (`fmi2GetStringStatus`).
+        fmi2PendingStatus = 1,
+        /// The last communication point reached without discard (`fmi2GetRealStatus`).
+        fmi2LastSuccessfulTime = 2,
+        /// Whether the FMU wants the simulation ended (`fmi2GetBooleanStatus`).
+        fmi2Terminated = 3,
     }
 }
 

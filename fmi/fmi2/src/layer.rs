@@ -111,7 +111,7 @@ pub trait ModelExchange<M: ContinuousModel>: LayerInstance<M> {
         log.call(|| format!("{fname} at t = {}", core.time));
     }
 
-    /// Moves to `mode` (Event or Continuous-Time Mode).
+    /// Moves to Event Mode (`continuous_time` false) or Continuous-Time Mode.
     fn enter(&mut self, fname: &str, continuous_time: bool) -> Result<Self::Status, String> {
         self.log_call_at_time(fname);
         if continuous_time {
@@ -138,13 +138,14 @@ pub trait ModelExchange<M: ContinuousModel>: LayerInstance<M> {
     }
 
     /// CompletedIntegratorStep: `enterEventMode` always false (no step events),
-    /// `terminateSimulation` true if the model cannot go on (reason logged); `boolean` the
-    /// version's Boolean of a bool.
-    unsafe fn completed_integrator_step<B: std::fmt::Display>(
+    /// `terminateSimulation` true if the model cannot go on (reason logged); `B` the version's
+    /// Boolean.
+    unsafe fn completed_integrator_step<B: std::fmt::Display + From<bool>>(
         &mut self,
         fname: &str,
-        (no_set_prior, enter_event_mode, terminate_simulation): (B, *mut B, *mut B),
-        boolean: fn(bool) -> B,
+        no_set_prior: B,
+        enter_event_mode: *mut B,
+        terminate_simulation: *mut B,
     ) -> Result<Self::Status, String> {
         let (core, log, _) = self.parts();
         log.call(|| format!("{fname}(noSetFMUStatePriorToCurrentPoint={no_set_prior}) at t = {}", core.time));
@@ -155,8 +156,8 @@ pub trait ModelExchange<M: ContinuousModel>: LayerInstance<M> {
             return Err("argument terminateSimulation is NULL".to_string());
         }
         let why = self.core().completed_integrator_step()?;
-        *enter_event_mode = boolean(false);
-        *terminate_simulation = boolean(why.is_some());
+        *enter_event_mode = B::from(false);
+        *terminate_simulation = B::from(why.is_some());
         if let Some(w) = why {
             self.log_termination(fname, &w);
         }
@@ -245,3 +246,26 @@ pub trait ModelExchange<M: ContinuousModel>: LayerInstance<M> {
 }
 
 impl<M: ContinuousModel, I: LayerInstance<M>> ModelExchange<M> for I {}
+
+/// Defines functions of a version whose whole body is one method of its instance (mostly a
+/// [`ModelExchange`] body) run inside the version's `guard_of` with the function's C name,
+/// interface and mask. An entry `fn name(args) = method(extra), "fmiXName", interface, mask;`
+/// defines `name` calling `inst.method("fmiXName", args.., extra..)`. Used by the Model Exchange
+/// functions of this crate and of `fmi3`.
+#[macro_export]
+macro_rules! guarded_functions {
+    (
+        guard: $guard:ident, instance: $c:ty, status: $st:ty, model: $bound:path;
+        $(
+            $(#[$doc:meta])*
+            fn $fn:ident($($arg:ident: $ty:ty),*) = $method:ident($($extra:expr),*), $name:literal, $iface:expr, $mask:expr;
+        )*
+    ) => {
+        $(
+            $(#[$doc])*
+            pub unsafe fn $fn<M: $bound>(c: $c, $($arg: $ty),*) -> $st {
+                $guard::<M>(c, $name, $iface, $mask, |inst| inst.$method($name, $($arg,)* $($extra),*))
+            }
+        )*
+    };
+}

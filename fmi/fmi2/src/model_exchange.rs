@@ -14,7 +14,6 @@ use crate::layer::{ArgNames, LayerInstance, ModelExchange, Status};
 use crate::logging::Emit;
 use crate::model::{Log, Model};
 use crate::state;
-use std::os::raw::c_int;
 
 /// The names of the Model Exchange functions `export_fmi2!(M, model_exchange)` adds.
 pub const MODEL_EXCHANGE_FUNCTIONS: [&str; 10] = [
@@ -48,34 +47,6 @@ impl<M: Model> LayerInstance<M> for Instance<M> {
     }
 }
 
-/// fmi2Instantiate of an FMU with both interfaces: `fmuType` fmi2CoSimulation or
-/// fmi2ModelExchange, otherwise as [`crate::api::instantiate`].
-pub unsafe fn instantiate<M: ContinuousModel>(
-    instance_name: fmi2String,
-    fmu_type: c_int,
-    fmu_guid: fmi2String,
-    fmu_resource_location: fmi2String,
-    functions: *const fmi2CallbackFunctions,
-    visible: fmi2Boolean,
-    logging_on: fmi2Boolean,
-) -> fmi2Component {
-    crate::api::instantiate_as::<M>(
-        instance_name,
-        fmu_type,
-        fmu_guid,
-        fmu_resource_location,
-        functions,
-        visible,
-        logging_on,
-        Some(Core::<M>::new_continuous),
-    )
-}
-
-/// `fmi2EnterEventMode`.
-pub unsafe fn enter_event_mode<M: ContinuousModel>(c: fmi2Component) -> fmi2Status {
-    guard_of::<M>(c, "fmi2EnterEventMode", ME, state::ENTER_EVENT_MODE, |inst| inst.enter("fmi2EnterEventMode", false))
-}
-
 /// `fmi2NewDiscreteStates`: the model's event update at the current time.
 pub unsafe fn new_discrete_states<M: ContinuousModel>(c: fmi2Component, info: *mut fmi2EventInfo) -> fmi2Status {
     guard_of::<M>(c, "fmi2NewDiscreteStates", ME, state::NEW_DISCRETE_STATES, |inst| {
@@ -96,67 +67,30 @@ pub unsafe fn new_discrete_states<M: ContinuousModel>(c: fmi2Component, info: *m
     })
 }
 
-/// `fmi2EnterContinuousTimeMode`: refused once the FMU asked to terminate.
-pub unsafe fn enter_continuous_time_mode<M: ContinuousModel>(c: fmi2Component) -> fmi2Status {
-    guard_of::<M>(c, "fmi2EnterContinuousTimeMode", ME, state::ENTER_CONTINUOUS_TIME_MODE, |inst| {
-        inst.enter("fmi2EnterContinuousTimeMode", true)
-    })
-}
-
-/// `fmi2CompletedIntegratorStep`: `enterEventMode` is always false (no step events),
-/// `terminateSimulation` true if the model cannot go on (reason logged).
-pub unsafe fn completed_integrator_step<M: ContinuousModel>(
-    c: fmi2Component,
-    no_set_prior: fmi2Boolean,
-    enter_event_mode: *mut fmi2Boolean,
-    terminate_simulation: *mut fmi2Boolean,
-) -> fmi2Status {
-    guard_of::<M>(c, "fmi2CompletedIntegratorStep", ME, state::COMPLETED_INTEGRATOR_STEP, |inst| {
-        let args = (no_set_prior, enter_event_mode, terminate_simulation);
-        inst.completed_integrator_step("fmi2CompletedIntegratorStep", args, |b| b as fmi2Boolean)
-    })
-}
-
-/// `fmi2SetTime`: finite, not before the start time.
-pub unsafe fn set_time<M: ContinuousModel>(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-    guard_of::<M>(c, "fmi2SetTime", ME, state::SET_TIME, |inst| inst.set_time("fmi2SetTime", time))
-}
-
-/// `fmi2SetContinuousStates`: `nx` the number of states, every value finite.
-pub unsafe fn set_continuous_states<M: ContinuousModel>(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
-    guard_of::<M>(c, "fmi2SetContinuousStates", ME, state::SET_CONTINUOUS_STATES, |inst| {
-        inst.set_continuous_states("fmi2SetContinuousStates", x, nx)
-    })
-}
-
-/// `fmi2GetDerivatives`: fmi2Discard (reason logged) where the model cannot evaluate them.
-pub unsafe fn get_derivatives<M: ContinuousModel>(c: fmi2Component, dx: *mut fmi2Real, nx: usize) -> fmi2Status {
-    guard_of::<M>(c, "fmi2GetDerivatives", ME, state::GET_DERIVATIVES, |inst| {
-        inst.derivatives("fmi2GetDerivatives", dx, nx)
-    })
-}
-
-/// `fmi2GetEventIndicators`: `ni` the number of event indicators.
-pub unsafe fn get_event_indicators<M: ContinuousModel>(c: fmi2Component, z: *mut fmi2Real, ni: usize) -> fmi2Status {
-    guard_of::<M>(c, "fmi2GetEventIndicators", ME, state::GET_EVENT_INDICATORS, |inst| {
-        inst.event_indicators("fmi2GetEventIndicators", z, ni)
-    })
-}
-
-/// `fmi2GetContinuousStates`.
-pub unsafe fn get_continuous_states<M: ContinuousModel>(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
-    guard_of::<M>(c, "fmi2GetContinuousStates", ME, state::GET_CONTINUOUS_STATES, |inst| {
-        inst.continuous_states("fmi2GetContinuousStates", x, nx)
-    })
-}
-
-/// `fmi2GetNominalsOfContinuousStates`: the description's nominals.
-pub unsafe fn get_nominals_of_continuous_states<M: ContinuousModel>(
-    c: fmi2Component,
-    x_nominal: *mut fmi2Real,
-    nx: usize,
-) -> fmi2Status {
-    guard_of::<M>(c, "fmi2GetNominalsOfContinuousStates", ME, state::GET_NOMINALS, |inst| {
-        inst.nominals("fmi2GetNominalsOfContinuousStates", x_nominal, nx)
-    })
+crate::guarded_functions! {
+    guard: guard_of, instance: fmi2Component, status: fmi2Status, model: ContinuousModel;
+    /// `fmi2EnterEventMode`.
+    fn enter_event_mode() = enter(false), "fmi2EnterEventMode", ME, state::ENTER_EVENT_MODE;
+    /// `fmi2EnterContinuousTimeMode`: refused once the FMU asked to terminate.
+    fn enter_continuous_time_mode() = enter(true), "fmi2EnterContinuousTimeMode", ME, state::ENTER_CONTINUOUS_TIME_MODE;
+    /// `fmi2CompletedIntegratorStep`: `enterEventMode` is always false (no step events),
+    /// `terminateSimulation` true if the model cannot go on (reason logged).
+    fn completed_integrator_step(no_set_prior: fmi2Boolean, enter_event_mode: *mut fmi2Boolean, terminate_simulation: *mut fmi2Boolean)
+        = completed_integrator_step(), "fmi2CompletedIntegratorStep", ME, state::COMPLETED_INTEGRATOR_STEP;
+    /// `fmi2SetTime`: finite, not before the start time.
+    fn set_time(time: fmi2Real) = set_time(), "fmi2SetTime", ME, state::SET_TIME;
+    /// `fmi2SetContinuousStates`: `nx` the number of states, every value finite.
+    fn set_continuous_states(x: *const fmi2Real, nx: usize)
+        = set_continuous_states(), "fmi2SetContinuousStates", ME, state::SET_CONTINUOUS_STATES;
+    /// `fmi2GetDerivatives`: fmi2Discard (reason logged) where the model cannot evaluate them.
+    fn get_derivatives(dx: *mut fmi2Real, nx: usize) = derivatives(), "fmi2GetDerivatives", ME, state::GET_DERIVATIVES;
+    /// `fmi2GetEventIndicators`: `ni` the number of event indicators.
+    fn get_event_indicators(z: *mut fmi2Real, ni: usize)
+        = event_indicators(), "fmi2GetEventIndicators", ME, state::GET_EVENT_INDICATORS;
+    /// `fmi2GetContinuousStates`.
+    fn get_continuous_states(x: *mut fmi2Real, nx: usize)
+        = continuous_states(), "fmi2GetContinuousStates", ME, state::GET_CONTINUOUS_STATES;
+    /// `fmi2GetNominalsOfContinuousStates`: the description's nominals.
+    fn get_nominals_of_continuous_states(x_nominal: *mut fmi2Real, nx: usize)
+        = nominals(), "fmi2GetNominalsOfContinuousStates", ME, state::GET_NOMINALS;
 }

@@ -53,13 +53,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     log_message: Option<fmi3LogMessageCallback>,
     _intermediate_update: Option<fmi3IntermediateUpdateCallback>,
 ) -> fmi3Instance {
-    let refuse = |msg: String| {
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            log_without_instance(log_message, instance_environment, &format!("fmi3InstantiateCoSimulation: {msg}"))
-        }));
-        std::ptr::null_mut()
-    };
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    instantiate_with(log_message, instance_environment, "fmi3InstantiateCoSimulation", || {
         let layout = check_identity::<M>(instance_name, instantiation_token)?;
         let md = M::description();
         let expected = &layout.token;
@@ -79,13 +73,28 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         let log = Logger::new(log_message, instance_environment, md, logging_on);
         let mut inst = Box::new(Instance::<M>::new(log, layout, early_return_allowed, Core::new()));
         inst.log.call(|| format!("fmi3InstantiateCoSimulation: {} instantiationToken {expected}", md.model_identifier));
-        Ok(Box::into_raw(inst) as fmi3Instance)
+        Ok(inst)
+    })
+}
+
+/// The frame of the instantiation functions: `make` (panics caught) builds the instance; its
+/// refusal or a panic is logged through `logMessage` (if not NULL) as "`fname`: reason" and
+/// gives NULL.
+pub(crate) unsafe fn instantiate_with<M: Model>(
+    log_message: Option<fmi3LogMessageCallback>,
+    instance_environment: fmi3InstanceEnvironment,
+    fname: &str,
+    make: impl FnOnce() -> Result<Box<Instance<M>>, String>,
+) -> fmi3Instance {
+    let msg = match catch_unwind(AssertUnwindSafe(make)) {
+        Ok(Ok(inst)) => return Box::into_raw(inst) as fmi3Instance,
+        Ok(Err(msg)) => msg,
+        Err(p) => format!("internal error (panic: {})", panic_message(&*p)),
+    };
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        log_without_instance(log_message, instance_environment, &format!("{fname}: {msg}"))
     }));
-    match result {
-        Ok(Ok(c)) => c,
-        Ok(Err(msg)) => refuse(msg),
-        Err(p) => refuse(format!("internal error (panic: {})", panic_message(&*p))),
-    }
+    std::ptr::null_mut()
 }
 
 /// The FMU's layout, after checking an instantiation's name (not NULL or blank) and token (this
@@ -360,66 +369,44 @@ fn is_string(t: &Fmi3Type) -> bool {
     matches!(t, Fmi3Type::String)
 }
 
-/// `fmi3GetFloat64` (in initialization mode computed first by [`Model::calculate`] if
-/// anything was set since).
-pub unsafe fn get_float64<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut fmi3Float64,
-    n: usize,
-) -> fmi3Status {
-    get_values::<M, _>(c, "fmi3GetFloat64", vr, nvr, values, n, is_float64, |inst, idx, out| {
-        for (o, i) in out.iter_mut().zip(idx) {
-            *o = inst.core.values.real[*i];
+/// Defines a getter of one FMI 3.0 type: [`get_values`] over the variables `accepts` takes,
+/// each element read from `Values::$field` and converted losslessly (`From`).
+macro_rules! getter {
+    ($(#[$doc:meta])* $name:ident, $fname:literal, $cty:ty, $accepts:ident, $field:ident) => {
+        $(#[$doc])*
+        pub unsafe fn $name<M: Model>(
+            c: fmi3Instance,
+            vr: *const fmi3ValueReference,
+            nvr: usize,
+            values: *mut $cty,
+            n: usize,
+        ) -> fmi3Status {
+            get_values::<M, _>(c, $fname, vr, nvr, values, n, $accepts, |inst, idx, out| {
+                for (o, i) in out.iter_mut().zip(idx) {
+                    *o = <$cty>::from(inst.core.values.$field[*i]);
+                }
+            })
         }
-    })
+    };
 }
 
-/// `fmi3GetInt32`.
-pub unsafe fn get_int32<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut fmi3Int32,
-    n: usize,
-) -> fmi3Status {
-    get_values::<M, _>(c, "fmi3GetInt32", vr, nvr, values, n, is_int32, |inst, idx, out| {
-        for (o, i) in out.iter_mut().zip(idx) {
-            *o = inst.core.values.integer[*i];
-        }
-    })
-}
-
-/// `fmi3GetInt64`: the Enumeration variables (FMI 3.0 accesses them as Int64).
-pub unsafe fn get_int64<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut fmi3Int64,
-    n: usize,
-) -> fmi3Status {
-    get_values::<M, _>(c, "fmi3GetInt64", vr, nvr, values, n, is_enumeration, |inst, idx, out| {
-        for (o, i) in out.iter_mut().zip(idx) {
-            *o = inst.core.values.integer[*i] as i64;
-        }
-    })
-}
-
-/// `fmi3GetBoolean`.
-pub unsafe fn get_boolean<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut fmi3Boolean,
-    n: usize,
-) -> fmi3Status {
-    get_values::<M, _>(c, "fmi3GetBoolean", vr, nvr, values, n, is_boolean, |inst, idx, out| {
-        for (o, i) in out.iter_mut().zip(idx) {
-            *o = inst.core.values.boolean[*i];
-        }
-    })
-}
+getter!(
+    /// `fmi3GetFloat64` (in initialization mode computed first by [`Model::calculate`] if
+    /// anything was set since).
+    get_float64, "fmi3GetFloat64", fmi3Float64, is_float64, real
+);
+getter!(
+    /// `fmi3GetInt32`.
+    get_int32, "fmi3GetInt32", fmi3Int32, is_int32, integer
+);
+getter!(
+    /// `fmi3GetInt64`: the Enumeration variables (FMI 3.0 accesses them as Int64).
+    get_int64, "fmi3GetInt64", fmi3Int64, is_enumeration, integer
+);
+getter!(
+    /// `fmi3GetBoolean`.
+    get_boolean, "fmi3GetBoolean", fmi3Boolean, is_boolean, boolean
+);
 
 /// `fmi3GetString`: the returned pointers stay valid until the next `fmi3GetString` (or
 /// `fmi3Reset`/`fmi3FreeInstance`) of this instance.

@@ -47,6 +47,8 @@ macro_rules! export_fmi3 {
 
             const ME: &str = "Model Exchange";
             const NO_CLOCKS: &str = "Clock";
+            const NO_DEPENDENCIES: &str =
+                "providesPerElementDependencies = false: the ModelStructure declares the dependencies";
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetVersion() -> *const c_char {
@@ -164,16 +166,6 @@ macro_rules! export_fmi3 {
 
             // getters
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFloat32(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Float32,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetFloat32", __st::GET, vr, nvr, "Float32")
-            }
-            #[no_mangle]
             pub unsafe extern "C" fn fmi3GetFloat64(
                 instance: fmi3Instance,
                 vr: VR,
@@ -182,46 +174,6 @@ macro_rules! export_fmi3 {
                 nValues: usize,
             ) -> fmi3Status {
                 __a::get_float64::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt8(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Int8,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetInt8", __st::GET, vr, nvr, "Int8")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt8(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3UInt8,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetUInt8", __st::GET, vr, nvr, "UInt8")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt16(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Int16,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetInt16", __st::GET, vr, nvr, "Int16")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt16(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3UInt16,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetUInt16", __st::GET, vr, nvr, "UInt16")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetInt32(
@@ -234,16 +186,6 @@ macro_rules! export_fmi3 {
                 __a::get_int32::<__M>(instance, vr, nvr, values, nValues)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt32(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3UInt32,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetUInt32", __st::GET, vr, nvr, "UInt32")
-            }
-            #[no_mangle]
             pub unsafe extern "C" fn fmi3GetInt64(
                 instance: fmi3Instance,
                 vr: VR,
@@ -252,16 +194,6 @@ macro_rules! export_fmi3 {
                 nValues: usize,
             ) -> fmi3Status {
                 __a::get_int64::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt64(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3UInt64,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetUInt64", __st::GET, vr, nvr, "UInt64")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetBoolean(
@@ -283,38 +215,8 @@ macro_rules! export_fmi3 {
             ) -> fmi3Status {
                 __a::get_string::<__M>(instance, vr, nvr, values, nValues)
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetBinary(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                valueSizes: *mut usize,
-                values: *mut fmi3Binary,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetBinary", __st::GET, vr, nvr, "Binary")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetClock(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Clock,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetClock", __st::GET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
 
             // setters
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFloat32(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Float32,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetFloat32", __st::SET, vr, nvr, "Float32")
-            }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetFloat64(
                 instance: fmi3Instance,
@@ -324,46 +226,6 @@ macro_rules! export_fmi3 {
                 nValues: usize,
             ) -> fmi3Status {
                 __a::set_float64::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt8(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Int8,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetInt8", __st::SET, vr, nvr, "Int8")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt8(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3UInt8,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetUInt8", __st::SET, vr, nvr, "UInt8")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt16(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Int16,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetInt16", __st::SET, vr, nvr, "Int16")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt16(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3UInt16,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetUInt16", __st::SET, vr, nvr, "UInt16")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetInt32(
@@ -376,16 +238,6 @@ macro_rules! export_fmi3 {
                 __a::set_int32::<__M>(instance, vr, nvr, values, nValues)
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt32(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3UInt32,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetUInt32", __st::SET, vr, nvr, "UInt32")
-            }
-            #[no_mangle]
             pub unsafe extern "C" fn fmi3SetInt64(
                 instance: fmi3Instance,
                 vr: VR,
@@ -394,16 +246,6 @@ macro_rules! export_fmi3 {
                 nValues: usize,
             ) -> fmi3Status {
                 __a::set_int64::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt64(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3UInt64,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetUInt64", __st::SET, vr, nvr, "UInt64")
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetBoolean(
@@ -424,58 +266,6 @@ macro_rules! export_fmi3 {
                 nValues: usize,
             ) -> fmi3Status {
                 __a::set_string::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetBinary(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                valueSizes: *const usize,
-                values: *const fmi3Binary,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetBinary", __st::SET, vr, nvr, "Binary")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetClock(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Clock,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetClock", __st::SET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-
-            // variable dependencies
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
-                instance: fmi3Instance,
-                valueReference: fmi3ValueReference,
-                nDependencies: *mut usize,
-            ) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3GetNumberOfVariableDependencies",
-                    __st::VARIABLE_DEPENDENCIES,
-                    "providesPerElementDependencies = false: the ModelStructure declares the dependencies",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetVariableDependencies(
-                instance: fmi3Instance,
-                dependent: fmi3ValueReference,
-                elementIndicesOfDependent: *mut usize,
-                independents: *mut fmi3ValueReference,
-                elementIndicesOfIndependents: *mut usize,
-                dependencyKinds: *mut fmi3DependencyKind,
-                nDependencies: usize,
-            ) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3GetVariableDependencies",
-                    __st::VARIABLE_DEPENDENCIES,
-                    "providesPerElementDependencies = false: the ModelStructure declares the dependencies",
-                )
             }
 
             // FMU state
@@ -524,154 +314,6 @@ macro_rules! export_fmi3 {
                 __s::deserialize_fmu_state::<__M>(instance, serializedState, size, FMUState)
             }
 
-            // partial derivatives
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
-                instance: fmi3Instance,
-                unknowns: VR,
-                nUnknowns: usize,
-                knowns: VR,
-                nKnowns: usize,
-                seed: *const fmi3Float64,
-                nSeed: usize,
-                sensitivity: *mut fmi3Float64,
-                nSensitivity: usize,
-            ) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3GetDirectionalDerivative",
-                    __st::DERIVATIVES,
-                    "providesDirectionalDerivatives = false",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetAdjointDerivative(
-                instance: fmi3Instance,
-                unknowns: VR,
-                nUnknowns: usize,
-                knowns: VR,
-                nKnowns: usize,
-                seed: *const fmi3Float64,
-                nSeed: usize,
-                sensitivity: *mut fmi3Float64,
-                nSensitivity: usize,
-            ) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3GetAdjointDerivative",
-                    __st::DERIVATIVES,
-                    "providesAdjointDerivatives = false",
-                )
-            }
-
-            // configuration mode
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3EnterConfigurationMode",
-                    __st::ENTER_CONFIGURATION_MODE,
-                    "the FMU has no structural parameters",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3ExitConfigurationMode",
-                    __st::EXIT_CONFIGURATION_MODE,
-                    "the FMU has no structural parameters",
-                )
-            }
-
-            // clocks
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetIntervalDecimal(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                intervals: *mut fmi3Float64,
-                qualifiers: *mut fmi3IntervalQualifier,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetIntervalDecimal", __st::GET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetIntervalFraction(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                counters: *mut fmi3UInt64,
-                resolutions: *mut fmi3UInt64,
-                qualifiers: *mut fmi3IntervalQualifier,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetIntervalFraction", __st::GET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetShiftDecimal(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                shifts: *mut fmi3Float64,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetShiftDecimal", __st::GET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetShiftFraction(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                counters: *mut fmi3UInt64,
-                resolutions: *mut fmi3UInt64,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetShiftFraction", __st::GET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetIntervalDecimal(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                intervals: *const fmi3Float64,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetIntervalDecimal", __st::SET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetIntervalFraction(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                counters: *const fmi3UInt64,
-                resolutions: *const fmi3UInt64,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetIntervalFraction", __st::SET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetShiftDecimal(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                shifts: *const fmi3Float64,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetShiftDecimal", __st::SET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetShiftFraction(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                counters: *const fmi3UInt64,
-                resolutions: *const fmi3UInt64,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetShiftFraction", __st::SET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3EvaluateDiscreteStates",
-                    __st::DISCRETE_STATES,
-                    "hasEventMode = false: the FMU has no Event Mode",
-                )
-            }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
                 instance: fmi3Instance,
@@ -760,31 +402,6 @@ macro_rules! export_fmi3 {
 
             // Co-Simulation
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterStepMode(instance: fmi3Instance) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3EnterStepMode",
-                    __st::ENTER_STEP_MODE,
-                    "hasEventMode = false: fmi3ExitInitializationMode enters Step Mode",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetOutputDerivatives(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                orders: *const fmi3Int32,
-                values: *mut fmi3Float64,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3GetOutputDerivatives",
-                    __st::GET_OUTPUT_DERIVATIVES,
-                    "maxOutputDerivativeOrder = 0",
-                )
-            }
-            #[no_mangle]
             pub unsafe extern "C" fn fmi3DoStep(
                 instance: fmi3Instance,
                 currentCommunicationPoint: fmi3Float64,
@@ -807,22 +424,121 @@ macro_rules! export_fmi3 {
                 )
             }
 
-            // Scheduled Execution (not this FMU's interface)
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ActivateModelPartition(
-                instance: fmi3Instance,
-                clockReference: fmi3ValueReference,
-                activationTime: fmi3Float64,
-            ) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3ActivateModelPartition",
-                    __st::OTHER_INTERFACE,
-                    "Scheduled Execution",
-                )
-            }
+            // the accessors of types no variable has: refused naming the variable's type
+            $crate::export_fmi3!(@no_such_type
+                GET {
+                    fmi3GetFloat32(values: *mut fmi3Float32, nValues: usize) => "Float32";
+                    fmi3GetInt8(values: *mut fmi3Int8, nValues: usize) => "Int8";
+                    fmi3GetUInt8(values: *mut fmi3UInt8, nValues: usize) => "UInt8";
+                    fmi3GetInt16(values: *mut fmi3Int16, nValues: usize) => "Int16";
+                    fmi3GetUInt16(values: *mut fmi3UInt16, nValues: usize) => "UInt16";
+                    fmi3GetUInt32(values: *mut fmi3UInt32, nValues: usize) => "UInt32";
+                    fmi3GetUInt64(values: *mut fmi3UInt64, nValues: usize) => "UInt64";
+                    fmi3GetBinary(valueSizes: *mut usize, values: *mut fmi3Binary, nValues: usize) => "Binary";
+                }
+                GET_CLOCK {
+                    fmi3GetClock(values: *mut fmi3Clock) => NO_CLOCKS;
+                    fmi3GetIntervalDecimal(
+                        intervals: *mut fmi3Float64,
+                        qualifiers: *mut fmi3IntervalQualifier,
+                    ) => NO_CLOCKS;
+                    fmi3GetIntervalFraction(
+                        counters: *mut fmi3UInt64,
+                        resolutions: *mut fmi3UInt64,
+                        qualifiers: *mut fmi3IntervalQualifier,
+                    ) => NO_CLOCKS;
+                    fmi3GetShiftDecimal(shifts: *mut fmi3Float64) => NO_CLOCKS;
+                    fmi3GetShiftFraction(counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64) => NO_CLOCKS;
+                }
+                SET {
+                    fmi3SetFloat32(values: *const fmi3Float32, nValues: usize) => "Float32";
+                    fmi3SetInt8(values: *const fmi3Int8, nValues: usize) => "Int8";
+                    fmi3SetUInt8(values: *const fmi3UInt8, nValues: usize) => "UInt8";
+                    fmi3SetInt16(values: *const fmi3Int16, nValues: usize) => "Int16";
+                    fmi3SetUInt16(values: *const fmi3UInt16, nValues: usize) => "UInt16";
+                    fmi3SetUInt32(values: *const fmi3UInt32, nValues: usize) => "UInt32";
+                    fmi3SetUInt64(values: *const fmi3UInt64, nValues: usize) => "UInt64";
+                    fmi3SetBinary(valueSizes: *const usize, values: *const fmi3Binary, nValues: usize) => "Binary";
+                }
+                SET_CLOCK {
+                    fmi3SetClock(values: *const fmi3Clock) => NO_CLOCKS;
+                    fmi3SetIntervalDecimal(intervals: *const fmi3Float64) => NO_CLOCKS;
+                    fmi3SetIntervalFraction(counters: *const fmi3UInt64, resolutions: *const fmi3UInt64) => NO_CLOCKS;
+                    fmi3SetShiftDecimal(shifts: *const fmi3Float64) => NO_CLOCKS;
+                    fmi3SetShiftFraction(counters: *const fmi3UInt64, resolutions: *const fmi3UInt64) => NO_CLOCKS;
+                }
+            );
+
+            // functions behind capability flags that are false, and of other interfaces
+            $crate::export_fmi3!(@unsupported
+                fmi3GetNumberOfVariableDependencies(
+                    valueReference: fmi3ValueReference,
+                    nDependencies: *mut usize,
+                ) in VARIABLE_DEPENDENCIES => NO_DEPENDENCIES;
+                fmi3GetVariableDependencies(
+                    dependent: fmi3ValueReference,
+                    elementIndicesOfDependent: *mut usize,
+                    independents: *mut fmi3ValueReference,
+                    elementIndicesOfIndependents: *mut usize,
+                    dependencyKinds: *mut fmi3DependencyKind,
+                    nDependencies: usize,
+                ) in VARIABLE_DEPENDENCIES => NO_DEPENDENCIES;
+                fmi3GetDirectionalDerivative(
+                    unknowns: VR,
+                    nUnknowns: usize,
+                    knowns: VR,
+                    nKnowns: usize,
+                    seed: *const fmi3Float64,
+                    nSeed: usize,
+                    sensitivity: *mut fmi3Float64,
+                    nSensitivity: usize,
+                ) in DERIVATIVES => "providesDirectionalDerivatives = false";
+                fmi3GetAdjointDerivative(
+                    unknowns: VR,
+                    nUnknowns: usize,
+                    knowns: VR,
+                    nKnowns: usize,
+                    seed: *const fmi3Float64,
+                    nSeed: usize,
+                    sensitivity: *mut fmi3Float64,
+                    nSensitivity: usize,
+                ) in DERIVATIVES => "providesAdjointDerivatives = false";
+                fmi3EnterConfigurationMode() in ENTER_CONFIGURATION_MODE => "the FMU has no structural parameters";
+                fmi3ExitConfigurationMode() in EXIT_CONFIGURATION_MODE => "the FMU has no structural parameters";
+                fmi3EvaluateDiscreteStates() in DISCRETE_STATES => "hasEventMode = false: the FMU has no Event Mode";
+                fmi3EnterStepMode(
+                    ,
+                ) in ENTER_STEP_MODE => "hasEventMode = false: fmi3ExitInitializationMode enters Step Mode";
+                fmi3GetOutputDerivatives(
+                    vr: VR,
+                    nvr: usize,
+                    orders: *const fmi3Int32,
+                    values: *mut fmi3Float64,
+                    nValues: usize,
+                ) in GET_OUTPUT_DERIVATIVES => "maxOutputDerivativeOrder = 0";
+                fmi3ActivateModelPartition(
+                    clockReference: fmi3ValueReference,
+                    activationTime: fmi3Float64,
+                ) in OTHER_INTERFACE => "Scheduled Execution";
+            );
         }
         pub use __fmi3_exports::*;
+    };
+    (@no_such_type $($mask:ident { $($name:ident($($arg:ident: $ty:ty),* $(,)?) => $what:expr;)* })*) => {
+        $($(
+            #[no_mangle]
+            pub unsafe extern "C" fn $name(instance: fmi3Instance, vr: VR, nvr: usize, $($arg: $ty),*) -> fmi3Status {
+                __a::no_such_type::<__M>(instance, stringify!($name), __st::$mask, vr, nvr, $what)
+            }
+        )*)*
+    };
+    (@unsupported $($name:ident($($arg:ident: $ty:ty),* $(,)?) in $mask:ident => $why:expr;)*) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $name(instance: fmi3Instance, $($arg: $ty),*) -> fmi3Status {
+                __a::unsupported::<__M>(instance, stringify!($name), __st::$mask, $why)
+            }
+        )*
     };
 }
 

@@ -13,16 +13,16 @@
 //! As in [`crate::api`]: pointer arguments as the FMI 3.0 standard says.
 #![allow(clippy::missing_safety_doc, clippy::too_many_arguments)]
 
-use crate::api::check_identity;
+use crate::api::{check_identity, instantiate_with};
 use crate::ffi::*;
 use crate::instance::{guard_of, interface_of, Instance};
-use crate::logging::{log_without_instance, Logger};
+use crate::logging::Logger;
 use crate::state;
 use fmi2::continuous::ContinuousModel;
-use fmi2::instance::{panic_message, Core, Interface};
+use fmi2::guarded_functions;
+use fmi2::instance::{Core, Interface};
 use fmi2::layer::ModelExchange;
 use fmi2::logging::Emit;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
 const ME: Option<Interface> = Some(Interface::ModelExchange);
 
@@ -34,6 +34,19 @@ pub mod co_simulation_only {
     use fmi2::Model;
 
     const ME: &str = "Model Exchange";
+
+    /// Model Exchange functions that are not Co-Simulation functions: refused naming the
+    /// interface, whatever the arguments.
+    macro_rules! other_interface {
+        ($($(#[$doc:meta])* fn $fn:ident($($arg:ident: $ty:ty),*) = $name:literal;)*) => {
+            $(
+                $(#[$doc])*
+                pub unsafe fn $fn<M: Model>(c: fmi3Instance, $($arg: $ty),*) -> fmi3Status {
+                    unsupported::<M>(c, $name, st::OTHER_INTERFACE, ME)
+                }
+            )*
+        };
+    }
 
     /// `fmi3InstantiateModelExchange`: NULL, logged.
     pub unsafe fn instantiate_model_exchange<M: Model>(
@@ -49,12 +62,7 @@ pub mod co_simulation_only {
     }
     /// `fmi3EnterEventMode`: refused (`hasEventMode = false`).
     pub unsafe fn enter_event_mode<M: Model>(c: fmi3Instance) -> fmi3Status {
-        unsupported::<M>(
-            c,
-            "fmi3EnterEventMode",
-            st::ENTER_EVENT_MODE,
-            "hasEventMode = false: the FMU has no Event Mode",
-        )
+        unsupported::<M>(c, "fmi3EnterEventMode", st::ENTER_EVENT_MODE, NO_EVENT_MODE)
     }
     /// `fmi3UpdateDiscreteStates`: refused (`hasEventMode = false`).
     pub unsafe fn update_discrete_states<M: Model>(
@@ -66,65 +74,34 @@ pub mod co_simulation_only {
         _next_event_time_defined: *mut fmi3Boolean,
         _next_event_time: *mut fmi3Float64,
     ) -> fmi3Status {
-        unsupported::<M>(
-            c,
-            "fmi3UpdateDiscreteStates",
-            st::DISCRETE_STATES,
-            "hasEventMode = false: the FMU has no Event Mode",
-        )
+        unsupported::<M>(c, "fmi3UpdateDiscreteStates", st::DISCRETE_STATES, NO_EVENT_MODE)
     }
-    /// `fmi3EnterContinuousTimeMode`: not a Co-Simulation function.
-    pub unsafe fn enter_continuous_time_mode<M: Model>(c: fmi3Instance) -> fmi3Status {
-        unsupported::<M>(c, "fmi3EnterContinuousTimeMode", st::OTHER_INTERFACE, ME)
-    }
-    /// `fmi3CompletedIntegratorStep`: not a Co-Simulation function.
-    pub unsafe fn completed_integrator_step<M: Model>(
-        c: fmi3Instance,
-        _no_set_prior: fmi3Boolean,
-        _enter_event_mode: *mut fmi3Boolean,
-        _terminate_simulation: *mut fmi3Boolean,
-    ) -> fmi3Status {
-        unsupported::<M>(c, "fmi3CompletedIntegratorStep", st::OTHER_INTERFACE, ME)
-    }
-    /// `fmi3SetTime`: not a Co-Simulation function.
-    pub unsafe fn set_time<M: Model>(c: fmi3Instance, _time: fmi3Float64) -> fmi3Status {
-        unsupported::<M>(c, "fmi3SetTime", st::OTHER_INTERFACE, ME)
-    }
-    /// `fmi3SetContinuousStates`: not a Co-Simulation function.
-    pub unsafe fn set_continuous_states<M: Model>(c: fmi3Instance, _x: *const fmi3Float64, _n: usize) -> fmi3Status {
-        unsupported::<M>(c, "fmi3SetContinuousStates", st::OTHER_INTERFACE, ME)
-    }
-    /// `fmi3GetContinuousStateDerivatives`: not a Co-Simulation function.
-    pub unsafe fn get_continuous_state_derivatives<M: Model>(
-        c: fmi3Instance,
-        _dx: *mut fmi3Float64,
-        _n: usize,
-    ) -> fmi3Status {
-        unsupported::<M>(c, "fmi3GetContinuousStateDerivatives", st::OTHER_INTERFACE, ME)
-    }
-    /// `fmi3GetEventIndicators`: not a Co-Simulation function.
-    pub unsafe fn get_event_indicators<M: Model>(c: fmi3Instance, _z: *mut fmi3Float64, _n: usize) -> fmi3Status {
-        unsupported::<M>(c, "fmi3GetEventIndicators", st::OTHER_INTERFACE, ME)
-    }
-    /// `fmi3GetContinuousStates`: not a Co-Simulation function.
-    pub unsafe fn get_continuous_states<M: Model>(c: fmi3Instance, _x: *mut fmi3Float64, _n: usize) -> fmi3Status {
-        unsupported::<M>(c, "fmi3GetContinuousStates", st::OTHER_INTERFACE, ME)
-    }
-    /// `fmi3GetNominalsOfContinuousStates`: not a Co-Simulation function.
-    pub unsafe fn get_nominals_of_continuous_states<M: Model>(
-        c: fmi3Instance,
-        _x: *mut fmi3Float64,
-        _n: usize,
-    ) -> fmi3Status {
-        unsupported::<M>(c, "fmi3GetNominalsOfContinuousStates", st::OTHER_INTERFACE, ME)
-    }
-    /// `fmi3GetNumberOfEventIndicators`: not a Co-Simulation function.
-    pub unsafe fn get_number_of_event_indicators<M: Model>(c: fmi3Instance, _n: *mut usize) -> fmi3Status {
-        unsupported::<M>(c, "fmi3GetNumberOfEventIndicators", st::OTHER_INTERFACE, ME)
-    }
-    /// `fmi3GetNumberOfContinuousStates`: not a Co-Simulation function.
-    pub unsafe fn get_number_of_continuous_states<M: Model>(c: fmi3Instance, _n: *mut usize) -> fmi3Status {
-        unsupported::<M>(c, "fmi3GetNumberOfContinuousStates", st::OTHER_INTERFACE, ME)
+
+    /// Why Event Mode functions are refused.
+    const NO_EVENT_MODE: &str = "hasEventMode = false: the FMU has no Event Mode";
+
+    other_interface! {
+        /// `fmi3EnterContinuousTimeMode`: not a Co-Simulation function.
+        fn enter_continuous_time_mode() = "fmi3EnterContinuousTimeMode";
+        /// `fmi3CompletedIntegratorStep`: not a Co-Simulation function.
+        fn completed_integrator_step(_no_set_prior: fmi3Boolean, _enter_event_mode: *mut fmi3Boolean, _terminate_simulation: *mut fmi3Boolean)
+            = "fmi3CompletedIntegratorStep";
+        /// `fmi3SetTime`: not a Co-Simulation function.
+        fn set_time(_time: fmi3Float64) = "fmi3SetTime";
+        /// `fmi3SetContinuousStates`: not a Co-Simulation function.
+        fn set_continuous_states(_x: *const fmi3Float64, _n: usize) = "fmi3SetContinuousStates";
+        /// `fmi3GetContinuousStateDerivatives`: not a Co-Simulation function.
+        fn get_continuous_state_derivatives(_dx: *mut fmi3Float64, _n: usize) = "fmi3GetContinuousStateDerivatives";
+        /// `fmi3GetEventIndicators`: not a Co-Simulation function.
+        fn get_event_indicators(_z: *mut fmi3Float64, _n: usize) = "fmi3GetEventIndicators";
+        /// `fmi3GetContinuousStates`: not a Co-Simulation function.
+        fn get_continuous_states(_x: *mut fmi3Float64, _n: usize) = "fmi3GetContinuousStates";
+        /// `fmi3GetNominalsOfContinuousStates`: not a Co-Simulation function.
+        fn get_nominals_of_continuous_states(_x: *mut fmi3Float64, _n: usize) = "fmi3GetNominalsOfContinuousStates";
+        /// `fmi3GetNumberOfEventIndicators`: not a Co-Simulation function.
+        fn get_number_of_event_indicators(_n: *mut usize) = "fmi3GetNumberOfEventIndicators";
+        /// `fmi3GetNumberOfContinuousStates`: not a Co-Simulation function.
+        fn get_number_of_continuous_states(_n: *mut usize) = "fmi3GetNumberOfContinuousStates";
     }
 }
 
@@ -139,13 +116,7 @@ pub unsafe fn instantiate_model_exchange<M: ContinuousModel>(
     instance_environment: fmi3InstanceEnvironment,
     log_message: Option<fmi3LogMessageCallback>,
 ) -> fmi3Instance {
-    let refuse = |msg: String| {
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            log_without_instance(log_message, instance_environment, &format!("fmi3InstantiateModelExchange: {msg}"))
-        }));
-        std::ptr::null_mut()
-    };
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    instantiate_with(log_message, instance_environment, "fmi3InstantiateModelExchange", || {
         let layout = check_identity::<M>(instance_name, instantiation_token)?;
         let md = M::description();
         let log = Logger::new(log_message, instance_environment, md, logging_on);
@@ -153,13 +124,8 @@ pub unsafe fn instantiate_model_exchange<M: ContinuousModel>(
         inst.log.call(|| {
             format!("fmi3InstantiateModelExchange: {} instantiationToken {}", md.model_identifier, layout.token)
         });
-        Ok(Box::into_raw(inst) as fmi3Instance)
-    }));
-    match result {
-        Ok(Ok(c)) => c,
-        Ok(Err(msg)) => refuse(msg),
-        Err(p) => refuse(format!("internal error (panic: {})", panic_message(&*p))),
-    }
+        Ok(inst)
+    })
 }
 
 /// `fmi3EnterEventMode`: from ContinuousTimeMode (a Co-Simulation instance: as
@@ -222,100 +188,55 @@ pub unsafe fn update_discrete_states<M: ContinuousModel>(
     })
 }
 
-/// `fmi3EnterContinuousTimeMode`: refused once the FMU asked to terminate.
-pub unsafe fn enter_continuous_time_mode<M: ContinuousModel>(c: fmi3Instance) -> fmi3Status {
-    guard_of::<M>(c, "fmi3EnterContinuousTimeMode", ME, state::ENTER_CONTINUOUS_TIME_MODE, |inst| {
-        inst.enter("fmi3EnterContinuousTimeMode", true)
-    })
+guarded_functions! {
+    guard: guard_of, instance: fmi3Instance, status: fmi3Status, model: ContinuousModel;
+    /// `fmi3EnterContinuousTimeMode`: refused once the FMU asked to terminate.
+    fn enter_continuous_time_mode() = enter(true), "fmi3EnterContinuousTimeMode", ME, state::ENTER_CONTINUOUS_TIME_MODE;
+    /// `fmi3CompletedIntegratorStep`: `enterEventMode` always false, `terminateSimulation` true if
+    /// the model cannot go on (reason logged).
+    fn completed_integrator_step(no_set_prior: fmi3Boolean, enter_event_mode: *mut fmi3Boolean, terminate_simulation: *mut fmi3Boolean)
+        = completed_integrator_step(), "fmi3CompletedIntegratorStep", ME, state::COMPLETED_INTEGRATOR_STEP;
+    /// `fmi3SetTime`: finite, not before the start time. A time past a defined stop time is
+    /// accepted: a variable-step solver evaluates the model beyond its last output point and
+    /// interpolates back (fmpy's CVode does), so refusing it would end every such run.
+    fn set_time(time: fmi3Float64) = set_time(), "fmi3SetTime", ME, state::SET_TIME;
+    /// `fmi3SetContinuousStates`: `nContinuousStates` the number of states, every value finite.
+    fn set_continuous_states(x: *const fmi3Float64, n: usize)
+        = set_continuous_states(), "fmi3SetContinuousStates", ME, state::SET_CONTINUOUS_STATES;
+    /// `fmi3GetContinuousStateDerivatives`: fmi3Discard (reason logged) where the model cannot
+    /// evaluate them. In InitializationMode the model is not built yet: refused.
+    fn get_continuous_state_derivatives(dx: *mut fmi3Float64, n: usize)
+        = derivatives(), "fmi3GetContinuousStateDerivatives", ME, state::EVALUATE;
+    /// `fmi3GetEventIndicators`.
+    fn get_event_indicators(z: *mut fmi3Float64, n: usize) = event_indicators(), "fmi3GetEventIndicators", ME, state::EVALUATE;
+    /// `fmi3GetContinuousStates`.
+    fn get_continuous_states(x: *mut fmi3Float64, n: usize)
+        = continuous_states(), "fmi3GetContinuousStates", ME, state::EVALUATE;
+    /// `fmi3GetNominalsOfContinuousStates`: the description's nominals.
+    fn get_nominals_of_continuous_states(x: *mut fmi3Float64, n: usize)
+        = nominals(), "fmi3GetNominalsOfContinuousStates", ME, state::EVALUATE;
+    /// `fmi3GetNumberOfEventIndicators`.
+    fn get_number_of_event_indicators(n: *mut usize)
+        = number_of("nEventIndicators", Core::number_of_event_indicators), "fmi3GetNumberOfEventIndicators", ME, state::NUMBER_OF;
+    /// `fmi3GetNumberOfContinuousStates`.
+    fn get_number_of_continuous_states(n: *mut usize)
+        = number_of("nContinuousStates", Core::number_of_states), "fmi3GetNumberOfContinuousStates", ME, state::NUMBER_OF;
 }
 
-/// `fmi3CompletedIntegratorStep`: `enterEventMode` always false, `terminateSimulation` true if
-/// the model cannot go on (reason logged).
-pub unsafe fn completed_integrator_step<M: ContinuousModel>(
-    c: fmi3Instance,
-    no_set_prior: fmi3Boolean,
-    enter_event_mode: *mut fmi3Boolean,
-    terminate_simulation: *mut fmi3Boolean,
-) -> fmi3Status {
-    guard_of::<M>(c, "fmi3CompletedIntegratorStep", ME, state::COMPLETED_INTEGRATOR_STEP, |inst| {
-        let args = (no_set_prior, enter_event_mode, terminate_simulation);
-        inst.completed_integrator_step("fmi3CompletedIntegratorStep", args, |b| b)
-    })
-}
-
-/// `fmi3SetTime`: finite, not before the start time. A time past a defined stop time is
-/// accepted: a variable-step solver evaluates the model beyond its last output point and
-/// interpolates back (fmpy's CVode does), so refusing it would end every such run.
-pub unsafe fn set_time<M: ContinuousModel>(c: fmi3Instance, time: fmi3Float64) -> fmi3Status {
-    guard_of::<M>(c, "fmi3SetTime", ME, state::SET_TIME, |inst| inst.set_time("fmi3SetTime", time))
-}
-
-/// `fmi3SetContinuousStates`: `nContinuousStates` the number of states, every value finite.
-pub unsafe fn set_continuous_states<M: ContinuousModel>(
-    c: fmi3Instance,
-    x: *const fmi3Float64,
-    n: usize,
-) -> fmi3Status {
-    guard_of::<M>(c, "fmi3SetContinuousStates", ME, state::SET_CONTINUOUS_STATES, |inst| {
-        inst.set_continuous_states("fmi3SetContinuousStates", x, n)
-    })
-}
-
-/// `fmi3GetContinuousStateDerivatives`: fmi3Discard (reason logged) where the model cannot
-/// evaluate them. In InitializationMode the model is not built yet: refused.
-pub unsafe fn get_continuous_state_derivatives<M: ContinuousModel>(
-    c: fmi3Instance,
-    dx: *mut fmi3Float64,
-    n: usize,
-) -> fmi3Status {
-    guard_of::<M>(c, "fmi3GetContinuousStateDerivatives", ME, state::EVALUATE, |inst| {
-        inst.derivatives("fmi3GetContinuousStateDerivatives", dx, n)
-    })
-}
-
-/// `fmi3GetEventIndicators`.
-pub unsafe fn get_event_indicators<M: ContinuousModel>(c: fmi3Instance, z: *mut fmi3Float64, n: usize) -> fmi3Status {
-    guard_of::<M>(c, "fmi3GetEventIndicators", ME, state::EVALUATE, |inst| {
-        inst.event_indicators("fmi3GetEventIndicators", z, n)
-    })
-}
-
-/// `fmi3GetContinuousStates`.
-pub unsafe fn get_continuous_states<M: ContinuousModel>(c: fmi3Instance, x: *mut fmi3Float64, n: usize) -> fmi3Status {
-    guard_of::<M>(c, "fmi3GetContinuousStates", ME, state::EVALUATE, |inst| {
-        inst.continuous_states("fmi3GetContinuousStates", x, n)
-    })
-}
-
-/// `fmi3GetNominalsOfContinuousStates`: the description's nominals.
-pub unsafe fn get_nominals_of_continuous_states<M: ContinuousModel>(
-    c: fmi3Instance,
-    x: *mut fmi3Float64,
-    n: usize,
-) -> fmi3Status {
-    guard_of::<M>(c, "fmi3GetNominalsOfContinuousStates", ME, state::EVALUATE, |inst| {
-        inst.nominals("fmi3GetNominalsOfContinuousStates", x, n)
-    })
-}
-
-/// `fmi3GetNumberOfEventIndicators`.
-pub unsafe fn get_number_of_event_indicators<M: ContinuousModel>(c: fmi3Instance, n: *mut usize) -> fmi3Status {
-    guard_of::<M>(c, "fmi3GetNumberOfEventIndicators", ME, state::NUMBER_OF, |inst| {
+impl<M: ContinuousModel> Instance<M> {
+    /// GetNumberOf...: `count` of the core into `*n` (`arg` the argument's name, for the
+    /// refusal of a NULL `n`).
+    unsafe fn number_of(
+        &mut self,
+        _fname: &str,
+        n: *mut usize,
+        arg: &str,
+        count: fn(&Core<M>) -> usize,
+    ) -> Result<fmi3Status, String> {
         if n.is_null() {
-            return Err("argument nEventIndicators is NULL".to_string());
+            return Err(format!("argument {arg} is NULL"));
         }
-        *n = inst.core.number_of_event_indicators();
+        *n = count(&self.core);
         Ok(fmi3Status::fmi3OK)
-    })
-}
-
-/// `fmi3GetNumberOfContinuousStates`.
-pub unsafe fn get_number_of_continuous_states<M: ContinuousModel>(c: fmi3Instance, n: *mut usize) -> fmi3Status {
-    guard_of::<M>(c, "fmi3GetNumberOfContinuousStates", ME, state::NUMBER_OF, |inst| {
-        if n.is_null() {
-            return Err("argument nContinuousStates is NULL".to_string());
-        }
-        *n = inst.core.number_of_states();
-        Ok(fmi3Status::fmi3OK)
-    })
+    }
 }
