@@ -195,20 +195,6 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
     })
 }
 
-/// `fmi2ExitInitializationMode`: [`Model::exit_initialization`] at the start time; then a
-/// Co-Simulation instance steps (StepComplete), a Model Exchange one is in EventMode.
-pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    guard::<M>(c, "fmi2ExitInitializationMode", state::EXIT_INITIALIZATION_MODE, |inst| {
-        inst.log.call(|| "fmi2ExitInitializationMode".to_string());
-        inst.core.exit_initialization(&mut inst.log)?;
-        inst.state = match inst.core.interface() {
-            Interface::CoSimulation => State::StepComplete,
-            Interface::ModelExchange => State::EventMode,
-        };
-        Ok(fmi2Status::fmi2OK)
-    })
-}
-
 /// `fmi2Terminate`.
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2Terminate", state::TERMINATE, |inst| {
@@ -218,13 +204,14 @@ pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
     })
 }
 
-/// `fmi2Reset`: back to Instantiated with the start values and a new [`Model::new`].
-pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
-    guard::<M>(c, "fmi2Reset", state::RESET, |inst| {
-        inst.log.call(|| "fmi2Reset".to_string());
-        inst.reset();
-        Ok(fmi2Status::fmi2OK)
-    })
+crate::guarded_functions! {
+    guard: guard_of, instance: fmi2Component, status: fmi2Status, model: Model;
+    /// `fmi2ExitInitializationMode`: [`Model::exit_initialization`] at the start time; then a
+    /// Co-Simulation instance steps (StepComplete), a Model Exchange one is in EventMode.
+    fn exit_initialization_mode()
+        = exit_initialization_mode(), "fmi2ExitInitializationMode", None, state::EXIT_INITIALIZATION_MODE;
+    /// `fmi2Reset`: back to Instantiated with the start values and a new [`Model::new`].
+    fn reset() = reset_instance(), "fmi2Reset", None, state::RESET;
 }
 
 /// Checks every value reference of a get for existence and base type.

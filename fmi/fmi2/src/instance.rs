@@ -267,13 +267,6 @@ impl<M: Model> Instance<M> {
     pub(crate) fn new(log: Logger, guid_hash: u64, core: Core<M>) -> Self {
         Instance { magic: INSTANCE_MAGIC, guid_hash, log, state: State::Instantiated, core, terminated: false }
     }
-
-    /// Back to Instantiated with start values and a fresh model (fmi2Reset).
-    pub(crate) fn reset(&mut self) {
-        self.core.reset();
-        self.state = State::Instantiated;
-        self.terminated = false;
-    }
 }
 
 /// The states an instance of `interface` can be in.
@@ -420,32 +413,43 @@ impl<M: Model> Guarded<M> for Instance<M> {
     }
 }
 
-/// [`guarded`] for an FMI 2.0 function of both interfaces.
-///
-/// # Safety
-/// As [`instance`].
-pub(crate) unsafe fn guard<M: Model>(
-    c: fmi2Component,
-    fname: &'static str,
-    mask: Mask,
-    body: impl FnOnce(&mut Instance<M>) -> Result<fmi2Status, String>,
-) -> fmi2Status {
-    guarded(c, fname, None, mask, body)
-}
+crate::version_guards!(Instance, fmi2Component, fmi2Status, Mask);
 
-/// As [`guard`], for a function of one interface only (`Some(interface)`): called on an instance
-/// of the other interface it is refused (fmi2Error, logged, state Error) whatever its state.
-///
-/// # Safety
-/// As [`instance`].
-pub(crate) unsafe fn guard_of<M: Model>(
-    c: fmi2Component,
-    fname: &'static str,
-    interface: Option<Interface>,
-    mask: Mask,
-    body: impl FnOnce(&mut Instance<M>) -> Result<fmi2Status, String>,
-) -> fmi2Status {
-    guarded(c, fname, interface, mask, body)
+/// Defines a version's `guard` (for a function of both interfaces) and `guard_of` (of the
+/// interface given, if any): [`guarded`] for the version's instance type `$inst`, its C handle,
+/// status and mask. Used by this module and by `fmi3::instance`.
+#[macro_export]
+macro_rules! version_guards {
+    ($inst:ident, $c:ty, $st:ty, $mask:ty) => {
+        /// `fmi2::instance::guarded` for a function of both interfaces.
+        ///
+        /// # Safety
+        /// As [`instance`].
+        pub(crate) unsafe fn guard<M: $crate::Model>(
+            c: $c,
+            fname: &'static str,
+            mask: $mask,
+            body: impl FnOnce(&mut $inst<M>) -> Result<$st, String>,
+        ) -> $st {
+            $crate::instance::guarded(c, fname, None, mask, body)
+        }
+
+        /// As [`guard`], for a function of one interface only (`Some(interface)`): called on an
+        /// instance of the other interface it is refused (logged, the instance failed) whatever
+        /// its state.
+        ///
+        /// # Safety
+        /// As [`instance`].
+        pub(crate) unsafe fn guard_of<M: $crate::Model>(
+            c: $c,
+            fname: &'static str,
+            interface: Option<$crate::instance::Interface>,
+            mask: $mask,
+            body: impl FnOnce(&mut $inst<M>) -> Result<$st, String>,
+        ) -> $st {
+            $crate::instance::guarded(c, fname, interface, mask, body)
+        }
+    };
 }
 
 /// A slice from a C array; NULL is refused unless `n == 0`.
@@ -473,6 +477,15 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mu
         Err(format!("argument {what} is NULL but nvr = {n}"))
     } else {
         Ok(std::slice::from_raw_parts_mut(p, n))
+    }
+}
+
+/// Refuses the first of the named pointer arguments that is NULL (`(p.is_null(), "name")`):
+/// "argument name is NULL".
+pub fn non_null(args: &[(bool, &str)]) -> Result<(), String> {
+    match args.iter().find(|(null, _)| *null) {
+        Some((_, name)) => Err(format!("argument {name} is NULL")),
+        None => Ok(()),
     }
 }
 

@@ -5,7 +5,7 @@
 //! lines read as before in both versions.
 
 use crate::continuous::{ContinuousModel, Refusal};
-use crate::instance::{slice, slice_mut, Core};
+use crate::instance::{non_null, slice, slice_mut, Core, Interface};
 use crate::logging::Emit;
 use crate::model::{Log, Model, Severity};
 use crate::state::ModeState;
@@ -45,6 +45,9 @@ pub trait LayerInstance<M: Model> {
     /// The version-independent part, the logger and the state.
     fn parts(&mut self) -> (&mut Core<M>, &mut (impl Emit + Log), &mut Self::State);
 
+    /// Back to Instantiated with start values and a fresh model (the version's flags cleared).
+    fn reset(&mut self);
+
     /// The version-independent part.
     fn core(&mut self) -> &mut Core<M> {
         self.parts().0
@@ -69,6 +72,26 @@ pub trait LayerInstance<M: Model> {
         } else {
             Ok(())
         }
+    }
+
+    /// ExitInitializationMode: [`Core::exit_initialization`] at the start time; then a
+    /// Co-Simulation instance steps ([`ModeState::STEP`]), a Model Exchange one is in Event Mode.
+    fn exit_initialization_mode(&mut self, fname: &str) -> Result<Self::Status, String> {
+        let (core, log, state) = self.parts();
+        log.call(|| fname.to_string());
+        core.exit_initialization(log)?;
+        *state = match core.interface() {
+            Interface::CoSimulation => ModeState::STEP,
+            Interface::ModelExchange => ModeState::EVENT,
+        };
+        Ok(Status::OK)
+    }
+
+    /// Reset: back to Instantiated with the start values and a new [`Model::new`].
+    fn reset_instance(&mut self, fname: &str) -> Result<Self::Status, String> {
+        self.log().call(|| fname.to_string());
+        self.reset();
+        Ok(Status::OK)
     }
 }
 
@@ -149,12 +172,10 @@ pub trait ModelExchange<M: ContinuousModel>: LayerInstance<M> {
     ) -> Result<Self::Status, String> {
         let (core, log, _) = self.parts();
         log.call(|| format!("{fname}(noSetFMUStatePriorToCurrentPoint={no_set_prior}) at t = {}", core.time));
-        if enter_event_mode.is_null() {
-            return Err("argument enterEventMode is NULL".to_string());
-        }
-        if terminate_simulation.is_null() {
-            return Err("argument terminateSimulation is NULL".to_string());
-        }
+        non_null(&[
+            (enter_event_mode.is_null(), "enterEventMode"),
+            (terminate_simulation.is_null(), "terminateSimulation"),
+        ])?;
         let why = self.core().completed_integrator_step()?;
         *enter_event_mode = B::from(false);
         *terminate_simulation = B::from(why.is_some());

@@ -45,6 +45,12 @@ impl<M: Model> LayerInstance<M> for Instance<M> {
     fn parts(&mut self) -> (&mut Core<M>, &mut (impl Emit + Log), &mut crate::state::State) {
         (&mut self.core, &mut self.log, &mut self.state)
     }
+    /// fmi2Reset: fmi2Terminated cleared too.
+    fn reset(&mut self) {
+        self.core.reset();
+        self.state = crate::state::State::Instantiated;
+        self.terminated = false;
+    }
 }
 
 /// `fmi2NewDiscreteStates`: the model's event update at the current time.

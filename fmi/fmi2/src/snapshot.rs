@@ -15,12 +15,12 @@
 
 use crate::access::values_fit;
 use crate::ffi::*;
-use crate::instance::{fnv1a, guard, slice, Core, Instance, Interface};
+use crate::instance::{fnv1a, guard_of, slice, Core, Instance, Interface};
 use crate::layer::{LayerInstance, Status};
 use crate::logging::Emit;
 use crate::model::{Model, Values};
 use crate::state::{self, MachineState, State};
-use serde::{de::DeserializeOwned, Deserialize, Deserializer, Serialize, Serializer};
+use serde::{de::DeserializeOwned, Serialize};
 use std::collections::BTreeMap;
 use std::os::raw::c_void;
 use std::sync::Mutex;
@@ -234,33 +234,49 @@ pub struct Snapshot<M> {
     terminated: bool,
 }
 
-// The serialized payload, field after field (format version 2): state, values, model,
-// start_time, time, last_successful_time, terminated, dirty, terminate_reason.
-impl<M: Serialize> Serialize for Snapshot<M> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let c = &self.core;
-        (
-            self.state,
-            &c.values,
-            &c.model,
-            c.start_time,
-            c.time,
-            c.last_successful_time,
-            self.terminated,
-            c.dirty,
-            &c.terminate_reason,
-        )
-            .serialize(s)
-    }
+// The serialized payload, field after field (format version 2).
+crate::snapshot_payload! {
+    Snapshot { state: own, values: core, model: core, start_time: core, time: core, last_successful_time: core,
+        terminated: own, dirty: core, terminate_reason: core }
 }
 
-impl<'de, M: DeserializeOwned> Deserialize<'de> for Snapshot<M> {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let (state, values, model, start_time, time, last_successful_time, terminated, dirty, terminate_reason) =
-            Deserialize::deserialize(d)?;
-        let core = CoreSnapshot { values, model, start_time, time, last_successful_time, dirty, terminate_reason };
-        Ok(Snapshot { state, core, terminated })
-    }
+/// Implements `Serialize` and `Deserialize` of a version's snapshot type `$snap<M>` (fields
+/// `core`, a [`CoreSnapshot`], and the version's own): the payload is the flat tuple of the
+/// fields in the order listed, each marked `core` (a field of the [`CoreSnapshot`]) or `own`.
+/// Used by this module and by `fmi3::snapshot`.
+#[macro_export]
+macro_rules! snapshot_payload {
+    ($snap:ident { $($field:ident: $place:ident),* $(,)? }) => {
+        impl<M: ::serde::Serialize> ::serde::Serialize for $snap<M> {
+            fn serialize<S: ::serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                let snap = self;
+                ::serde::Serialize::serialize(&($($crate::snapshot_payload!(@field snap, $place, $field),)*), s)
+            }
+        }
+
+        impl<'de, M: ::serde::de::DeserializeOwned> ::serde::Deserialize<'de> for $snap<M> {
+            fn deserialize<D: ::serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                let ($($field,)*) = ::serde::Deserialize::deserialize(d)?;
+                Ok($crate::snapshot_payload!(@build $snap [] [] $($field: $place),*))
+            }
+        }
+    };
+    (@field $snap:ident, core, $field:ident) => {
+        &$snap.core.$field
+    };
+    (@field $snap:ident, own, $field:ident) => {
+        &$snap.$field
+    };
+    // sorts the fields into the CoreSnapshot's and the own ones, then builds the snapshot
+    (@build $snap:ident [$($c:ident),*] [$($o:ident),*] $f:ident: core $(, $rf:ident: $rp:ident)*) => {
+        $crate::snapshot_payload!(@build $snap [$($c,)* $f] [$($o),*] $($rf: $rp),*)
+    };
+    (@build $snap:ident [$($c:ident),*] [$($o:ident),*] $f:ident: own $(, $rf:ident: $rp:ident)*) => {
+        $crate::snapshot_payload!(@build $snap [$($c),*] [$($o,)* $f] $($rf: $rp),*)
+    };
+    (@build $snap:ident [$($c:ident),*] [$($o:ident),*]) => {
+        $snap { core: $crate::snapshot::CoreSnapshot { $($c),* }, $($o),* }
+    };
 }
 
 /// The serialized form of any payload (version-independent; the FMI 3.0 layer frames its
@@ -337,6 +353,123 @@ pub trait FmuStates<M: Model>: LayerInstance<M> {
     fn check_interface(&self, snap: &Self::Snapshot) -> Result<(), String>;
     /// The instance as it was when `snap` was taken.
     fn restore(&mut self, snap: &Self::Snapshot);
+
+    /// The serialized bytes of a snapshot.
+    fn serialize(&self, snap: &Self::Snapshot) -> Result<Vec<u8>, String> {
+        encode(&Self::STATE_MAGIC, Self::STATE_FORMAT, self.boxes().hash, snap)
+    }
+
+    /// The snapshot in `bytes`, or why it is refused.
+    fn deserialize(&self, bytes: &[u8]) -> Result<Self::Snapshot, String> {
+        let snap: Self::Snapshot = decode(&Self::STATE_MAGIC, Self::STATE_FORMAT, self.boxes().hash, bytes)?;
+        if !self.fits(&snap) {
+            return Err("serialized FMU state refused: its values do not fit this FMU's variables".to_string());
+        }
+        self.check_interface(&snap).map_err(|e| format!("serialized FMU state refused: {e}"))?;
+        Ok(snap)
+    }
+
+    // The FMU-state functions' bodies (FMI 2.0, 2.1.8; FMI 3.0, 2.2.6), run inside each
+    // version's guard: `fname` is the version's function name, for the log.
+
+    /// GetFMUState: a copy of the instance (a new one, or the given one updated in place).
+    ///
+    /// # Safety
+    /// As [`StateBoxes::put`].
+    unsafe fn get_fmu_state(&mut self, fname: &str, s: *mut *mut c_void) -> Result<Self::Status, String> {
+        self.log().call(|| fname.to_string());
+        let boxes = self.boxes();
+        if s.is_null() {
+            return Err(format!("argument {} is NULL", boxes.arg));
+        }
+        boxes.put(s, self.take())?;
+        Ok(Status::OK)
+    }
+
+    /// SetFMUState: the instance as it was when the state was taken.
+    ///
+    /// # Safety
+    /// As [`StateBoxes::get`].
+    unsafe fn set_fmu_state(&mut self, fname: &str, s: *mut c_void) -> Result<Self::Status, String> {
+        self.log().call(|| fname.to_string());
+        let snap = self.boxes().get::<Self::Snapshot>(s)?;
+        self.check_interface(snap)?;
+        self.restore(snap);
+        Ok(Status::OK)
+    }
+
+    /// FreeFMUState (a NULL state is ignored).
+    ///
+    /// # Safety
+    /// As [`StateBoxes::free`].
+    unsafe fn free_fmu_state(&mut self, fname: &str, s: *mut *mut c_void) -> Result<Self::Status, String> {
+        self.log().call(|| fname.to_string());
+        self.boxes().free::<Self::Snapshot>(s)?;
+        Ok(Status::OK)
+    }
+
+    /// SerializedFMUStateSize: the length of the serialized form.
+    ///
+    /// # Safety
+    /// As [`StateBoxes::get`]; `size` NULL or writable.
+    unsafe fn serialized_fmu_state_size(
+        &mut self,
+        _: &str,
+        s: *mut c_void,
+        size: *mut usize,
+    ) -> Result<Self::Status, String> {
+        if size.is_null() {
+            return Err("argument size is NULL".to_string());
+        }
+        let snap = self.boxes().get::<Self::Snapshot>(s)?;
+        *size = self.serialize(snap)?.len();
+        Ok(Status::OK)
+    }
+
+    /// SerializeFMUState: the state in the serialized form into the `size` bytes at `buf`
+    /// (`size_fn`: the version's SerializedFMUStateSize, for the message of a short buffer).
+    ///
+    /// # Safety
+    /// As [`StateBoxes::get`] and [`copy_serialized`].
+    unsafe fn serialize_fmu_state<B>(
+        &mut self,
+        _: &str,
+        s: *mut c_void,
+        buf: *mut B,
+        size: usize,
+        size_fn: &str,
+    ) -> Result<Self::Status, String> {
+        let snap = self.boxes().get::<Self::Snapshot>(s)?;
+        let bytes = self.serialize(snap)?;
+        copy_serialized(&bytes, buf.cast::<u8>(), size, size_fn)?;
+        Ok(Status::OK)
+    }
+
+    /// DeserializeFMUState: a state from its serialized form (the `size` bytes at `buf`),
+    /// checked (magic, version, this FMU's hash, length, checksum, fitting values) before it
+    /// is used.
+    ///
+    /// # Safety
+    /// `buf` NULL or `size` readable bytes; `s` as [`StateBoxes::put`].
+    unsafe fn deserialize_fmu_state<B>(
+        &mut self,
+        _: &str,
+        buf: *const B,
+        size: usize,
+        s: *mut *mut c_void,
+    ) -> Result<Self::Status, String> {
+        let boxes = self.boxes();
+        if s.is_null() {
+            return Err(format!("argument {} is NULL", boxes.arg));
+        }
+        if buf.is_null() {
+            return Err("argument serializedState is NULL".to_string());
+        }
+        let bytes = slice(buf.cast::<u8>(), size, "serializedState")?;
+        let snap = self.deserialize(bytes)?;
+        boxes.put(s, snap)?;
+        Ok(Status::OK)
+    }
 }
 
 /// [`FmuStates::check_interface`]'s refusal: a state taken in the state `name`, which an
@@ -349,134 +482,6 @@ pub fn taken_in(name: &str, interface: Interface, has: bool) -> Result<(), Strin
         "the FMU state was taken in state {name}, which a {} instance has not; refused, nothing was changed",
         interface.name()
     ))
-}
-
-/// The FMU-state functions' bodies (FMI 2.0, 2.1.8; FMI 3.0, 2.2.6), run inside each version's
-/// guard: `fname` is the version's function name, for the log.
-pub mod fmu_state {
-    use super::*;
-
-    /// The serialized bytes of a snapshot.
-    fn serialize<M: Model, I: FmuStates<M>>(inst: &I, snap: &I::Snapshot) -> Result<Vec<u8>, String> {
-        encode(&I::STATE_MAGIC, I::STATE_FORMAT, inst.boxes().hash, snap)
-    }
-
-    /// The snapshot in `bytes`, or why it is refused.
-    fn deserialize<M: Model, I: FmuStates<M>>(inst: &I, bytes: &[u8]) -> Result<I::Snapshot, String> {
-        let snap: I::Snapshot = decode(&I::STATE_MAGIC, I::STATE_FORMAT, inst.boxes().hash, bytes)?;
-        if !inst.fits(&snap) {
-            return Err("serialized FMU state refused: its values do not fit this FMU's variables".to_string());
-        }
-        inst.check_interface(&snap).map_err(|e| format!("serialized FMU state refused: {e}"))?;
-        Ok(snap)
-    }
-
-    /// GetFMUState: a copy of the instance (a new one, or the given one updated in place).
-    ///
-    /// # Safety
-    /// As [`StateBoxes::put`].
-    pub unsafe fn get<M: Model, I: FmuStates<M>>(
-        inst: &mut I,
-        fname: &str,
-        s: *mut *mut c_void,
-    ) -> Result<I::Status, String> {
-        inst.log().call(|| fname.to_string());
-        let boxes = inst.boxes();
-        if s.is_null() {
-            return Err(format!("argument {} is NULL", boxes.arg));
-        }
-        boxes.put(s, inst.take())?;
-        Ok(Status::OK)
-    }
-
-    /// SetFMUState: the instance as it was when the state was taken.
-    ///
-    /// # Safety
-    /// As [`StateBoxes::get`].
-    pub unsafe fn set<M: Model, I: FmuStates<M>>(
-        inst: &mut I,
-        fname: &str,
-        s: *mut c_void,
-    ) -> Result<I::Status, String> {
-        inst.log().call(|| fname.to_string());
-        let snap = inst.boxes().get::<I::Snapshot>(s)?;
-        inst.check_interface(snap)?;
-        inst.restore(snap);
-        Ok(Status::OK)
-    }
-
-    /// FreeFMUState (a NULL state is ignored).
-    ///
-    /// # Safety
-    /// As [`StateBoxes::free`].
-    pub unsafe fn free<M: Model, I: FmuStates<M>>(
-        inst: &mut I,
-        fname: &str,
-        s: *mut *mut c_void,
-    ) -> Result<I::Status, String> {
-        inst.log().call(|| fname.to_string());
-        inst.boxes().free::<I::Snapshot>(s)?;
-        Ok(Status::OK)
-    }
-
-    /// SerializedFMUStateSize: the length of the serialized form.
-    ///
-    /// # Safety
-    /// As [`StateBoxes::get`]; `size` NULL or writable.
-    pub unsafe fn size<M: Model, I: FmuStates<M>>(
-        inst: &mut I,
-        s: *mut c_void,
-        size: *mut usize,
-    ) -> Result<I::Status, String> {
-        if size.is_null() {
-            return Err("argument size is NULL".to_string());
-        }
-        let snap = inst.boxes().get::<I::Snapshot>(s)?;
-        *size = serialize(inst, snap)?.len();
-        Ok(Status::OK)
-    }
-
-    /// SerializeFMUState: the state in the serialized form (`size_fn`: the version's
-    /// SerializedFMUStateSize, for the message of a short buffer).
-    ///
-    /// # Safety
-    /// As [`StateBoxes::get`] and [`copy_serialized`].
-    pub unsafe fn serialize_into<M: Model, I: FmuStates<M>>(
-        inst: &mut I,
-        s: *mut c_void,
-        buf: *mut u8,
-        size: usize,
-        size_fn: &str,
-    ) -> Result<I::Status, String> {
-        let snap = inst.boxes().get::<I::Snapshot>(s)?;
-        let bytes = serialize(inst, snap)?;
-        copy_serialized(&bytes, buf, size, size_fn)?;
-        Ok(Status::OK)
-    }
-
-    /// DeserializeFMUState: a state from its serialized form, checked (magic, version, this
-    /// FMU's hash, length, checksum, fitting values) before it is used.
-    ///
-    /// # Safety
-    /// `buf` NULL or `size` readable bytes; `s` as [`StateBoxes::put`].
-    pub unsafe fn deserialize_from<M: Model, I: FmuStates<M>>(
-        inst: &mut I,
-        buf: *const u8,
-        size: usize,
-        s: *mut *mut c_void,
-    ) -> Result<I::Status, String> {
-        let boxes = inst.boxes();
-        if s.is_null() {
-            return Err(format!("argument {} is NULL", boxes.arg));
-        }
-        if buf.is_null() {
-            return Err("argument serializedState is NULL".to_string());
-        }
-        let bytes = slice(buf, size, "serializedState")?;
-        let snap = deserialize(inst, bytes)?;
-        boxes.put(s, snap)?;
-        Ok(Status::OK)
-    }
 }
 
 impl<M: Model> FmuStates<M> for Instance<M> {
@@ -504,71 +509,24 @@ impl<M: Model> FmuStates<M> for Instance<M> {
     }
 }
 
-crate::fmu_state_functions! {
-    guard: guard, instance: fmi2Component, status: fmi2Status, state: fmi2FMUstate, byte: fmi2Byte;
-    get: "fmi2GetFMUstate", state::GET_FMU_STATE;
-    set: "fmi2SetFMUstate", state::SET_FMU_STATE;
-    free: "fmi2FreeFMUstate", state::FREE_FMU_STATE;
-    size: "fmi2SerializedFMUstateSize", state::SERIALIZED_FMU_STATE_SIZE;
-    serialize: "fmi2SerializeFMUstate", state::SERIALIZE_FMU_STATE;
-    deserialize: "fmi2DeSerializeFMUstate", state::DESERIALIZE_FMU_STATE;
-}
-
-/// Defines a version's six FMU-state functions (`get_fmu_state` .. `deserialize_fmu_state`),
-/// each the body of [`fmu_state`] run inside the version's `guard` (a function in scope) with
-/// the version's function name and mask; the version's C types name the arguments. Used by
-/// this module and by `fmi3::snapshot`.
-#[macro_export]
-macro_rules! fmu_state_functions {
-    (
-        guard: $guard:ident, instance: $c:ty, status: $st:ty, state: $s:ty, byte: $byte:ty;
-        get: $get:literal, $get_mask:expr;
-        set: $set:literal, $set_mask:expr;
-        free: $free:literal, $free_mask:expr;
-        size: $size:literal, $size_mask:expr;
-        serialize: $ser:literal, $ser_mask:expr;
-        deserialize: $de:literal, $de_mask:expr;
-    ) => {
-        #[doc = concat!("`", $get, "`: a copy of the instance (a new one, or the given one updated in place).")]
-        pub unsafe fn get_fmu_state<M: $crate::Model>(c: $c, s: *mut $s) -> $st {
-            $guard::<M>(c, $get, $get_mask, |inst| $crate::snapshot::fmu_state::get(inst, $get, s))
-        }
-
-        #[doc = concat!("`", $set, "`: the instance as it was when the state was taken.")]
-        pub unsafe fn set_fmu_state<M: $crate::Model>(c: $c, s: $s) -> $st {
-            $guard::<M>(c, $set, $set_mask, |inst| $crate::snapshot::fmu_state::set(inst, $set, s))
-        }
-
-        #[doc = concat!("`", $free, "` (a NULL state is ignored).")]
-        pub unsafe fn free_fmu_state<M: $crate::Model>(c: $c, s: *mut $s) -> $st {
-            $guard::<M>(c, $free, $free_mask, |inst| $crate::snapshot::fmu_state::free(inst, $free, s))
-        }
-
-        #[doc = concat!("`", $size, "`: the length of the serialized form (module doc).")]
-        pub unsafe fn serialized_fmu_state_size<M: $crate::Model>(c: $c, s: $s, size: *mut usize) -> $st {
-            $guard::<M>(c, $size, $size_mask, |inst| $crate::snapshot::fmu_state::size(inst, s, size))
-        }
-
-        #[doc = concat!("`", $ser, "`: the state in the serialized form (module doc).")]
-        pub unsafe fn serialize_fmu_state<M: $crate::Model>(c: $c, s: $s, buf: *mut $byte, size: usize) -> $st {
-            $guard::<M>(c, $ser, $ser_mask, |inst| {
-                $crate::snapshot::fmu_state::serialize_into(inst, s, buf.cast::<u8>(), size, $size)
-            })
-        }
-
-        #[doc = concat!("`", $de, "`: a state from its serialized form, checked (magic, version, this")]
-        #[doc = "FMU's GUID or instantiation token, length, checksum, fitting values) before it is used."]
-        pub unsafe fn deserialize_fmu_state<M: $crate::Model>(
-            c: $c,
-            buf: *const $byte,
-            size: usize,
-            s: *mut $s,
-        ) -> $st {
-            $guard::<M>(c, $de, $de_mask, |inst| {
-                $crate::snapshot::fmu_state::deserialize_from(inst, buf.cast::<u8>(), size, s)
-            })
-        }
-    };
+crate::guarded_functions! {
+    guard: guard_of, instance: fmi2Component, status: fmi2Status, model: Model;
+    /// `fmi2GetFMUstate`: a copy of the instance (a new one, or the given one updated in place).
+    fn get_fmu_state(s: *mut fmi2FMUstate) = get_fmu_state(), "fmi2GetFMUstate", None, state::GET_FMU_STATE;
+    /// `fmi2SetFMUstate`: the instance as it was when the state was taken.
+    fn set_fmu_state(s: fmi2FMUstate) = set_fmu_state(), "fmi2SetFMUstate", None, state::SET_FMU_STATE;
+    /// `fmi2FreeFMUstate` (a NULL state is ignored).
+    fn free_fmu_state(s: *mut fmi2FMUstate) = free_fmu_state(), "fmi2FreeFMUstate", None, state::FREE_FMU_STATE;
+    /// `fmi2SerializedFMUstateSize`: the length of the serialized form (module doc).
+    fn serialized_fmu_state_size(s: fmi2FMUstate, size: *mut usize)
+        = serialized_fmu_state_size(), "fmi2SerializedFMUstateSize", None, state::SERIALIZED_FMU_STATE_SIZE;
+    /// `fmi2SerializeFMUstate`: the state in the serialized form (module doc).
+    fn serialize_fmu_state(s: fmi2FMUstate, buf: *mut fmi2Byte, size: usize)
+        = serialize_fmu_state("fmi2SerializedFMUstateSize"), "fmi2SerializeFMUstate", None, state::SERIALIZE_FMU_STATE;
+    /// `fmi2DeSerializeFMUstate`: a state from its serialized form, checked (magic, version,
+    /// this FMU's GUID, length, checksum, fitting values) before it is used.
+    fn deserialize_fmu_state(buf: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate)
+        = deserialize_fmu_state(), "fmi2DeSerializeFMUstate", None, state::DESERIALIZE_FMU_STATE;
 }
 
 #[cfg(test)]

@@ -10,7 +10,8 @@ use std::marker::PhantomData;
 
 /// Declares the state machine of an FMI version from its list of states: the `#[repr(u16)]`
 /// enum (one bit per state, in the standard's order, each named as the standard names it),
-/// `ALL_STATES` in that order, its [`MachineState`] and [`ModeState`] impls, and the const fn
+/// `ALL_STATES` in that order, its [`MachineState`] and [`ModeState`] impls (`co_simulation_step`
+/// the state a Co-Simulation instance steps in), and the const fn
 /// `m` that makes a [`Mask`] of a list of its states. Used by this module and by `fmi3::state`.
 #[macro_export]
 macro_rules! machine_states {
@@ -19,6 +20,7 @@ macro_rules! machine_states {
         pub enum $name:ident { $($(#[$vmeta:meta])* $v:ident = $bit:expr,)* }
         $(#[$all_meta:meta])*
         all: ALL_STATES;
+        co_simulation_step: $step:ident;
     ) => {
         $(#[$meta])*
         #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, ::serde::Serialize, ::serde::Deserialize)]
@@ -49,6 +51,7 @@ macro_rules! machine_states {
             const INITIALIZATION: $name = $name::InitializationMode;
             const EVENT: $name = $name::EventMode;
             const CONTINUOUS_TIME: $name = $name::ContinuousTimeMode;
+            const STEP: $name = $name::$step;
         }
 
         /// The set of `states`.
@@ -97,6 +100,7 @@ crate::machine_states! {
     }
     /// All states: the co-simulation table's, in its order, then the two of Model Exchange.
     all: ALL_STATES;
+    co_simulation_step: StepComplete;
 }
 
 /// A state of an FMI state machine, for [`Mask`]: its bit, its name, and every state in the
@@ -118,6 +122,8 @@ pub trait ModeState: MachineState + PartialEq {
     const EVENT: Self;
     /// Continuous-Time Mode: the importer's solver integrates the continuous states.
     const CONTINUOUS_TIME: Self;
+    /// Co-Simulation: ready for the next step (after initialization).
+    const STEP: Self;
 }
 
 /// A set of states of the state machine `S` (bit mask): where a function may be called.

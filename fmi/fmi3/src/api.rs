@@ -9,12 +9,12 @@
 #![allow(clippy::missing_safety_doc, clippy::too_many_arguments)] // the contract is the module doc
 
 use crate::ffi::*;
-use crate::instance::{guard, instance, retire, Instance};
+use crate::instance::{guard, guard_of, instance, retire, Instance};
 use crate::layout::{type_name, Layout};
 use crate::logging::{log_without_instance, Logger};
 use crate::state::{self, MachineState, Mask, State};
 use fmi2::access::may_set_named;
-use fmi2::instance::{c_strings, panic_message, slice, slice_mut, Core, Interface};
+use fmi2::instance::{c_strings, non_null, panic_message, slice, slice_mut, Core, Interface};
 use fmi2::layer::LayerInstance;
 use fmi2::logging::cstring;
 use fmi2::logging::Emit;
@@ -206,20 +206,6 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     })
 }
 
-/// `fmi3ExitInitializationMode`: [`Model::exit_initialization`] at the start time; then a
-/// Co-Simulation instance is in StepMode (no Event Mode), a Model Exchange one in EventMode.
-pub unsafe fn exit_initialization_mode<M: Model>(c: fmi3Instance) -> fmi3Status {
-    guard::<M>(c, "fmi3ExitInitializationMode", state::EXIT_INITIALIZATION_MODE, |inst| {
-        inst.log.call(|| "fmi3ExitInitializationMode".to_string());
-        inst.core.exit_initialization(&mut inst.log)?;
-        inst.state = match inst.core.interface() {
-            Interface::CoSimulation => State::StepMode,
-            Interface::ModelExchange => State::EventMode,
-        };
-        Ok(fmi3Status::fmi3OK)
-    })
-}
-
 /// `fmi3Terminate`.
 pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
     guard::<M>(c, "fmi3Terminate", state::TERMINATE, |inst| {
@@ -230,13 +216,14 @@ pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
     })
 }
 
-/// `fmi3Reset`: back to Instantiated with the start values and a new [`Model::new`].
-pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
-    guard::<M>(c, "fmi3Reset", state::RESET, |inst| {
-        inst.log.call(|| "fmi3Reset".to_string());
-        inst.reset();
-        Ok(fmi3Status::fmi3OK)
-    })
+fmi2::guarded_functions! {
+    guard: guard_of, instance: fmi3Instance, status: fmi3Status, model: Model;
+    /// `fmi3ExitInitializationMode`: [`Model::exit_initialization`] at the start time; then a
+    /// Co-Simulation instance is in StepMode (no Event Mode), a Model Exchange one in EventMode.
+    fn exit_initialization_mode()
+        = exit_initialization_mode(), "fmi3ExitInitializationMode", None, state::EXIT_INITIALIZATION_MODE;
+    /// `fmi3Reset`: back to Instantiated with the start values and a new [`Model::new`].
+    fn reset() = reset_instance(), "fmi3Reset", None, state::RESET;
 }
 
 /// The element ranges of `vrs`, checked to be FMI 3.0 value references of the accessor's type,
@@ -644,23 +631,19 @@ pub unsafe fn do_step<M: Model>(
     early_return: *mut fmi3Boolean,
     last_successful_time: *mut fmi3Float64,
 ) -> fmi3Status {
-    crate::instance::guard_of::<M>(c, "fmi3DoStep", Some(Interface::CoSimulation), state::DO_STEP, |inst| {
+    guard_of::<M>(c, "fmi3DoStep", Some(Interface::CoSimulation), state::DO_STEP, |inst| {
         inst.log.call(|| {
             format!(
                 "fmi3DoStep(currentCommunicationPoint={current}, communicationStepSize={h}, \
                  noSetFMUStatePriorToCurrentPoint={no_set_prior})"
             )
         });
-        for (p, name) in [
+        non_null(&[
             (event_handling_needed.is_null(), "eventHandlingNeeded"),
             (terminate_simulation.is_null(), "terminateSimulation"),
             (early_return.is_null(), "earlyReturn"),
             (last_successful_time.is_null(), "lastSuccessfulTime"),
-        ] {
-            if p {
-                return Err(format!("argument {name} is NULL"));
-            }
-        }
+        ])?;
         *event_handling_needed = false;
         *terminate_simulation = inst.terminate_simulation;
         *early_return = false;

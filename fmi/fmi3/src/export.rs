@@ -425,15 +425,17 @@ macro_rules! export_fmi3 {
             }
 
             // the accessors of types no variable has: refused naming the variable's type
+            $crate::export_fmi3!(@no_such_value_type
+                fmi3GetFloat32, fmi3SetFloat32: fmi3Float32 => "Float32";
+                fmi3GetInt8, fmi3SetInt8: fmi3Int8 => "Int8";
+                fmi3GetUInt8, fmi3SetUInt8: fmi3UInt8 => "UInt8";
+                fmi3GetInt16, fmi3SetInt16: fmi3Int16 => "Int16";
+                fmi3GetUInt16, fmi3SetUInt16: fmi3UInt16 => "UInt16";
+                fmi3GetUInt32, fmi3SetUInt32: fmi3UInt32 => "UInt32";
+                fmi3GetUInt64, fmi3SetUInt64: fmi3UInt64 => "UInt64";
+            );
             $crate::export_fmi3!(@no_such_type
                 GET {
-                    fmi3GetFloat32(values: *mut fmi3Float32, nValues: usize) => "Float32";
-                    fmi3GetInt8(values: *mut fmi3Int8, nValues: usize) => "Int8";
-                    fmi3GetUInt8(values: *mut fmi3UInt8, nValues: usize) => "UInt8";
-                    fmi3GetInt16(values: *mut fmi3Int16, nValues: usize) => "Int16";
-                    fmi3GetUInt16(values: *mut fmi3UInt16, nValues: usize) => "UInt16";
-                    fmi3GetUInt32(values: *mut fmi3UInt32, nValues: usize) => "UInt32";
-                    fmi3GetUInt64(values: *mut fmi3UInt64, nValues: usize) => "UInt64";
                     fmi3GetBinary(valueSizes: *mut usize, values: *mut fmi3Binary, nValues: usize) => "Binary";
                 }
                 GET_CLOCK {
@@ -451,13 +453,6 @@ macro_rules! export_fmi3 {
                     fmi3GetShiftFraction(counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64) => NO_CLOCKS;
                 }
                 SET {
-                    fmi3SetFloat32(values: *const fmi3Float32, nValues: usize) => "Float32";
-                    fmi3SetInt8(values: *const fmi3Int8, nValues: usize) => "Int8";
-                    fmi3SetUInt8(values: *const fmi3UInt8, nValues: usize) => "UInt8";
-                    fmi3SetInt16(values: *const fmi3Int16, nValues: usize) => "Int16";
-                    fmi3SetUInt16(values: *const fmi3UInt16, nValues: usize) => "UInt16";
-                    fmi3SetUInt32(values: *const fmi3UInt32, nValues: usize) => "UInt32";
-                    fmi3SetUInt64(values: *const fmi3UInt64, nValues: usize) => "UInt64";
                     fmi3SetBinary(valueSizes: *const usize, values: *const fmi3Binary, nValues: usize) => "Binary";
                 }
                 SET_CLOCK {
@@ -531,6 +526,12 @@ macro_rules! export_fmi3 {
                 __a::no_such_type::<__M>(instance, stringify!($name), __st::$mask, vr, nvr, $what)
             }
         )*)*
+    };
+    (@no_such_value_type $($get:ident, $set:ident: $t:ty => $what:expr;)*) => {
+        $crate::export_fmi3!(@no_such_type
+            GET { $($get(values: *mut $t, nValues: usize) => $what;)* }
+            SET { $($set(values: *const $t, nValues: usize) => $what;)* }
+        );
     };
     (@unsupported $($name:ident($($arg:ident: $ty:ty),* $(,)?) in $mask:ident => $why:expr;)*) => {
         $(

@@ -5,7 +5,7 @@ use crate::ffi::{fmi3Instance, fmi3Status};
 use crate::layout::Layout;
 use crate::logging::Logger;
 use crate::state::{MachineState, Mask, State};
-use fmi2::instance::{by_magic, guarded, Core, Guarded, Interface};
+use fmi2::instance::{by_magic, Core, Guarded, Interface};
 use fmi2::layer::{ArgNames, LayerInstance, Status};
 use fmi2::logging::Emit;
 use fmi2::{Log, Model};
@@ -48,15 +48,6 @@ impl<M: Model> Instance<M> {
             early_return_allowed,
         }
     }
-
-    /// Back to Instantiated with start values and a fresh model (fmi3Reset).
-    pub(crate) fn reset(&mut self) {
-        self.core.reset();
-        self.state = State::Instantiated;
-        self.stop_time = None;
-        self.terminate_simulation = false;
-        self.failed = false;
-    }
 }
 
 impl Status for fmi3Status {
@@ -77,6 +68,14 @@ impl<M: Model> LayerInstance<M> for Instance<M> {
     };
     fn parts(&mut self) -> (&mut Core<M>, &mut (impl Emit + Log), &mut State) {
         (&mut self.core, &mut self.log, &mut self.state)
+    }
+    /// fmi3Reset: no stop time, the flags cleared.
+    fn reset(&mut self) {
+        self.core.reset();
+        self.state = State::Instantiated;
+        self.stop_time = None;
+        self.terminate_simulation = false;
+        self.failed = false;
     }
 }
 
@@ -126,20 +125,9 @@ impl<M: Model> Guarded<M> for Instance<M> {
     }
 }
 
-/// [`guarded`] for an FMI 3.0 function of both interfaces: a refused call or an error moves
-/// the instance to Terminated (the other instances are unaffected; fmi3Reset or
-/// fmi3SetFMUState recovers it).
-///
-/// # Safety
-/// As [`instance`].
-pub(crate) unsafe fn guard<M: Model>(
-    c: fmi3Instance,
-    fname: &'static str,
-    mask: Mask,
-    body: impl FnOnce(&mut Instance<M>) -> Result<fmi3Status, String>,
-) -> fmi3Status {
-    guarded(c, fname, None, mask, body)
-}
+// `guard` and `guard_of`: a refused call or an error moves the instance to Terminated (the
+// other instances are unaffected; fmi3Reset or fmi3SetFMUState recovers it).
+fmi2::version_guards!(Instance, fmi3Instance, fmi3Status, Mask);
 
 /// The interface the instance behind `c` was instantiated for, `None` for NULL or a foreign
 /// pointer.
@@ -148,21 +136,6 @@ pub(crate) unsafe fn guard<M: Model>(
 /// As [`instance`].
 pub(crate) unsafe fn interface_of<M: Model>(c: fmi3Instance) -> Option<Interface> {
     instance::<M>(c).map(|i| i.core.interface())
-}
-
-/// As [`guard`], for a function of one interface only (`Some(interface)`): on an instance of the
-/// other interface it is refused (fmi3Error, logged, state Terminated) whatever its state.
-///
-/// # Safety
-/// As [`instance`].
-pub(crate) unsafe fn guard_of<M: Model>(
-    c: fmi3Instance,
-    fname: &'static str,
-    interface: Option<Interface>,
-    mask: Mask,
-    body: impl FnOnce(&mut Instance<M>) -> Result<fmi3Status, String>,
-) -> fmi3Status {
-    guarded(c, fname, interface, mask, body)
 }
 
 /// Clears the magic before an instance is dropped (a stale pointer used afterwards then fails

@@ -20,7 +20,7 @@ use crate::logging::Logger;
 use crate::state;
 use fmi2::continuous::ContinuousModel;
 use fmi2::guarded_functions;
-use fmi2::instance::{Core, Interface};
+use fmi2::instance::{non_null, Core, Interface};
 use fmi2::layer::ModelExchange;
 use fmi2::logging::Emit;
 
@@ -163,20 +163,14 @@ pub unsafe fn update_discrete_states<M: ContinuousModel>(
     }
     guard_of::<M>(c, "fmi3UpdateDiscreteStates", ME, state::ME_UPDATE_DISCRETE_STATES, |inst| {
         inst.log_call_at_time("fmi3UpdateDiscreteStates");
-        for (p, name) in [
+        non_null(&[
             (discrete_states_need_update.is_null(), "discreteStatesNeedUpdate"),
             (terminate_simulation.is_null(), "terminateSimulation"),
             (nominals_changed.is_null(), "nominalsOfContinuousStatesChanged"),
             (values_changed.is_null(), "valuesOfContinuousStatesChanged"),
             (next_event_time_defined.is_null(), "nextEventTimeDefined"),
-        ] {
-            if p {
-                return Err(format!("argument {name} is NULL"));
-            }
-        }
-        if next_event_time.is_null() {
-            return Err("argument nextEventTime is NULL".to_string());
-        }
+            (next_event_time.is_null(), "nextEventTime"),
+        ])?;
         let u = inst.event_update("fmi3UpdateDiscreteStates");
         *discrete_states_need_update = u.new_discrete_states_needed;
         *terminate_simulation = u.terminate.is_some();

@@ -11,12 +11,11 @@
 #![allow(clippy::missing_safety_doc)]
 
 use crate::ffi::*;
-use crate::instance::{guard, Instance};
+use crate::instance::{guard_of, Instance};
 use crate::state::{self, State};
 use fmi2::access::values_fit;
 use fmi2::snapshot::{taken_in, CoreSnapshot, FmuStates, StateBoxes};
 use fmi2::Model;
-use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 const MAGIC: [u8; 8] = *b"fmi3STAT";
 /// Bump when the snapshot layout changes.
@@ -34,47 +33,10 @@ pub struct Snapshot<M> {
     failed: bool,
 }
 
-// The serialized payload, field after field (format version 2): state, values, model,
-// start_time, stop_time, time, last_successful_time, terminate_simulation, failed, dirty,
-// terminate_reason.
-impl<M: Serialize> Serialize for Snapshot<M> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let c = &self.core;
-        (
-            self.state,
-            &c.values,
-            &c.model,
-            c.start_time,
-            self.stop_time,
-            c.time,
-            c.last_successful_time,
-            self.terminate_simulation,
-            self.failed,
-            c.dirty,
-            &c.terminate_reason,
-        )
-            .serialize(s)
-    }
-}
-
-impl<'de, M: serde::de::DeserializeOwned> Deserialize<'de> for Snapshot<M> {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let (
-            state,
-            values,
-            model,
-            start_time,
-            stop_time,
-            time,
-            last_successful_time,
-            terminate_simulation,
-            failed,
-            dirty,
-            terminate_reason,
-        ) = Deserialize::deserialize(d)?;
-        let core = CoreSnapshot { values, model, start_time, time, last_successful_time, dirty, terminate_reason };
-        Ok(Snapshot { state, core, stop_time, terminate_simulation, failed })
-    }
+// The serialized payload, field after field (format version 2).
+fmi2::snapshot_payload! {
+    Snapshot { state: own, values: core, model: core, start_time: core, stop_time: own, time: core,
+        last_successful_time: core, terminate_simulation: own, failed: own, dirty: core, terminate_reason: core }
 }
 
 impl<M: Model> FmuStates<M> for Instance<M> {
@@ -111,14 +73,24 @@ impl<M: Model> FmuStates<M> for Instance<M> {
     }
 }
 
-fmi2::fmu_state_functions! {
-    guard: guard, instance: fmi3Instance, status: fmi3Status, state: fmi3FMUState, byte: fmi3Byte;
-    get: "fmi3GetFMUState", state::FMU_STATE;
-    set: "fmi3SetFMUState", state::FMU_STATE;
-    free: "fmi3FreeFMUState", state::FMU_STATE;
-    size: "fmi3SerializedFMUStateSize", state::FMU_STATE;
-    serialize: "fmi3SerializeFMUState", state::FMU_STATE;
-    deserialize: "fmi3DeserializeFMUState", state::FMU_STATE;
+fmi2::guarded_functions! {
+    guard: guard_of, instance: fmi3Instance, status: fmi3Status, model: Model;
+    /// `fmi3GetFMUState`: a copy of the instance (a new one, or the given one updated in place).
+    fn get_fmu_state(s: *mut fmi3FMUState) = get_fmu_state(), "fmi3GetFMUState", None, state::FMU_STATE;
+    /// `fmi3SetFMUState`: the instance as it was when the state was taken.
+    fn set_fmu_state(s: fmi3FMUState) = set_fmu_state(), "fmi3SetFMUState", None, state::FMU_STATE;
+    /// `fmi3FreeFMUState` (a NULL state is ignored).
+    fn free_fmu_state(s: *mut fmi3FMUState) = free_fmu_state(), "fmi3FreeFMUState", None, state::FMU_STATE;
+    /// `fmi3SerializedFMUStateSize`: the length of the serialized form (module doc).
+    fn serialized_fmu_state_size(s: fmi3FMUState, size: *mut usize)
+        = serialized_fmu_state_size(), "fmi3SerializedFMUStateSize", None, state::FMU_STATE;
+    /// `fmi3SerializeFMUState`: the state in the serialized form (module doc).
+    fn serialize_fmu_state(s: fmi3FMUState, buf: *mut fmi3Byte, size: usize)
+        = serialize_fmu_state("fmi3SerializedFMUStateSize"), "fmi3SerializeFMUState", None, state::FMU_STATE;
+    /// `fmi3DeserializeFMUState`: a state from its serialized form, checked (magic, version,
+    /// this FMU's token, length, checksum, fitting values) before it is used.
+    fn deserialize_fmu_state(buf: *const fmi3Byte, size: usize, s: *mut fmi3FMUState)
+        = deserialize_fmu_state(), "fmi3DeserializeFMUState", None, state::FMU_STATE;
 }
 
 #[cfg(test)]
@@ -126,6 +98,7 @@ mod tests {
     use super::*;
     use fmi2::snapshot::{decode, encode};
     use fmi2::Values;
+    use serde::Serialize;
 
     /// The payload as format version 2 writes it: one flat struct.
     #[derive(Serialize)]

@@ -44,6 +44,7 @@ fmi2::machine_states! {
     /// All states, in the order of the standard's chapters (Model Exchange's Continuous-Time Mode
     /// last).
     all: ALL_STATES;
+    co_simulation_step: StepMode;
 }
 
 impl State {
