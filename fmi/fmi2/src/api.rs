@@ -11,13 +11,11 @@
 
 use crate::access::{lookup, may_set};
 use crate::ffi::*;
-use crate::instance::{
-    c_strings, fnv1a, guard, guard_of, instance, panic_message, retire, slice, slice_mut, Core, Instance, Interface,
-};
+use crate::instance::{c_strings, fnv1a, guard, guard_of, panic_message, slice, slice_mut, Core, Instance, Interface};
 use crate::layer::LayerInstance;
 use crate::logging::{cstring, log_without_instance, Emit, Logger};
 use crate::model::{Model, Severity, StepOutcome, Values};
-use crate::state::{self, MachineState, Mask, State};
+use crate::state::{self, Mask, State};
 use model_description::{BaseType, Type, Variable};
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_int};
@@ -132,16 +130,7 @@ fn guid_of(md: &'static model_description::ModelDescription) -> &'static str {
 
 /// fmi2FreeInstance: frees everything the instance owns.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
-    let Some(inst) = instance::<M>(c) else { return };
-    if !state::FREE_INSTANCE.contains(inst.state) {
-        inst.log.error(&format!("fmi2FreeInstance: not allowed in state {}", inst.state.name()));
-        return;
-    }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        inst.log.call(|| "fmi2FreeInstance".to_string());
-        retire(inst);
-        drop(Box::from_raw(c as *mut Instance<M>));
-    }));
+    crate::instance::free::<M, Instance<M>>(c, "fmi2FreeInstance", state::FREE_INSTANCE)
 }
 
 /// `fmi2SetDebugLogging`: switches log categories (all with `n` = 0, else the named ones;
@@ -337,68 +326,40 @@ unsafe fn set_values<M: Model, T: Copy, V>(
     })
 }
 
-/// `fmi2SetReal`: checked whole (value references, base type, permission, finite values)
-/// before anything is written.
-pub unsafe fn set_real<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Real,
-) -> fmi2Status {
-    let check = |k: usize, r: fmi2ValueReference, v: &Variable, x: f64| -> Result<f64, String> {
-        if !x.is_finite() {
-            return Err(format!("value[{k}] = {x} for \"{}\" (vr {r}) is not finite; value unchanged", v.name));
+/// Defines the setter of one base type: [`set_values`] with the check of each value (which
+/// gives the value written to `Values::$field`).
+macro_rules! setter {
+    ($(#[$doc:meta])* $name:ident, $fname:literal, $cty:ty, $mask:expr, $base:ident, $field:ident, $check:expr) => {
+        $(#[$doc])*
+        pub unsafe fn $name<M: Model>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *const $cty,
+        ) -> fmi2Status {
+            set_values::<M, _, _>(c, $fname, $mask, vr, nvr, value, BaseType::$base, $check, |vals, i, x| {
+                vals.$field[i] = x
+            })
         }
-        if let Type::Real { min, max, .. } = v.ty {
-            in_range(k, v, x, min, max)?;
-        }
-        Ok(x)
     };
-    set_values::<M, _, _>(c, "fmi2SetReal", state::SET_REAL, vr, nvr, value, BaseType::Real, check, |vals, i, x| {
-        vals.real[i] = x
-    })
 }
 
-/// `fmi2SetInteger`: checked whole before anything is written (also Enumerations).
-pub unsafe fn set_integer<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status {
-    let check = |k: usize, _: fmi2ValueReference, v: &Variable, x: i32| -> Result<i32, String> {
-        if let Type::Integer { min, max, .. } = v.ty {
-            in_range(k, v, x, min, max)?;
-        }
-        Ok(x)
-    };
-    set_values::<M, _, _>(c, "fmi2SetInteger", state::SET, vr, nvr, value, BaseType::Integer, check, |vals, i, x| {
-        vals.integer[i] = x
-    })
-}
-
-/// `fmi2SetBoolean`: checked whole before anything is written.
-pub unsafe fn set_boolean<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status {
-    let check =
-        |_: usize, _: fmi2ValueReference, _: &Variable, x: fmi2Boolean| -> Result<bool, String> { Ok(x != fmi2False) };
-    set_values::<M, _, _>(c, "fmi2SetBoolean", state::SET, vr, nvr, value, BaseType::Boolean, check, |vals, i, x| {
-        vals.boolean[i] = x
-    })
-}
-
-/// `fmi2SetString`: checked whole (non-NULL UTF-8 strings) before anything is written.
-pub unsafe fn set_string<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2String,
-) -> fmi2Status {
-    let check = |k: usize, _: fmi2ValueReference, _: &Variable, p: fmi2String| -> Result<String, String> {
+setter!(
+    /// `fmi2SetReal`: checked whole (value references, base type, permission, finite values)
+    /// before anything is written.
+    set_real, "fmi2SetReal", fmi2Real, state::SET_REAL, Real, real, real_value
+);
+setter!(
+    /// `fmi2SetInteger`: checked whole before anything is written (also Enumerations).
+    set_integer, "fmi2SetInteger", fmi2Integer, state::SET, Integer, integer, integer_value
+);
+setter!(
+    /// `fmi2SetBoolean`: checked whole before anything is written.
+    set_boolean, "fmi2SetBoolean", fmi2Boolean, state::SET, Boolean, boolean, |_, _, _, x| Ok(x != fmi2False)
+);
+setter!(
+    /// `fmi2SetString`: checked whole (non-NULL UTF-8 strings) before anything is written.
+    set_string, "fmi2SetString", fmi2String, state::SET, String, string, |k, _, _, p: fmi2String| {
         if p.is_null() {
             return Err(format!("value[{k}] is NULL"));
         }
@@ -406,10 +367,26 @@ pub unsafe fn set_string<M: Model>(
             Ok(s) => Ok(s.to_string()),
             Err(_) => Err(format!("value[{k}] is not valid UTF-8")),
         }
-    };
-    set_values::<M, _, _>(c, "fmi2SetString", state::SET, vr, nvr, value, BaseType::String, check, |vals, i, s| {
-        vals.string[i] = s
-    })
+    }
+);
+
+/// A Real to set: finite and in the declared range.
+fn real_value(k: usize, r: fmi2ValueReference, v: &Variable, x: f64) -> Result<f64, String> {
+    if !x.is_finite() {
+        return Err(format!("value[{k}] = {x} for \"{}\" (vr {r}) is not finite; value unchanged", v.name));
+    }
+    if let Type::Real { min, max, .. } = v.ty {
+        in_range(k, v, x, min, max)?;
+    }
+    Ok(x)
+}
+
+/// An Integer to set: in the declared range.
+fn integer_value(k: usize, _: fmi2ValueReference, v: &Variable, x: i32) -> Result<i32, String> {
+    if let Type::Integer { min, max, .. } = v.ty {
+        in_range(k, v, x, min, max)?;
+    }
+    Ok(x)
 }
 
 /// `fmi2DoStep`: [`Model::do_step`] from the last communication point (checked) by `h` > 0.

@@ -31,54 +31,45 @@ macro_rules! export_fmi2 {
             use $crate::model_exchange as __me;
             type __M = $model;
 
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
-                __me::enter_event_mode::<__M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, eventInfo: *mut fmi2EventInfo) -> fmi2Status {
-                __me::new_discrete_states::<__M>(c, eventInfo)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
-                __me::enter_continuous_time_mode::<__M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
-                c: fmi2Component,
-                noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
-                enterEventMode: *mut fmi2Boolean,
-                terminateSimulation: *mut fmi2Boolean,
-            ) -> fmi2Status {
-                __me::completed_integrator_step::<__M>(c, noSetFMUStatePriorToCurrentPoint, enterEventMode, terminateSimulation)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-                __me::set_time::<__M>(c, time)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
-                __me::set_continuous_states::<__M>(c, x, nx)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
-                __me::get_derivatives::<__M>(c, derivatives, nx)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetEventIndicators(c: fmi2Component, eventIndicators: *mut fmi2Real, ni: usize) -> fmi2Status {
-                __me::get_event_indicators::<__M>(c, eventIndicators, ni)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
-                __me::get_continuous_states::<__M>(c, x, nx)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
-                c: fmi2Component,
-                x_nominal: *mut fmi2Real,
-                nx: usize,
-            ) -> fmi2Status {
-                __me::get_nominals_of_continuous_states::<__M>(c, x_nominal, nx)
+            $crate::c_symbols! { __M;
+                fmi2EnterEventMode(c: fmi2Component) -> fmi2Status => __me::enter_event_mode;
+                fmi2NewDiscreteStates(
+                    c: fmi2Component,
+                    eventInfo: *mut fmi2EventInfo,
+                ) -> fmi2Status => __me::new_discrete_states;
+                fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status => __me::enter_continuous_time_mode;
+                fmi2CompletedIntegratorStep(
+                    c: fmi2Component,
+                    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+                    enterEventMode: *mut fmi2Boolean,
+                    terminateSimulation: *mut fmi2Boolean,
+                ) -> fmi2Status => __me::completed_integrator_step;
+                fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status => __me::set_time;
+                fmi2SetContinuousStates(
+                    c: fmi2Component,
+                    x: *const fmi2Real,
+                    nx: usize,
+                ) -> fmi2Status => __me::set_continuous_states;
+                fmi2GetDerivatives(
+                    c: fmi2Component,
+                    derivatives: *mut fmi2Real,
+                    nx: usize,
+                ) -> fmi2Status => __me::get_derivatives;
+                fmi2GetEventIndicators(
+                    c: fmi2Component,
+                    eventIndicators: *mut fmi2Real,
+                    ni: usize,
+                ) -> fmi2Status => __me::get_event_indicators;
+                fmi2GetContinuousStates(
+                    c: fmi2Component,
+                    x: *mut fmi2Real,
+                    nx: usize,
+                ) -> fmi2Status => __me::get_continuous_states;
+                fmi2GetNominalsOfContinuousStates(
+                    c: fmi2Component,
+                    x_nominal: *mut fmi2Real,
+                    nx: usize,
+                ) -> fmi2Status => __me::get_nominals_of_continuous_states;
             }
         }
         pub use __fmi2_model_exchange_exports::*;
@@ -93,6 +84,7 @@ macro_rules! export_fmi2 {
             use $crate::ffi::*;
             use $crate::snapshot as __s;
             type __M = $model;
+            type VR = *const fmi2ValueReference;
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
@@ -102,15 +94,81 @@ macro_rules! export_fmi2 {
             pub unsafe extern "C" fn fmi2GetVersion() -> *const c_char {
                 __a::get_version()
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetDebugLogging(
-                c: fmi2Component,
-                loggingOn: fmi2Boolean,
-                nCategories: usize,
-                categories: *const fmi2String,
-            ) -> fmi2Status {
-                __a::set_debug_logging::<__M>(c, loggingOn, nCategories, categories)
+            $crate::c_symbols! { __M;
+                fmi2SetDebugLogging(
+                    c: fmi2Component,
+                    loggingOn: fmi2Boolean,
+                    nCategories: usize,
+                    categories: *const fmi2String,
+                ) -> fmi2Status => __a::set_debug_logging;
+                fmi2FreeInstance(c: fmi2Component) => __a::free_instance;
+                fmi2SetupExperiment(
+                    c: fmi2Component,
+                    toleranceDefined: fmi2Boolean,
+                    tolerance: fmi2Real,
+                    startTime: fmi2Real,
+                    stopTimeDefined: fmi2Boolean,
+                    stopTime: fmi2Real,
+                ) -> fmi2Status => __a::setup_experiment;
+                fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status => __a::enter_initialization_mode;
+                fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status => __a::exit_initialization_mode;
+                fmi2Terminate(c: fmi2Component) -> fmi2Status => __a::terminate;
+                fmi2Reset(c: fmi2Component) -> fmi2Status => __a::reset;
+                fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status => __s::get_fmu_state;
+                fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status => __s::set_fmu_state;
+                fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status => __s::free_fmu_state;
+                fmi2SerializedFMUstateSize(
+                    c: fmi2Component,
+                    FMUstate: fmi2FMUstate,
+                    size: *mut usize,
+                ) -> fmi2Status => __s::serialized_fmu_state_size;
+                fmi2SerializeFMUstate(
+                    c: fmi2Component,
+                    FMUstate: fmi2FMUstate,
+                    serializedState: *mut fmi2Byte,
+                    size: usize,
+                ) -> fmi2Status => __s::serialize_fmu_state;
+                fmi2DeSerializeFMUstate(
+                    c: fmi2Component,
+                    serializedState: *const fmi2Byte,
+                    size: usize,
+                    FMUstate: *mut fmi2FMUstate,
+                ) -> fmi2Status => __s::deserialize_fmu_state;
+                fmi2DoStep(
+                    c: fmi2Component,
+                    currentCommunicationPoint: fmi2Real,
+                    communicationStepSize: fmi2Real,
+                    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+                ) -> fmi2Status => __a::do_step;
+                fmi2CancelStep(c: fmi2Component) -> fmi2Status => __a::cancel_step;
+                fmi2GetStatus(c: fmi2Component, s: c_int, value: *mut fmi2Status) -> fmi2Status => __a::get_status;
+                fmi2GetRealStatus(
+                    c: fmi2Component,
+                    s: c_int,
+                    value: *mut fmi2Real,
+                ) -> fmi2Status => __a::get_real_status;
+                fmi2GetIntegerStatus(
+                    c: fmi2Component,
+                    s: c_int,
+                    value: *mut fmi2Integer,
+                ) -> fmi2Status => __a::get_integer_status;
+                fmi2GetBooleanStatus(
+                    c: fmi2Component,
+                    s: c_int,
+                    value: *mut fmi2Boolean,
+                ) -> fmi2Status => __a::get_boolean_status;
+                fmi2GetStringStatus(
+                    c: fmi2Component,
+                    s: c_int,
+                    value: *mut fmi2String,
+                ) -> fmi2Status => __a::get_string_status;
             }
+            $crate::export_fmi2!(@values
+                fmi2GetReal, fmi2SetReal: fmi2Real => get_real, set_real;
+                fmi2GetInteger, fmi2SetInteger: fmi2Integer => get_integer, set_integer;
+                fmi2GetBoolean, fmi2SetBoolean: fmi2Boolean => get_boolean, set_boolean;
+                fmi2GetString, fmi2SetString: fmi2String => get_string, set_string;
+            );
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Instantiate(
                 instanceName: fmi2String,
@@ -131,147 +189,6 @@ macro_rules! export_fmi2 {
                     loggingOn,
                     $model_exchange,
                 )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-                __a::free_instance::<__M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetupExperiment(
-                c: fmi2Component,
-                toleranceDefined: fmi2Boolean,
-                tolerance: fmi2Real,
-                startTime: fmi2Real,
-                stopTimeDefined: fmi2Boolean,
-                stopTime: fmi2Real,
-            ) -> fmi2Status {
-                __a::setup_experiment::<__M>(c, toleranceDefined, tolerance, startTime, stopTimeDefined, stopTime)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-                __a::enter_initialization_mode::<__M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-                __a::exit_initialization_mode::<__M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-                __a::terminate::<__M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-                __a::reset::<__M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetReal(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                nvr: usize,
-                value: *mut fmi2Real,
-            ) -> fmi2Status {
-                __a::get_real::<__M>(c, vr, nvr, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetInteger(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                nvr: usize,
-                value: *mut fmi2Integer,
-            ) -> fmi2Status {
-                __a::get_integer::<__M>(c, vr, nvr, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBoolean(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                nvr: usize,
-                value: *mut fmi2Boolean,
-            ) -> fmi2Status {
-                __a::get_boolean::<__M>(c, vr, nvr, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetString(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                nvr: usize,
-                value: *mut fmi2String,
-            ) -> fmi2Status {
-                __a::get_string::<__M>(c, vr, nvr, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetReal(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                nvr: usize,
-                value: *const fmi2Real,
-            ) -> fmi2Status {
-                __a::set_real::<__M>(c, vr, nvr, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetInteger(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                nvr: usize,
-                value: *const fmi2Integer,
-            ) -> fmi2Status {
-                __a::set_integer::<__M>(c, vr, nvr, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetBoolean(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                nvr: usize,
-                value: *const fmi2Boolean,
-            ) -> fmi2Status {
-                __a::set_boolean::<__M>(c, vr, nvr, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetString(
-                c: fmi2Component,
-                vr: *const fmi2ValueReference,
-                nvr: usize,
-                value: *const fmi2String,
-            ) -> fmi2Status {
-                __a::set_string::<__M>(c, vr, nvr, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-                __s::get_fmu_state::<__M>(c, FMUstate)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-                __s::set_fmu_state::<__M>(c, FMUstate)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-                __s::free_fmu_state::<__M>(c, FMUstate)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-                c: fmi2Component,
-                FMUstate: fmi2FMUstate,
-                size: *mut usize,
-            ) -> fmi2Status {
-                __s::serialized_fmu_state_size::<__M>(c, FMUstate, size)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2SerializeFMUstate(
-                c: fmi2Component,
-                FMUstate: fmi2FMUstate,
-                serializedState: *mut fmi2Byte,
-                size: usize,
-            ) -> fmi2Status {
-                __s::serialize_fmu_state::<__M>(c, FMUstate, serializedState, size)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-                c: fmi2Component,
-                serializedState: *const fmi2Byte,
-                size: usize,
-                FMUstate: *mut fmi2FMUstate,
-            ) -> fmi2Status {
-                __s::deserialize_fmu_state::<__M>(c, serializedState, size, FMUstate)
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
@@ -305,58 +222,37 @@ macro_rules! export_fmi2 {
             ) -> fmi2Status {
                 __a::get_real_output_derivatives::<__M>(c)
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2DoStep(
-                c: fmi2Component,
-                currentCommunicationPoint: fmi2Real,
-                communicationStepSize: fmi2Real,
-                noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
-            ) -> fmi2Status {
-                __a::do_step::<__M>(
-                    c,
-                    currentCommunicationPoint,
-                    communicationStepSize,
-                    noSetFMUStatePriorToCurrentPoint,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-                __a::cancel_step::<__M>(c)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: c_int, value: *mut fmi2Status) -> fmi2Status {
-                __a::get_status::<__M>(c, s, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: c_int, value: *mut fmi2Real) -> fmi2Status {
-                __a::get_real_status::<__M>(c, s, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetIntegerStatus(
-                c: fmi2Component,
-                s: c_int,
-                value: *mut fmi2Integer,
-            ) -> fmi2Status {
-                __a::get_integer_status::<__M>(c, s, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetBooleanStatus(
-                c: fmi2Component,
-                s: c_int,
-                value: *mut fmi2Boolean,
-            ) -> fmi2Status {
-                __a::get_boolean_status::<__M>(c, s, value)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi2GetStringStatus(
-                c: fmi2Component,
-                s: c_int,
-                value: *mut fmi2String,
-            ) -> fmi2Status {
-                __a::get_string_status::<__M>(c, s, value)
-            }
         }
         pub use __fmi2_exports::*;
+    };
+    // the getter and the setter of each base type
+    (@values $($get:ident, $set:ident: $t:ty => $gf:ident, $sf:ident;)*) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $get(c: fmi2Component, vr: VR, nvr: usize, value: *mut $t) -> fmi2Status {
+                __a::$gf::<__M>(c, vr, nvr, value)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn $set(c: fmi2Component, vr: VR, nvr: usize, value: *const $t) -> fmi2Status {
+                __a::$sf::<__M>(c, vr, nvr, value)
+            }
+        )*
+    };
+}
+
+/// Defines `#[no_mangle] pub unsafe extern "C"` functions, each the call of a layer function
+/// for the model `$m` with the same arguments: `fmiXName(arg: Type, ..) -> Ret => path::function;`
+/// defines the symbol `fmiXName` calling `path::function::<$m>(arg, ..)`. The symbol tables of
+/// [`export_fmi2!`] and `fmi3::export_fmi3!` are written with it.
+#[macro_export]
+macro_rules! c_symbols {
+    ($m:ty; $($name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? => $($f:ident)::+;)*) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $name($($arg: $ty),*) $(-> $ret)? {
+                $($f)::+::<$m>($($arg),*)
+            }
+        )*
     };
 }
 

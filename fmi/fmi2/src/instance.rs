@@ -22,35 +22,77 @@ pub const COMMUNICATION_POINT_RTOL: f64 = 1e-12;
 /// pointer that is not one of our instances (e.g. an fmi2FMUstate).
 pub(crate) const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"fmi2INST");
 
-/// The part of an instance that is the same in every FMI version: the description, the
-/// values, the model, the times and the strings last handed out. The FMI 2.0 [`Instance`] and
-/// the FMI 3.0 one (crate `fmi3`) embed it beside their own state machine, logger and flags.
-pub struct Core<M: Model> {
-    /// The model's description.
-    pub md: &'static ModelDescription,
-    /// Every variable's current value.
-    pub values: Values,
-    /// The model.
-    pub model: M,
-    /// The start time of the experiment.
-    pub start_time: f64,
-    /// The current communication point.
-    pub time: f64,
-    /// The end of the last step that was taken.
-    pub last_successful_time: f64,
-    /// Parameters/inputs changed since the last `Model::calculate`.
-    pub dirty: bool,
-    /// The strings last returned by the String getter, alive until its next call.
-    pub strings: Vec<CString>,
-    /// The Boolean slot of the layer parameter [`crate::policy::WARNINGS_AS_STATUS`], if the
-    /// description declares it.
-    warnings_as_status: Option<usize>,
-    /// Model Exchange instances: recomputes the values shown in Event and Continuous-Time
-    /// Mode from the model's states ([`crate::continuous`]); `None` for Co-Simulation.
-    pub continuous: Option<RefreshContinuous<M>>,
-    /// Model Exchange: why the FMU returned `terminateSimulation = true`, if it did (the
-    /// simulation cannot continue; cleared by Reset, carried by the FMU state).
-    pub terminate_reason: Option<String>,
+/// Declares [`Core`] and its FMU-state copy [`CoreSnapshot`] from one list of fields: the
+/// `saved` ones, which an FMU state takes and restores, then the others.
+macro_rules! core_and_snapshot {
+    (
+        $(#[$meta:meta])*
+        pub struct Core<M: Model> {
+            saved { $($(#[$sdoc:meta])* pub $s:ident: $st:ty,)* }
+            $($(#[$odoc:meta])* $ovis:vis $o:ident: $ot:ty,)*
+        }
+    ) => {
+        $(#[$meta])*
+        pub struct Core<M: Model> {
+            $($(#[$sdoc])* pub $s: $st,)*
+            $($(#[$odoc])* $ovis $o: $ot,)*
+        }
+
+        /// The version-independent part of an FMU state: a copy of the saved fields of an
+        /// instance's [`Core`] (not the strings handed out, which stay alive until the next
+        /// String getter). Both layers' snapshots hold one and take and restore it here.
+        #[derive(Clone)]
+        pub struct CoreSnapshot<M> {
+            $(#[doc = concat!("[`Core::", stringify!($s), "`].")] pub $s: $st,)*
+        }
+
+        impl<M: Model> CoreSnapshot<M> {
+            /// A copy of `core`.
+            pub fn take(core: &Core<M>) -> Self {
+                CoreSnapshot { $($s: Clone::clone(&core.$s),)* }
+            }
+
+            /// `core` as it was when the copy was taken.
+            pub fn restore(&self, core: &mut Core<M>) {
+                $(core.$s = Clone::clone(&self.$s);)*
+            }
+        }
+    };
+}
+
+core_and_snapshot! {
+    /// The part of an instance that is the same in every FMI version: the description, the
+    /// values, the model, the times and the strings last handed out. The FMI 2.0 [`Instance`] and
+    /// the FMI 3.0 one (crate `fmi3`) embed it beside their own state machine, logger and flags.
+    pub struct Core<M: Model> {
+        saved {
+            /// Every variable's current value.
+            pub values: Values,
+            /// The model.
+            pub model: M,
+            /// The start time of the experiment.
+            pub start_time: f64,
+            /// The current communication point.
+            pub time: f64,
+            /// The end of the last step that was taken.
+            pub last_successful_time: f64,
+            /// Parameters/inputs changed since the last `Model::calculate`.
+            pub dirty: bool,
+            /// Model Exchange: why the FMU returned `terminateSimulation = true`, if it did (the
+            /// simulation cannot continue; cleared by Reset, carried by the FMU state).
+            pub terminate_reason: Option<String>,
+        }
+        /// The model's description.
+        pub md: &'static ModelDescription,
+        /// The strings last returned by the String getter, alive until its next call.
+        pub strings: Vec<CString>,
+        /// The Boolean slot of the layer parameter [`crate::policy::WARNINGS_AS_STATUS`], if the
+        /// description declares it.
+        warnings_as_status: Option<usize>,
+        /// Model Exchange instances: recomputes the values shown in Event and Continuous-Time
+        /// Mode from the model's states ([`crate::continuous`]); `None` for Co-Simulation.
+        pub continuous: Option<RefreshContinuous<M>>,
+    }
 }
 
 /// The function that recomputes a Model Exchange instance's values ([`Core::continuous`]).
@@ -288,15 +330,6 @@ pub fn panic_message(p: &(dyn Any + Send)) -> String {
     }
 }
 
-/// The instance behind `c`, or `None` for NULL or a foreign pointer.
-///
-/// # Safety
-/// `c` must be NULL or a pointer returned by our fmi2Instantiate for `M` and
-/// not yet freed.
-pub(crate) unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
-    by_magic(c, INSTANCE_MAGIC)
-}
-
 /// The `T` behind a C pointer whose first word is `magic` (both layers' instances are
 /// `#[repr(C)]` with their magic first), or `None` for NULL or another first word.
 ///
@@ -317,11 +350,35 @@ pub trait Guarded<M: Model>: LayerInstance<M> + Sized {
     /// The end of the log line of a panic: "the instance is now in state ...".
     const AFTER_PANIC: &'static str;
     /// The current state.
-    fn state(&self) -> Self::State;
+    fn state(&mut self) -> Self::State {
+        *self.parts().2
+    }
     /// Moves to the version's state after an error (Fatal stays Fatal).
     fn fail(&mut self);
     /// The log line of `fname` called in a state outside `mask`.
     fn not_allowed(&self, fname: &str, mask: Mask<Self::State>) -> String;
+    /// Clears the magic before the instance is dropped (a stale pointer used afterwards then
+    /// fails the check while the memory is not reused).
+    fn retire(&mut self);
+}
+
+/// FreeInstance of either version: frees everything the instance behind `c` owns; NULL or a
+/// foreign pointer is ignored, a state outside `mask` refused with a log line.
+///
+/// # Safety
+/// As [`guarded`]; `c` is dangling afterwards.
+pub unsafe fn free<M: Model, I: Guarded<M>>(c: *mut std::os::raw::c_void, fname: &str, mask: Mask<I::State>) {
+    let Some(inst) = by_magic::<I>(c, I::MAGIC) else { return };
+    let state = inst.state();
+    if !mask.contains(state) {
+        inst.log().error(&format!("{fname}: not allowed in state {}", state.name()));
+        return;
+    }
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        inst.log().call(|| fname.to_string());
+        inst.retire();
+        drop(Box::from_raw(c as *mut I));
+    }));
 }
 
 /// Runs `body` for the function `fname` on the instance behind `c`, for both versions.
@@ -380,14 +437,14 @@ impl<M: Model> Guarded<M> for Instance<M> {
     const MAGIC: u64 = INSTANCE_MAGIC;
     const AFTER_PANIC: &'static str = "Error, fmi2Reset or fmi2SetFMUstate recovers it";
 
-    fn state(&self) -> State {
-        self.state
-    }
-
     fn fail(&mut self) {
         if self.state != State::Fatal {
             self.state = State::Error;
         }
+    }
+
+    fn retire(&mut self) {
+        self.magic = 0;
     }
 
     /// The states allowed of this instance's interface only; in StepFailed also whether
@@ -424,7 +481,7 @@ macro_rules! version_guards {
         /// `fmi2::instance::guarded` for a function of both interfaces.
         ///
         /// # Safety
-        /// As [`instance`].
+        /// `c` NULL, or a pointer this layer instantiated for `M` and has not freed.
         pub(crate) unsafe fn guard<M: $crate::Model>(
             c: $c,
             fname: &'static str,
@@ -439,7 +496,7 @@ macro_rules! version_guards {
         /// its state.
         ///
         /// # Safety
-        /// As [`instance`].
+        /// `c` NULL, or a pointer this layer instantiated for `M` and has not freed.
         pub(crate) unsafe fn guard_of<M: $crate::Model>(
             c: $c,
             fname: &'static str,
@@ -516,10 +573,4 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
     h
-}
-
-/// Clears the magic before an instance is dropped (a stale pointer used
-/// afterwards then fails the check while the memory is not reused).
-pub(crate) fn retire<M: Model>(inst: &mut Instance<M>) {
-    inst.magic = 0;
 }

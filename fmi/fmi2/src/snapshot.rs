@@ -15,10 +15,10 @@
 
 use crate::access::values_fit;
 use crate::ffi::*;
-use crate::instance::{fnv1a, guard_of, slice, Core, Instance, Interface};
+use crate::instance::{fnv1a, guard_of, slice, Instance, Interface};
 use crate::layer::{LayerInstance, Status};
 use crate::logging::Emit;
-use crate::model::{Model, Values};
+use crate::model::Model;
 use crate::state::{self, MachineState, State};
 use serde::{de::DeserializeOwned, Serialize};
 use std::collections::BTreeMap;
@@ -33,52 +33,7 @@ pub const HEADER_LEN: usize = 8 + 4 + 8 + 8 + 8;
 /// First word of a live in-memory snapshot ("fmi2SNAP").
 const BOX_MAGIC: u64 = u64::from_le_bytes(*b"fmi2SNAP");
 
-/// The version-independent part of an FMU state: a copy of an instance's [`Core`] (its values,
-/// model, times and dirty flag; not the strings handed out, which stay alive until the next
-/// String getter). Both layers' snapshots hold one and take and restore it here.
-#[derive(Clone)]
-pub struct CoreSnapshot<M> {
-    /// [`Core::values`].
-    pub values: Values,
-    /// [`Core::model`].
-    pub model: M,
-    /// [`Core::start_time`].
-    pub start_time: f64,
-    /// [`Core::time`].
-    pub time: f64,
-    /// [`Core::last_successful_time`].
-    pub last_successful_time: f64,
-    /// [`Core::dirty`].
-    pub dirty: bool,
-    /// [`Core::terminate_reason`].
-    pub terminate_reason: Option<String>,
-}
-
-impl<M: Model> CoreSnapshot<M> {
-    /// A copy of `core`.
-    pub fn take(core: &Core<M>) -> Self {
-        CoreSnapshot {
-            values: core.values.clone(),
-            model: core.model.clone(),
-            start_time: core.start_time,
-            time: core.time,
-            last_successful_time: core.last_successful_time,
-            dirty: core.dirty,
-            terminate_reason: core.terminate_reason.clone(),
-        }
-    }
-
-    /// `core` as it was when the copy was taken.
-    pub fn restore(&self, core: &mut Core<M>) {
-        core.values = self.values.clone();
-        core.model = self.model.clone();
-        core.start_time = self.start_time;
-        core.time = self.time;
-        core.last_successful_time = self.last_successful_time;
-        core.dirty = self.dirty;
-        core.terminate_reason = self.terminate_reason.clone();
-    }
-}
+pub use crate::instance::CoreSnapshot;
 
 /// What an FMU-state pointer of either layer points to.
 #[repr(C)]
@@ -509,29 +464,54 @@ impl<M: Model> FmuStates<M> for Instance<M> {
     }
 }
 
-crate::guarded_functions! {
-    guard: guard_of, instance: fmi2Component, status: fmi2Status, model: Model;
-    /// `fmi2GetFMUstate`: a copy of the instance (a new one, or the given one updated in place).
-    fn get_fmu_state(s: *mut fmi2FMUstate) = get_fmu_state(), "fmi2GetFMUstate", None, state::GET_FMU_STATE;
-    /// `fmi2SetFMUstate`: the instance as it was when the state was taken.
-    fn set_fmu_state(s: fmi2FMUstate) = set_fmu_state(), "fmi2SetFMUstate", None, state::SET_FMU_STATE;
-    /// `fmi2FreeFMUstate` (a NULL state is ignored).
-    fn free_fmu_state(s: *mut fmi2FMUstate) = free_fmu_state(), "fmi2FreeFMUstate", None, state::FREE_FMU_STATE;
-    /// `fmi2SerializedFMUstateSize`: the length of the serialized form (module doc).
-    fn serialized_fmu_state_size(s: fmi2FMUstate, size: *mut usize)
-        = serialized_fmu_state_size(), "fmi2SerializedFMUstateSize", None, state::SERIALIZED_FMU_STATE_SIZE;
-    /// `fmi2SerializeFMUstate`: the state in the serialized form (module doc).
-    fn serialize_fmu_state(s: fmi2FMUstate, buf: *mut fmi2Byte, size: usize)
-        = serialize_fmu_state("fmi2SerializedFMUstateSize"), "fmi2SerializeFMUstate", None, state::SERIALIZE_FMU_STATE;
-    /// `fmi2DeSerializeFMUstate`: a state from its serialized form, checked (magic, version,
-    /// this FMU's GUID, length, checksum, fitting values) before it is used.
-    fn deserialize_fmu_state(buf: *const fmi2Byte, size: usize, s: *mut fmi2FMUstate)
-        = deserialize_fmu_state(), "fmi2DeSerializeFMUstate", None, state::DESERIALIZE_FMU_STATE;
+crate::fmu_state_functions! {
+    guard: guard_of, instance: fmi2Component, status: fmi2Status, state: fmi2FMUstate, byte: fmi2Byte;
+    get: "fmi2GetFMUstate", state::GET_FMU_STATE;
+    set: "fmi2SetFMUstate", state::SET_FMU_STATE;
+    free: "fmi2FreeFMUstate", state::FREE_FMU_STATE;
+    size: "fmi2SerializedFMUstateSize", state::SERIALIZED_FMU_STATE_SIZE;
+    serialize: "fmi2SerializeFMUstate", state::SERIALIZE_FMU_STATE;
+    deserialize: "fmi2DeSerializeFMUstate", state::DESERIALIZE_FMU_STATE;
+}
+
+/// Defines a version's six FMU-state functions (`get_fmu_state` .. `deserialize_fmu_state`),
+/// each the [`FmuStates`] body of the same name run inside the version's `guard_of` with the
+/// version's function name and mask; the version's C types name the arguments. Used by this
+/// module and by `fmi3::snapshot`.
+#[macro_export]
+macro_rules! fmu_state_functions {
+    (
+        guard: $guard:ident, instance: $c:ty, status: $st:ty, state: $s:ty, byte: $byte:ty;
+        get: $get:literal, $get_mask:expr;
+        set: $set:literal, $set_mask:expr;
+        free: $free:literal, $free_mask:expr;
+        size: $size:literal, $size_mask:expr;
+        serialize: $ser:literal, $ser_mask:expr;
+        deserialize: $de:literal, $de_mask:expr;
+    ) => {
+        $crate::guarded_functions! {
+            guard: $guard, instance: $c, status: $st, model: $crate::Model;
+            #[doc = concat!("`", $get, "`: a copy of the instance (a new one, or the given one updated in place).")]
+            fn get_fmu_state(s: *mut $s) = get_fmu_state(), $get, None, $get_mask;
+            #[doc = concat!("`", $set, "`: the instance as it was when the state was taken.")]
+            fn set_fmu_state(s: $s) = set_fmu_state(), $set, None, $set_mask;
+            #[doc = concat!("`", $free, "` (a NULL state is ignored).")]
+            fn free_fmu_state(s: *mut $s) = free_fmu_state(), $free, None, $free_mask;
+            #[doc = concat!("`", $size, "`: the length of the serialized form (module doc).")]
+            fn serialized_fmu_state_size(s: $s, size: *mut usize) = serialized_fmu_state_size(), $size, None, $size_mask;
+            #[doc = concat!("`", $ser, "`: the state in the serialized form (module doc).")]
+            fn serialize_fmu_state(s: $s, buf: *mut $byte, size: usize) = serialize_fmu_state($size), $ser, None, $ser_mask;
+            #[doc = concat!("`", $de, "`: a state from its serialized form, checked (magic, version, this")]
+            #[doc = "FMU's GUID or instantiation token, length, checksum, fitting values) before it is used."]
+            fn deserialize_fmu_state(buf: *const $byte, size: usize, s: *mut $s) = deserialize_fmu_state(), $de, None, $de_mask;
+        }
+    };
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::Values;
 
     /// The payload as format version 2 writes it: one flat struct.
     #[derive(Serialize)]

@@ -9,7 +9,7 @@
 #![allow(clippy::missing_safety_doc, clippy::too_many_arguments)] // the contract is the module doc
 
 use crate::ffi::*;
-use crate::instance::{guard, guard_of, instance, retire, Instance};
+use crate::instance::{guard, guard_of, Instance};
 use crate::layout::{type_name, Layout};
 use crate::logging::{log_without_instance, Logger};
 use crate::state::{self, MachineState, Mask, State};
@@ -147,16 +147,7 @@ pub unsafe fn instantiate_other<M: Model>(
 
 /// `fmi3FreeInstance`: frees everything the instance owns (NULL is ignored).
 pub unsafe fn free_instance<M: Model>(c: fmi3Instance) {
-    let Some(inst) = instance::<M>(c) else { return };
-    if !state::FREE_INSTANCE.contains(inst.state) {
-        inst.log.error(&format!("fmi3FreeInstance: not allowed in state {}", inst.state.name()));
-        return;
-    }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        inst.log.call(|| "fmi3FreeInstance".to_string());
-        retire(inst);
-        drop(Box::from_raw(c as *mut Instance<M>));
-    }));
+    fmi2::instance::free::<M, Instance<M>>(c, "fmi3FreeInstance", state::FREE_INSTANCE)
 }
 
 /// `fmi3SetDebugLogging`: switches log categories (all with `n` = 0, else the named ones; an
@@ -412,161 +403,105 @@ pub unsafe fn get_string<M: Model>(
     })
 }
 
-/// `fmi3SetFloat64`: checked whole (value references, type, nValues, permission, finite
-/// values, declared ranges) before anything is written.
-pub unsafe fn set_float64<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3Float64,
-    n: usize,
-) -> fmi3Status {
-    set_values::<M, _>(
-        c,
-        "fmi3SetFloat64",
-        state::SET_FLOAT64,
-        vr,
-        nvr,
-        values,
-        n,
-        is_float64,
-        |_, j, v, x| {
-            if !x.is_finite() {
-                return Err(format!("values[{j}] = {x} for \"{}\" is not finite; value unchanged", v.name));
-            }
-            match v.ty {
-                Type::Real { min, max, .. } => in_range(j, v, x, min, max),
-                _ => Ok(()),
-            }
-        },
-        |vals, i, x| vals.real[i] = x,
-    )
+/// Defines the setter of one FMI 3.0 type: [`set_values`] over the variables `accepts` takes,
+/// each element checked by `check`, then written by `write`.
+macro_rules! setter {
+    ($(#[$doc:meta])* $name:ident, $fname:literal, $cty:ty, $mask:expr, $accepts:ident, $check:expr, $write:expr) => {
+        $(#[$doc])*
+        pub unsafe fn $name<M: Model>(
+            c: fmi3Instance,
+            vr: *const fmi3ValueReference,
+            nvr: usize,
+            values: *const $cty,
+            n: usize,
+        ) -> fmi3Status {
+            set_values::<M, _>(c, $fname, $mask, vr, nvr, values, n, $accepts, $check, $write)
+        }
+    };
 }
 
-/// `fmi3SetInt32`: checked whole (declared ranges included) before anything is written.
-pub unsafe fn set_int32<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3Int32,
-    n: usize,
-) -> fmi3Status {
-    set_values::<M, _>(
-        c,
-        "fmi3SetInt32",
-        state::SET,
-        vr,
-        nvr,
-        values,
-        n,
-        is_int32,
-        |_, j, v, x| match v.ty {
-            Type::Integer { min, max, .. } => in_range(j, v, x, min, max),
+setter!(
+    /// `fmi3SetFloat64`: checked whole (value references, type, nValues, permission, finite
+    /// values, declared ranges) before anything is written.
+    set_float64, "fmi3SetFloat64", fmi3Float64, state::SET_FLOAT64, is_float64,
+    |_, j, v, x| {
+        if !x.is_finite() {
+            return Err(format!("values[{j}] = {x} for \"{}\" is not finite; value unchanged", v.name));
+        }
+        match v.ty {
+            Type::Real { min, max, .. } => in_range(j, v, x, min, max),
             _ => Ok(()),
-        },
-        |vals, i, x| vals.integer[i] = x,
-    )
+        }
+    },
+    |vals, i, x| vals.real[i] = x
+);
+setter!(
+    /// `fmi3SetInt32`: checked whole (declared ranges included) before anything is written.
+    set_int32, "fmi3SetInt32", fmi3Int32, state::SET, is_int32,
+    |_, j, v, x| match v.ty {
+        Type::Integer { min, max, .. } => in_range(j, v, x, min, max),
+        _ => Ok(()),
+    },
+    |vals, i, x| vals.integer[i] = x
+);
+setter!(
+    /// `fmi3SetInt64`: Enumerations; a value must be one of the type's items.
+    set_int64, "fmi3SetInt64", fmi3Int64, state::SET, is_enumeration, enumeration_item,
+    |vals, i, x| vals.integer[i] = x as i32
+);
+setter!(
+    /// `fmi3SetBoolean`: checked whole before anything is written (any non-zero byte is true).
+    set_boolean, "fmi3SetBoolean", fmi3BooleanByte, state::SET, is_boolean, |_, _, _, _| Ok(()),
+    |vals, i, x| vals.boolean[i] = x != 0
+);
+setter!(
+    /// `fmi3SetString`: checked whole (non-NULL UTF-8 strings) before anything is written: the
+    /// texts are checked per element, then copied in the write.
+    set_string, "fmi3SetString", fmi3String, state::SET, is_string,
+    |_, j, v, p| match text(p) {
+        Some(_) => Ok(()),
+        None if p.is_null() => Err(format!("values[{j}] for \"{}\" is NULL", v.name)),
+        None => Err(format!("values[{j}] for \"{}\" is not valid UTF-8", v.name)),
+    },
+    |vals, i, p| vals.string[i] = text(p).unwrap_or_default().to_string()
+);
+
+/// The UTF-8 text of a C string, `None` for NULL or invalid UTF-8.
+///
+/// # Safety
+/// `p` NULL or a NUL-terminated string.
+unsafe fn text<'a>(p: fmi3String) -> Option<&'a str> {
+    (!p.is_null()).then(|| CStr::from_ptr(p).to_str().ok()).flatten()
 }
 
-/// `fmi3SetInt64`: Enumerations; a value must be one of the type's items.
-pub unsafe fn set_int64<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3Int64,
-    n: usize,
-) -> fmi3Status {
-    set_values::<M, _>(
-        c,
-        "fmi3SetInt64",
-        state::SET,
-        vr,
-        nvr,
-        values,
-        n,
-        is_enumeration,
-        |inst, j, v, x| {
-            // the items: a choice's (an Integer in FMI 2.0), or the declared Enumeration type's
-            let i = v.value_reference;
-            let (type_name, items): (String, Vec<(String, i32)>) =
-                match (&v.ty, inst.core.md.choices.iter().find(|c| c.value_reference == i)) {
-                    (_, Some(c)) => {
-                        (format!("{}Type", v.name), c.items.iter().map(|(n, val, _)| (n.clone(), *val)).collect())
-                    }
-                    (Type::Enumeration { declared_type, .. }, None) => (
-                        declared_type.to_string(),
-                        inst.core
-                            .md
-                            .enum_types
-                            .iter()
-                            .find(|e| e.name == *declared_type)
-                            .map(|e| e.items.iter().map(|(n, val, _)| (n.to_string(), *val)).collect())
-                            .unwrap_or_default(),
-                    ),
-                    _ => return Ok(()),
-                };
-            if items.iter().any(|(_, val)| *val as i64 == x) {
-                return Ok(());
-            }
-            let known: Vec<String> = items.iter().map(|(n, val)| format!("{val} = {n}")).collect();
-            Err(format!(
-                "values[{j}] = {x} for \"{}\" is not an item of {type_name} ({}); value unchanged",
-                v.name,
-                known.join(", ")
-            ))
-        },
-        |vals, i, x| vals.integer[i] = x as i32,
-    )
-}
-
-/// `fmi3SetBoolean`: checked whole before anything is written (any non-zero byte is true).
-pub unsafe fn set_boolean<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3BooleanByte,
-    n: usize,
-) -> fmi3Status {
-    set_values::<M, _>(
-        c,
-        "fmi3SetBoolean",
-        state::SET,
-        vr,
-        nvr,
-        values,
-        n,
-        is_boolean,
-        |_, _, _, _| Ok(()),
-        |vals, i, x| vals.boolean[i] = x != 0,
-    )
-}
-
-/// `fmi3SetString`: checked whole (non-NULL UTF-8 strings) before anything is written.
-pub unsafe fn set_string<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3String,
-    n: usize,
-) -> fmi3Status {
-    // the texts are checked in the per-element check, then copied in the write
-    let text = |p: fmi3String| -> Option<&str> { (!p.is_null()).then(|| CStr::from_ptr(p).to_str().ok()).flatten() };
-    set_values::<M, _>(
-        c,
-        "fmi3SetString",
-        state::SET,
-        vr,
-        nvr,
-        values,
-        n,
-        is_string,
-        |_, j, v, p| match text(p) {
-            Some(_) => Ok(()),
-            None if p.is_null() => Err(format!("values[{j}] for \"{}\" is NULL", v.name)),
-            None => Err(format!("values[{j}] for \"{}\" is not valid UTF-8", v.name)),
-        },
-        |vals, i, p| vals.string[i] = text(p).unwrap_or_default().to_string(),
-    )
+/// An Enumeration value to set: one of the items of the variable's type (a choice's, an
+/// Integer in FMI 2.0, or the declared Enumeration type's).
+fn enumeration_item<M: Model>(inst: &Instance<M>, j: usize, v: &Variable, x: i64) -> Result<(), String> {
+    let i = v.value_reference;
+    let (type_name, items): (String, Vec<(String, i32)>) =
+        match (&v.ty, inst.core.md.choices.iter().find(|c| c.value_reference == i)) {
+            (_, Some(c)) => (format!("{}Type", v.name), c.items.iter().map(|(n, val, _)| (n.clone(), *val)).collect()),
+            (Type::Enumeration { declared_type, .. }, None) => (
+                declared_type.to_string(),
+                inst.core
+                    .md
+                    .enum_types
+                    .iter()
+                    .find(|e| e.name == *declared_type)
+                    .map(|e| e.items.iter().map(|(n, val, _)| (n.to_string(), *val)).collect())
+                    .unwrap_or_default(),
+            ),
+            _ => return Ok(()),
+        };
+    if items.iter().any(|(_, val)| *val as i64 == x) {
+        return Ok(());
+    }
+    let known: Vec<String> = items.iter().map(|(n, val)| format!("{val} = {n}")).collect();
+    Err(format!(
+        "values[{j}] = {x} for \"{}\" is not an item of {type_name} ({}); value unchanged",
+        v.name,
+        known.join(", ")
+    ))
 }
 
 /// The accessors of types no variable of the FMU has (Float32, Int8 .. UInt64, Binary,

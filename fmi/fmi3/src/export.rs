@@ -54,56 +54,135 @@ macro_rules! export_fmi3 {
             pub unsafe extern "C" fn fmi3GetVersion() -> *const c_char {
                 __a::get_version()
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetDebugLogging(
-                instance: fmi3Instance,
-                loggingOn: fmi3Boolean,
-                nCategories: usize,
-                categories: *const fmi3String,
-            ) -> fmi3Status {
-                __a::set_debug_logging::<__M>(instance, loggingOn, nCategories, categories)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-                instanceName: fmi3String,
-                instantiationToken: fmi3String,
-                resourcePath: fmi3String,
-                visible: fmi3Boolean,
-                loggingOn: fmi3Boolean,
-                instanceEnvironment: fmi3InstanceEnvironment,
-                logMessage: Option<fmi3LogMessageCallback>,
-            ) -> fmi3Instance {
-                __me::instantiate_model_exchange::<__M>(instanceName, instantiationToken, resourcePath, visible, loggingOn, instanceEnvironment, logMessage)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
-                instanceName: fmi3String,
-                instantiationToken: fmi3String,
-                resourcePath: fmi3String,
-                visible: fmi3Boolean,
-                loggingOn: fmi3Boolean,
-                eventModeUsed: fmi3Boolean,
-                earlyReturnAllowed: fmi3Boolean,
-                requiredIntermediateVariables: VR,
-                nRequiredIntermediateVariables: usize,
-                instanceEnvironment: fmi3InstanceEnvironment,
-                logMessage: Option<fmi3LogMessageCallback>,
-                intermediateUpdate: Option<fmi3IntermediateUpdateCallback>,
-            ) -> fmi3Instance {
-                __a::instantiate_co_simulation::<__M>(
-                    instanceName,
-                    instantiationToken,
-                    resourcePath,
-                    visible,
-                    loggingOn,
-                    eventModeUsed,
-                    earlyReturnAllowed,
-                    requiredIntermediateVariables,
-                    nRequiredIntermediateVariables,
-                    instanceEnvironment,
-                    logMessage,
-                    intermediateUpdate,
-                )
+            $crate::__fmi2::c_symbols! { __M;
+                fmi3SetDebugLogging(
+                    instance: fmi3Instance,
+                    loggingOn: fmi3Boolean,
+                    nCategories: usize,
+                    categories: *const fmi3String,
+                ) -> fmi3Status => __a::set_debug_logging;
+                fmi3InstantiateModelExchange(
+                    instanceName: fmi3String,
+                    instantiationToken: fmi3String,
+                    resourcePath: fmi3String,
+                    visible: fmi3Boolean,
+                    loggingOn: fmi3Boolean,
+                    instanceEnvironment: fmi3InstanceEnvironment,
+                    logMessage: Option<fmi3LogMessageCallback>,
+                ) -> fmi3Instance => __me::instantiate_model_exchange;
+                fmi3InstantiateCoSimulation(
+                    instanceName: fmi3String,
+                    instantiationToken: fmi3String,
+                    resourcePath: fmi3String,
+                    visible: fmi3Boolean,
+                    loggingOn: fmi3Boolean,
+                    eventModeUsed: fmi3Boolean,
+                    earlyReturnAllowed: fmi3Boolean,
+                    requiredIntermediateVariables: VR,
+                    nRequiredIntermediateVariables: usize,
+                    instanceEnvironment: fmi3InstanceEnvironment,
+                    logMessage: Option<fmi3LogMessageCallback>,
+                    intermediateUpdate: Option<fmi3IntermediateUpdateCallback>,
+                ) -> fmi3Instance => __a::instantiate_co_simulation;
+                fmi3FreeInstance(instance: fmi3Instance) => __a::free_instance;
+                fmi3EnterInitializationMode(
+                    instance: fmi3Instance,
+                    toleranceDefined: fmi3Boolean,
+                    tolerance: fmi3Float64,
+                    startTime: fmi3Float64,
+                    stopTimeDefined: fmi3Boolean,
+                    stopTime: fmi3Float64,
+                ) -> fmi3Status => __a::enter_initialization_mode;
+                fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status => __a::exit_initialization_mode;
+                fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status => __me::enter_event_mode;
+                fmi3Terminate(instance: fmi3Instance) -> fmi3Status => __a::terminate;
+                fmi3Reset(instance: fmi3Instance) -> fmi3Status => __a::reset;
+                fmi3GetFMUState(
+                    instance: fmi3Instance,
+                    FMUState: *mut fmi3FMUState,
+                ) -> fmi3Status => __s::get_fmu_state;
+                fmi3SetFMUState(instance: fmi3Instance, FMUState: fmi3FMUState) -> fmi3Status => __s::set_fmu_state;
+                fmi3FreeFMUState(
+                    instance: fmi3Instance,
+                    FMUState: *mut fmi3FMUState,
+                ) -> fmi3Status => __s::free_fmu_state;
+                fmi3SerializedFMUStateSize(
+                    instance: fmi3Instance,
+                    FMUState: fmi3FMUState,
+                    size: *mut usize,
+                ) -> fmi3Status => __s::serialized_fmu_state_size;
+                fmi3SerializeFMUState(
+                    instance: fmi3Instance,
+                    FMUState: fmi3FMUState,
+                    serializedState: *mut fmi3Byte,
+                    size: usize,
+                ) -> fmi3Status => __s::serialize_fmu_state;
+                fmi3DeserializeFMUState(
+                    instance: fmi3Instance,
+                    serializedState: *const fmi3Byte,
+                    size: usize,
+                    FMUState: *mut fmi3FMUState,
+                ) -> fmi3Status => __s::deserialize_fmu_state;
+                fmi3UpdateDiscreteStates(
+                    instance: fmi3Instance,
+                    discreteStatesNeedUpdate: *mut fmi3Boolean,
+                    terminateSimulation: *mut fmi3Boolean,
+                    nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
+                    valuesOfContinuousStatesChanged: *mut fmi3Boolean,
+                    nextEventTimeDefined: *mut fmi3Boolean,
+                    nextEventTime: *mut fmi3Float64,
+                ) -> fmi3Status => __me::update_discrete_states;
+                fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status => __me::enter_continuous_time_mode;
+                fmi3CompletedIntegratorStep(
+                    instance: fmi3Instance,
+                    noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+                    enterEventMode: *mut fmi3Boolean,
+                    terminateSimulation: *mut fmi3Boolean,
+                ) -> fmi3Status => __me::completed_integrator_step;
+                fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status => __me::set_time;
+                fmi3SetContinuousStates(
+                    instance: fmi3Instance,
+                    continuousStates: *const fmi3Float64,
+                    nContinuousStates: usize,
+                ) -> fmi3Status => __me::set_continuous_states;
+                fmi3GetContinuousStateDerivatives(
+                    instance: fmi3Instance,
+                    derivatives: *mut fmi3Float64,
+                    nContinuousStates: usize,
+                ) -> fmi3Status => __me::get_continuous_state_derivatives;
+                fmi3GetEventIndicators(
+                    instance: fmi3Instance,
+                    eventIndicators: *mut fmi3Float64,
+                    nEventIndicators: usize,
+                ) -> fmi3Status => __me::get_event_indicators;
+                fmi3GetContinuousStates(
+                    instance: fmi3Instance,
+                    continuousStates: *mut fmi3Float64,
+                    nContinuousStates: usize,
+                ) -> fmi3Status => __me::get_continuous_states;
+                fmi3GetNominalsOfContinuousStates(
+                    instance: fmi3Instance,
+                    nominals: *mut fmi3Float64,
+                    nContinuousStates: usize,
+                ) -> fmi3Status => __me::get_nominals_of_continuous_states;
+                fmi3GetNumberOfEventIndicators(
+                    instance: fmi3Instance,
+                    nEventIndicators: *mut usize,
+                ) -> fmi3Status => __me::get_number_of_event_indicators;
+                fmi3GetNumberOfContinuousStates(
+                    instance: fmi3Instance,
+                    nContinuousStates: *mut usize,
+                ) -> fmi3Status => __me::get_number_of_continuous_states;
+                fmi3DoStep(
+                    instance: fmi3Instance,
+                    currentCommunicationPoint: fmi3Float64,
+                    communicationStepSize: fmi3Float64,
+                    noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+                    eventHandlingNeeded: *mut fmi3Boolean,
+                    terminateSimulation: *mut fmi3Boolean,
+                    earlyReturn: *mut fmi3Boolean,
+                    lastSuccessfulTime: *mut fmi3Float64,
+                ) -> fmi3Status => __a::do_step;
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
@@ -125,304 +204,19 @@ macro_rules! export_fmi3 {
                     logMessage,
                 )
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
-                __a::free_instance::<__M>(instance)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterInitializationMode(
-                instance: fmi3Instance,
-                toleranceDefined: fmi3Boolean,
-                tolerance: fmi3Float64,
-                startTime: fmi3Float64,
-                stopTimeDefined: fmi3Boolean,
-                stopTime: fmi3Float64,
-            ) -> fmi3Status {
-                __a::enter_initialization_mode::<__M>(
-                    instance,
-                    toleranceDefined,
-                    tolerance,
-                    startTime,
-                    stopTimeDefined,
-                    stopTime,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
-                __a::exit_initialization_mode::<__M>(instance)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
-                __me::enter_event_mode::<__M>(instance)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
-                __a::terminate::<__M>(instance)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
-                __a::reset::<__M>(instance)
-            }
-
             // getters
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFloat64(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Float64,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::get_float64::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt32(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Int32,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::get_int32::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt64(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Int64,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::get_int64::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetBoolean(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Boolean,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::get_boolean::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetString(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3String,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::get_string::<__M>(instance, vr, nvr, values, nValues)
-            }
-
             // setters
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFloat64(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Float64,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::set_float64::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt32(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Int32,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::set_int32::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt64(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Int64,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::set_int64::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetBoolean(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3BooleanByte,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::set_boolean::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetString(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3String,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::set_string::<__M>(instance, vr, nvr, values, nValues)
-            }
-
             // FMU state
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFMUState(
-                instance: fmi3Instance,
-                FMUState: *mut fmi3FMUState,
-            ) -> fmi3Status {
-                __s::get_fmu_state::<__M>(instance, FMUState)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFMUState(instance: fmi3Instance, FMUState: fmi3FMUState) -> fmi3Status {
-                __s::set_fmu_state::<__M>(instance, FMUState)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3FreeFMUState(
-                instance: fmi3Instance,
-                FMUState: *mut fmi3FMUState,
-            ) -> fmi3Status {
-                __s::free_fmu_state::<__M>(instance, FMUState)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
-                instance: fmi3Instance,
-                FMUState: fmi3FMUState,
-                size: *mut usize,
-            ) -> fmi3Status {
-                __s::serialized_fmu_state_size::<__M>(instance, FMUState, size)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SerializeFMUState(
-                instance: fmi3Instance,
-                FMUState: fmi3FMUState,
-                serializedState: *mut fmi3Byte,
-                size: usize,
-            ) -> fmi3Status {
-                __s::serialize_fmu_state::<__M>(instance, FMUState, serializedState, size)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3DeserializeFMUState(
-                instance: fmi3Instance,
-                serializedState: *const fmi3Byte,
-                size: usize,
-                FMUState: *mut fmi3FMUState,
-            ) -> fmi3Status {
-                __s::deserialize_fmu_state::<__M>(instance, serializedState, size, FMUState)
-            }
-
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
-                instance: fmi3Instance,
-                discreteStatesNeedUpdate: *mut fmi3Boolean,
-                terminateSimulation: *mut fmi3Boolean,
-                nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
-                valuesOfContinuousStatesChanged: *mut fmi3Boolean,
-                nextEventTimeDefined: *mut fmi3Boolean,
-                nextEventTime: *mut fmi3Float64,
-            ) -> fmi3Status {
-                __me::update_discrete_states::<__M>(instance, discreteStatesNeedUpdate, terminateSimulation, nominalsOfContinuousStatesChanged, valuesOfContinuousStatesChanged, nextEventTimeDefined, nextEventTime)
-            }
-
             // Model Exchange (refused by a Co-Simulation-only FMU)
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
-                __me::enter_continuous_time_mode::<__M>(instance)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
-                instance: fmi3Instance,
-                noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
-                enterEventMode: *mut fmi3Boolean,
-                terminateSimulation: *mut fmi3Boolean,
-            ) -> fmi3Status {
-                __me::completed_integrator_step::<__M>(instance, noSetFMUStatePriorToCurrentPoint, enterEventMode, terminateSimulation)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
-                __me::set_time::<__M>(instance, time)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetContinuousStates(
-                instance: fmi3Instance,
-                continuousStates: *const fmi3Float64,
-                nContinuousStates: usize,
-            ) -> fmi3Status {
-                __me::set_continuous_states::<__M>(instance, continuousStates, nContinuousStates)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
-                instance: fmi3Instance,
-                derivatives: *mut fmi3Float64,
-                nContinuousStates: usize,
-            ) -> fmi3Status {
-                __me::get_continuous_state_derivatives::<__M>(instance, derivatives, nContinuousStates)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetEventIndicators(
-                instance: fmi3Instance,
-                eventIndicators: *mut fmi3Float64,
-                nEventIndicators: usize,
-            ) -> fmi3Status {
-                __me::get_event_indicators::<__M>(instance, eventIndicators, nEventIndicators)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetContinuousStates(
-                instance: fmi3Instance,
-                continuousStates: *mut fmi3Float64,
-                nContinuousStates: usize,
-            ) -> fmi3Status {
-                __me::get_continuous_states::<__M>(instance, continuousStates, nContinuousStates)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
-                instance: fmi3Instance,
-                nominals: *mut fmi3Float64,
-                nContinuousStates: usize,
-            ) -> fmi3Status {
-                __me::get_nominals_of_continuous_states::<__M>(instance, nominals, nContinuousStates)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
-                instance: fmi3Instance,
-                nEventIndicators: *mut usize,
-            ) -> fmi3Status {
-                __me::get_number_of_event_indicators::<__M>(instance, nEventIndicators)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
-                instance: fmi3Instance,
-                nContinuousStates: *mut usize,
-            ) -> fmi3Status {
-                __me::get_number_of_continuous_states::<__M>(instance, nContinuousStates)
-            }
-
             // Co-Simulation
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3DoStep(
-                instance: fmi3Instance,
-                currentCommunicationPoint: fmi3Float64,
-                communicationStepSize: fmi3Float64,
-                noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
-                eventHandlingNeeded: *mut fmi3Boolean,
-                terminateSimulation: *mut fmi3Boolean,
-                earlyReturn: *mut fmi3Boolean,
-                lastSuccessfulTime: *mut fmi3Float64,
-            ) -> fmi3Status {
-                __a::do_step::<__M>(
-                    instance,
-                    currentCommunicationPoint,
-                    communicationStepSize,
-                    noSetFMUStatePriorToCurrentPoint,
-                    eventHandlingNeeded,
-                    terminateSimulation,
-                    earlyReturn,
-                    lastSuccessfulTime,
-                )
-            }
+            // the accessors of the types the variables have
+            $crate::export_fmi3!(@values
+                fmi3GetFloat64: fmi3Float64 => get_float64, fmi3SetFloat64: fmi3Float64 => set_float64;
+                fmi3GetInt32: fmi3Int32 => get_int32, fmi3SetInt32: fmi3Int32 => set_int32;
+                fmi3GetInt64: fmi3Int64 => get_int64, fmi3SetInt64: fmi3Int64 => set_int64;
+                fmi3GetBoolean: fmi3Boolean => get_boolean, fmi3SetBoolean: fmi3BooleanByte => set_boolean;
+                fmi3GetString: fmi3String => get_string, fmi3SetString: fmi3String => set_string;
+            );
 
             // the accessors of types no variable has: refused naming the variable's type
             $crate::export_fmi3!(@no_such_value_type
@@ -526,6 +320,30 @@ macro_rules! export_fmi3 {
                 __a::no_such_type::<__M>(instance, stringify!($name), __st::$mask, vr, nvr, $what)
             }
         )*)*
+    };
+    (@values $($get:ident: $gt:ty => $gf:ident, $set:ident: $stt:ty => $sf:ident;)*) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $get(
+                instance: fmi3Instance,
+                vr: VR,
+                nvr: usize,
+                values: *mut $gt,
+                nValues: usize,
+            ) -> fmi3Status {
+                __a::$gf::<__M>(instance, vr, nvr, values, nValues)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn $set(
+                instance: fmi3Instance,
+                vr: VR,
+                nvr: usize,
+                values: *const $stt,
+                nValues: usize,
+            ) -> fmi3Status {
+                __a::$sf::<__M>(instance, vr, nvr, values, nValues)
+            }
+        )*
     };
     (@no_such_value_type $($get:ident, $set:ident: $t:ty => $what:expr;)*) => {
         $crate::export_fmi3!(@no_such_type

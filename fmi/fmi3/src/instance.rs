@@ -92,16 +92,16 @@ impl<M: Model> Guarded<M> for Instance<M> {
     const MAGIC: u64 = INSTANCE_MAGIC;
     const AFTER_PANIC: &'static str = "Terminated, fmi3Reset or fmi3SetFMUState recovers it";
 
-    fn state(&self) -> State {
-        self.state
-    }
-
     /// To Terminated after an fmi3Error (FMI 3.0, 2.3.1; Fatal stays Fatal).
     fn fail(&mut self) {
         if self.state != State::Fatal {
             self.state = State::Terminated;
             self.failed = true;
         }
+    }
+
+    fn retire(&mut self) {
+        self.magic = 0;
     }
 
     fn not_allowed(&self, fname: &str, mask: Mask) -> String {
@@ -136,10 +136,4 @@ fmi2::version_guards!(Instance, fmi3Instance, fmi3Status, Mask);
 /// As [`instance`].
 pub(crate) unsafe fn interface_of<M: Model>(c: fmi3Instance) -> Option<Interface> {
     instance::<M>(c).map(|i| i.core.interface())
-}
-
-/// Clears the magic before an instance is dropped (a stale pointer used afterwards then fails
-/// the check while the memory is not reused).
-pub(crate) fn retire<M: Model>(inst: &mut Instance<M>) {
-    inst.magic = 0;
 }

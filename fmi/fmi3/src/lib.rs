@@ -66,3 +66,7 @@ pub mod state;
 pub mod testing;
 
 pub use export::EXPORTED_FUNCTIONS;
+
+/// The fmi2 crate, for the macros `export_fmi3!` expands.
+#[doc(hidden)]
+pub use fmi2 as __fmi2;

@@ -73,24 +73,14 @@ impl<M: Model> FmuStates<M> for Instance<M> {
     }
 }
 
-fmi2::guarded_functions! {
-    guard: guard_of, instance: fmi3Instance, status: fmi3Status, model: Model;
-    /// `fmi3GetFMUState`: a copy of the instance (a new one, or the given one updated in place).
-    fn get_fmu_state(s: *mut fmi3FMUState) = get_fmu_state(), "fmi3GetFMUState", None, state::FMU_STATE;
-    /// `fmi3SetFMUState`: the instance as it was when the state was taken.
-    fn set_fmu_state(s: fmi3FMUState) = set_fmu_state(), "fmi3SetFMUState", None, state::FMU_STATE;
-    /// `fmi3FreeFMUState` (a NULL state is ignored).
-    fn free_fmu_state(s: *mut fmi3FMUState) = free_fmu_state(), "fmi3FreeFMUState", None, state::FMU_STATE;
-    /// `fmi3SerializedFMUStateSize`: the length of the serialized form (module doc).
-    fn serialized_fmu_state_size(s: fmi3FMUState, size: *mut usize)
-        = serialized_fmu_state_size(), "fmi3SerializedFMUStateSize", None, state::FMU_STATE;
-    /// `fmi3SerializeFMUState`: the state in the serialized form (module doc).
-    fn serialize_fmu_state(s: fmi3FMUState, buf: *mut fmi3Byte, size: usize)
-        = serialize_fmu_state("fmi3SerializedFMUStateSize"), "fmi3SerializeFMUState", None, state::FMU_STATE;
-    /// `fmi3DeserializeFMUState`: a state from its serialized form, checked (magic, version,
-    /// this FMU's token, length, checksum, fitting values) before it is used.
-    fn deserialize_fmu_state(buf: *const fmi3Byte, size: usize, s: *mut fmi3FMUState)
-        = deserialize_fmu_state(), "fmi3DeserializeFMUState", None, state::FMU_STATE;
+fmi2::fmu_state_functions! {
+    guard: guard_of, instance: fmi3Instance, status: fmi3Status, state: fmi3FMUState, byte: fmi3Byte;
+    get: "fmi3GetFMUState", state::FMU_STATE;
+    set: "fmi3SetFMUState", state::FMU_STATE;
+    free: "fmi3FreeFMUState", state::FMU_STATE;
+    size: "fmi3SerializedFMUStateSize", state::FMU_STATE;
+    serialize: "fmi3SerializeFMUState", state::FMU_STATE;
+    deserialize: "fmi3DeserializeFMUState", state::FMU_STATE;
 }
 
 #[cfg(test)]
