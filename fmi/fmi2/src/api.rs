@@ -512,32 +512,32 @@ crate::guarded_functions! {
     fn get_string_status(kind: c_int, value: *mut fmi2String) = status(None), "fmi2GetStringStatus", CS, state::GET_STATUS;
 }
 
-/// `fmi2GetDirectionalDerivative`, like the other functions behind capability flags that
-/// are false: state-checked, then fmi2Error with the reason.
+/// A function behind a capability flag that is false: state-checked, then fmi2Error with the
+/// reason.
+unsafe fn unsupported<M: Model>(
+    c: fmi2Component,
+    fname: &'static str,
+    interface: Option<Interface>,
+    mask: Mask,
+    why: &str,
+) -> fmi2Status {
+    guard_of::<M>(c, fname, interface, mask, |_| Err(format!("not supported ({why})")))
+}
+
+/// `fmi2GetDirectionalDerivative`: refused (`providesDirectionalDerivative` = false).
 pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
-    guard::<M>(c, "fmi2GetDirectionalDerivative", state::GET_DIRECTIONAL_DERIVATIVE, |_| {
-        Err("not supported (providesDirectionalDerivative = false)".to_string())
-    })
+    let why = "providesDirectionalDerivative = false";
+    unsupported::<M>(c, "fmi2GetDirectionalDerivative", None, state::GET_DIRECTIONAL_DERIVATIVE, why)
 }
 
 /// `fmi2SetRealInputDerivatives`: refused (`canInterpolateInputs` = false).
 pub unsafe fn set_real_input_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
-    guard_of::<M>(
-        c,
-        "fmi2SetRealInputDerivatives",
-        Some(Interface::CoSimulation),
-        state::SET_REAL_INPUT_DERIVATIVES,
-        |_| Err("not supported (canInterpolateInputs = false)".to_string()),
-    )
+    let why = "canInterpolateInputs = false";
+    unsupported::<M>(c, "fmi2SetRealInputDerivatives", CS, state::SET_REAL_INPUT_DERIVATIVES, why)
 }
 
 /// `fmi2GetRealOutputDerivatives`: refused (`maxOutputDerivativeOrder` = 0).
 pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
-    guard_of::<M>(
-        c,
-        "fmi2GetRealOutputDerivatives",
-        Some(Interface::CoSimulation),
-        state::GET_REAL_OUTPUT_DERIVATIVES,
-        |_| Err("not supported (maxOutputDerivativeOrder = 0)".to_string()),
-    )
+    let why = "maxOutputDerivativeOrder = 0";
+    unsupported::<M>(c, "fmi2GetRealOutputDerivatives", CS, state::GET_REAL_OUTPUT_DERIVATIVES, why)
 }

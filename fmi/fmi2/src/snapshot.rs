@@ -464,46 +464,49 @@ impl<M: Model> FmuStates<M> for Instance<M> {
     }
 }
 
+// the six functions' masks are one set (FMI 2.0's table allows them in the same states)
+const _: () = assert!(
+    state::GET_FMU_STATE.bits() == state::SET_FMU_STATE.bits()
+        && state::GET_FMU_STATE.bits() == state::FREE_FMU_STATE.bits()
+        && state::GET_FMU_STATE.bits() == state::SERIALIZED_FMU_STATE_SIZE.bits()
+        && state::GET_FMU_STATE.bits() == state::SERIALIZE_FMU_STATE.bits()
+        && state::GET_FMU_STATE.bits() == state::DESERIALIZE_FMU_STATE.bits()
+);
+
 crate::fmu_state_functions! {
     guard: guard_of, instance: fmi2Component, status: fmi2Status, state: fmi2FMUstate, byte: fmi2Byte;
-    get: "fmi2GetFMUstate", state::GET_FMU_STATE;
-    set: "fmi2SetFMUstate", state::SET_FMU_STATE;
-    free: "fmi2FreeFMUstate", state::FREE_FMU_STATE;
-    size: "fmi2SerializedFMUstateSize", state::SERIALIZED_FMU_STATE_SIZE;
-    serialize: "fmi2SerializeFMUstate", state::SERIALIZE_FMU_STATE;
-    deserialize: "fmi2DeSerializeFMUstate", state::DESERIALIZE_FMU_STATE;
+    mask: state::GET_FMU_STATE;
+    names: "fmi2GetFMUstate", "fmi2SetFMUstate", "fmi2FreeFMUstate",
+        "fmi2SerializedFMUstateSize", "fmi2SerializeFMUstate", "fmi2DeSerializeFMUstate";
 }
 
 /// Defines a version's six FMU-state functions (`get_fmu_state` .. `deserialize_fmu_state`),
 /// each the [`FmuStates`] body of the same name run inside the version's `guard_of` with the
-/// version's function name and mask; the version's C types name the arguments. Used by this
+/// version's function name (`names`, in that order) and `mask` (the same for all six); the
+/// version's C types name the arguments. Used by this
 /// module and by `fmi3::snapshot`.
 #[macro_export]
 macro_rules! fmu_state_functions {
     (
         guard: $guard:ident, instance: $c:ty, status: $st:ty, state: $s:ty, byte: $byte:ty;
-        get: $get:literal, $get_mask:expr;
-        set: $set:literal, $set_mask:expr;
-        free: $free:literal, $free_mask:expr;
-        size: $size:literal, $size_mask:expr;
-        serialize: $ser:literal, $ser_mask:expr;
-        deserialize: $de:literal, $de_mask:expr;
+        mask: $mask:expr;
+        names: $get:literal, $set:literal, $free:literal, $size:literal, $ser:literal, $de:literal;
     ) => {
         $crate::guarded_functions! {
             guard: $guard, instance: $c, status: $st, model: $crate::Model;
             #[doc = concat!("`", $get, "`: a copy of the instance (a new one, or the given one updated in place).")]
-            fn get_fmu_state(s: *mut $s) = get_fmu_state(), $get, None, $get_mask;
+            fn get_fmu_state(s: *mut $s) = get_fmu_state(), $get, None, $mask;
             #[doc = concat!("`", $set, "`: the instance as it was when the state was taken.")]
-            fn set_fmu_state(s: $s) = set_fmu_state(), $set, None, $set_mask;
+            fn set_fmu_state(s: $s) = set_fmu_state(), $set, None, $mask;
             #[doc = concat!("`", $free, "` (a NULL state is ignored).")]
-            fn free_fmu_state(s: *mut $s) = free_fmu_state(), $free, None, $free_mask;
+            fn free_fmu_state(s: *mut $s) = free_fmu_state(), $free, None, $mask;
             #[doc = concat!("`", $size, "`: the length of the serialized form (module doc).")]
-            fn serialized_fmu_state_size(s: $s, size: *mut usize) = serialized_fmu_state_size(), $size, None, $size_mask;
+            fn serialized_fmu_state_size(s: $s, size: *mut usize) = serialized_fmu_state_size(), $size, None, $mask;
             #[doc = concat!("`", $ser, "`: the state in the serialized form (module doc).")]
-            fn serialize_fmu_state(s: $s, buf: *mut $byte, size: usize) = serialize_fmu_state($size), $ser, None, $ser_mask;
+            fn serialize_fmu_state(s: $s, buf: *mut $byte, size: usize) = serialize_fmu_state($size), $ser, None, $mask;
             #[doc = concat!("`", $de, "`: a state from its serialized form, checked (magic, version, this")]
             #[doc = "FMU's GUID or instantiation token, length, checksum, fitting values) before it is used."]
-            fn deserialize_fmu_state(buf: *const $byte, size: usize, s: *mut $s) = deserialize_fmu_state(), $de, None, $de_mask;
+            fn deserialize_fmu_state(buf: *const $byte, size: usize, s: *mut $s) = deserialize_fmu_state(), $de, None, $mask;
         }
     };
 }

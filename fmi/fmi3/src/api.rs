@@ -249,6 +249,24 @@ fn check_count(n_values: usize, nvr: usize, total: usize) -> Result<(), String> 
     Ok(())
 }
 
+/// The indices in `Values` of the elements the `nvr` value references at `vr` cover, checked
+/// to be of the accessor's type and to number `nValues`.
+///
+/// # Safety
+/// `vr` NULL or `nvr` readable value references.
+unsafe fn elements<M: Model>(
+    inst: &Instance<M>,
+    fname: &str,
+    (vr, nvr): (*const fmi3ValueReference, usize),
+    n_values: usize,
+    accepts: fn(&Fmi3Type) -> bool,
+) -> Result<Vec<usize>, String> {
+    let vrs = slice(vr, nvr, "valueReferences")?;
+    let (ranges, total) = resolve(inst, vrs, accepts, fname)?;
+    check_count(n_values, nvr, total)?;
+    Ok(ranges.into_iter().flatten().collect())
+}
+
 /// A getter: resolve, check nValues, refresh in initialization mode, copy element by element.
 unsafe fn get_values<M: Model, T>(
     c: fmi3Instance,
@@ -262,13 +280,10 @@ unsafe fn get_values<M: Model, T>(
 ) -> fmi3Status {
     guard::<M>(c, fname, state::GET, |inst| {
         inst.log.call(|| format!("{fname}(nValueReferences={nvr}, nValues={n_values})"));
-        let vrs = slice(vr, nvr, "valueReferences")?;
-        let (ranges, total) = resolve(inst, vrs, accepts, fname)?;
-        check_count(n_values, nvr, total)?;
+        let idx = elements(inst, fname, (vr, nvr), n_values, accepts)?;
         let out = slice_mut(values, n_values, "values")
             .map_err(|_| format!("argument values is NULL but nValues = {n_values}"))?;
         inst.refresh()?;
-        let idx: Vec<usize> = ranges.into_iter().flatten().collect();
         read(inst, &idx, out);
         Ok(fmi3Status::fmi3OK)
     })
@@ -290,12 +305,9 @@ unsafe fn set_values<M: Model, T: Copy>(
 ) -> fmi3Status {
     guard::<M>(c, fname, mask, |inst| {
         inst.log.call(|| format!("{fname}(nValueReferences={nvr}, nValues={n_values})"));
-        let vrs = slice(vr, nvr, "valueReferences")?;
-        let (ranges, total) = resolve(inst, vrs, accepts, fname)?;
-        check_count(n_values, nvr, total)?;
+        let idx = elements(inst, fname, (vr, nvr), n_values, accepts)?;
         let vals = slice(values, n_values, "values")
             .map_err(|_| format!("argument values is NULL but nValues = {n_values}"))?;
-        let idx: Vec<usize> = ranges.into_iter().flatten().collect();
         let (s2, name) = (inst.state.fmi2_equivalent(), inst.state.name());
         for (j, (i, x)) in idx.iter().zip(vals).enumerate() {
             let v = &inst.core.md.variables[*i];

@@ -75,12 +75,9 @@ impl<M: Model> FmuStates<M> for Instance<M> {
 
 fmi2::fmu_state_functions! {
     guard: guard_of, instance: fmi3Instance, status: fmi3Status, state: fmi3FMUState, byte: fmi3Byte;
-    get: "fmi3GetFMUState", state::FMU_STATE;
-    set: "fmi3SetFMUState", state::FMU_STATE;
-    free: "fmi3FreeFMUState", state::FMU_STATE;
-    size: "fmi3SerializedFMUStateSize", state::FMU_STATE;
-    serialize: "fmi3SerializeFMUState", state::FMU_STATE;
-    deserialize: "fmi3DeserializeFMUState", state::FMU_STATE;
+    mask: state::FMU_STATE;
+    names: "fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState",
+        "fmi3SerializedFMUStateSize", "fmi3SerializeFMUState", "fmi3DeserializeFMUState";
 }
 
 #[cfg(test)]
