@@ -45,31 +45,13 @@ macro_rules! export_fmi2 {
                     terminateSimulation: *mut fmi2Boolean,
                 ) -> fmi2Status => __me::completed_integrator_step;
                 fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status => __me::set_time;
-                fmi2SetContinuousStates(
-                    c: fmi2Component,
-                    x: *const fmi2Real,
-                    nx: usize,
-                ) -> fmi2Status => __me::set_continuous_states;
-                fmi2GetDerivatives(
-                    c: fmi2Component,
-                    derivatives: *mut fmi2Real,
-                    nx: usize,
-                ) -> fmi2Status => __me::get_derivatives;
-                fmi2GetEventIndicators(
-                    c: fmi2Component,
-                    eventIndicators: *mut fmi2Real,
-                    ni: usize,
-                ) -> fmi2Status => __me::get_event_indicators;
-                fmi2GetContinuousStates(
-                    c: fmi2Component,
-                    x: *mut fmi2Real,
-                    nx: usize,
-                ) -> fmi2Status => __me::get_continuous_states;
-                fmi2GetNominalsOfContinuousStates(
-                    c: fmi2Component,
-                    x_nominal: *mut fmi2Real,
-                    nx: usize,
-                ) -> fmi2Status => __me::get_nominals_of_continuous_states;
+            }
+            $crate::c_symbols! { __M; arrays(fmi2Real, fmi2Component) -> fmi2Status;
+                fmi2SetContinuousStates(const) => __me::set_continuous_states;
+                fmi2GetDerivatives(mut) => __me::get_derivatives;
+                fmi2GetEventIndicators(mut) => __me::get_event_indicators;
+                fmi2GetContinuousStates(mut) => __me::get_continuous_states;
+                fmi2GetNominalsOfContinuousStates(mut) => __me::get_nominals_of_continuous_states;
             }
         }
         pub use __fmi2_model_exchange_exports::*;
@@ -244,8 +226,20 @@ macro_rules! export_fmi2 {
 /// for the model `$m` with the same arguments: `fmiXName(arg: Type, ..) -> Ret => path::function;`
 /// defines the symbol `fmiXName` calling `path::function::<$m>(arg, ..)`. The symbol tables of
 /// [`export_fmi2!`] and `fmi3::export_fmi3!` are written with it.
+///
+/// `arrays($real, $instance) -> $status;` then `fmiXName(mut) => path::function;` rows: the
+/// functions of the signature `(instance, values: *mut $real, n: usize)` (`*const` for `const`),
+/// the Model Exchange functions that pass an array of `n` reals.
 #[macro_export]
 macro_rules! c_symbols {
+    ($m:ty; arrays($real:ty, $c:ty) -> $st:ty; $($name:ident($q:tt) => $($f:ident)::+;)*) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $name(instance: $c, values: *$q $real, n: usize) -> $st {
+                $($f)::+::<$m>(instance, values, n)
+            }
+        )*
+    };
     ($m:ty; $($name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? => $($f:ident)::+;)*) => {
         $(
             #[no_mangle]

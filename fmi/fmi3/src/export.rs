@@ -140,31 +140,6 @@ macro_rules! export_fmi3 {
                     terminateSimulation: *mut fmi3Boolean,
                 ) -> fmi3Status => __me::completed_integrator_step;
                 fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status => __me::set_time;
-                fmi3SetContinuousStates(
-                    instance: fmi3Instance,
-                    continuousStates: *const fmi3Float64,
-                    nContinuousStates: usize,
-                ) -> fmi3Status => __me::set_continuous_states;
-                fmi3GetContinuousStateDerivatives(
-                    instance: fmi3Instance,
-                    derivatives: *mut fmi3Float64,
-                    nContinuousStates: usize,
-                ) -> fmi3Status => __me::get_continuous_state_derivatives;
-                fmi3GetEventIndicators(
-                    instance: fmi3Instance,
-                    eventIndicators: *mut fmi3Float64,
-                    nEventIndicators: usize,
-                ) -> fmi3Status => __me::get_event_indicators;
-                fmi3GetContinuousStates(
-                    instance: fmi3Instance,
-                    continuousStates: *mut fmi3Float64,
-                    nContinuousStates: usize,
-                ) -> fmi3Status => __me::get_continuous_states;
-                fmi3GetNominalsOfContinuousStates(
-                    instance: fmi3Instance,
-                    nominals: *mut fmi3Float64,
-                    nContinuousStates: usize,
-                ) -> fmi3Status => __me::get_nominals_of_continuous_states;
                 fmi3GetNumberOfEventIndicators(
                     instance: fmi3Instance,
                     nEventIndicators: *mut usize,
@@ -209,6 +184,14 @@ macro_rules! export_fmi3 {
             // FMU state
             // Model Exchange (refused by a Co-Simulation-only FMU)
             // Co-Simulation
+            $crate::__fmi2::c_symbols! { __M; arrays(fmi3Float64, fmi3Instance) -> fmi3Status;
+                fmi3SetContinuousStates(const) => __me::set_continuous_states;
+                fmi3GetContinuousStateDerivatives(mut) => __me::get_continuous_state_derivatives;
+                fmi3GetEventIndicators(mut) => __me::get_event_indicators;
+                fmi3GetContinuousStates(mut) => __me::get_continuous_states;
+                fmi3GetNominalsOfContinuousStates(mut) => __me::get_nominals_of_continuous_states;
+            }
+
             // the accessors of the types the variables have
             $crate::export_fmi3!(@values
                 fmi3GetFloat64: fmi3Float64 => get_float64, fmi3SetFloat64: fmi3Float64 => set_float64;
