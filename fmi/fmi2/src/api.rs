@@ -11,7 +11,8 @@
 
 use crate::access::{lookup, may_set};
 use crate::ffi::*;
-use crate::instance::{c_strings, fnv1a, guard, guard_of, panic_message, slice, slice_mut, Core, Instance, Interface};
+use crate::guard::{guard, guard_of};
+use crate::instance::{c_strings, fnv1a, panic_message, slice, slice_mut, Core, Instance, Interface};
 use crate::layer::LayerInstance;
 use crate::logging::{cstring, log_without_instance, Emit, Logger};
 use crate::model::{Model, Severity, StepOutcome, Values};
@@ -130,7 +131,7 @@ fn guid_of(md: &'static model_description::ModelDescription) -> &'static str {
 
 /// fmi2FreeInstance: frees everything the instance owns.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
-    crate::instance::free::<M, Instance<M>>(c, "fmi2FreeInstance", state::FREE_INSTANCE)
+    crate::guard::free::<M, Instance<M>>(c, "fmi2FreeInstance", state::FREE_INSTANCE)
 }
 
 /// `fmi2SetDebugLogging`: switches log categories (all with `n` = 0, else the named ones;

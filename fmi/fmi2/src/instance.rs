@@ -1,18 +1,15 @@
-//! One FMU instance (everything per instance, no globals) and the guard every
-//! entry point runs through: null/foreign component check, state mask, panic
-//! containment, error -> state Error.
+//! One FMU instance (everything per instance, no globals): the version-independent [`Core`],
+//! the FMI 2.0 [`Instance`] around it, and the argument readers. The guard every entry point
+//! runs through is [`crate::guard`]'s.
 
 use crate::access;
-use crate::ffi::{fmi2Component, fmi2Status};
-use crate::layer::{LayerInstance, Status};
-use crate::logging::{Emit, Logger};
+use crate::logging::Logger;
 use crate::model::{Log, Model, StepOutcome, Values};
-use crate::state::{MachineState, Mask, State};
+use crate::state::{Mask, State};
 use model_description::{BaseType, Causality, ModelDescription};
 use std::any::Any;
 use std::ffi::{CStr, CString};
 use std::os::raw::c_char;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// A communication point is "the last one" if it differs from it by at most
 /// this times (1 + |t|): far above rounding of t + h, far below any real step.
@@ -292,7 +289,7 @@ impl<M: Model> Default for Core<M> {
 /// What an `fmi2Component` points to.
 #[repr(C)]
 pub struct Instance<M: Model> {
-    magic: u64,
+    pub(crate) magic: u64,
     /// Hash of the description's GUID, for the FMU-state header.
     pub(crate) guid_hash: u64,
     pub(crate) log: Logger,
@@ -340,173 +337,6 @@ pub unsafe fn by_magic<'a, T>(p: *mut std::os::raw::c_void, magic: u64) -> Optio
         return None;
     }
     (*(p as *const u64) == magic).then(|| &mut *(p as *mut T))
-}
-
-/// An instance of either version as the entry guard ([`guarded`]) sees it: its magic, its
-/// state, what a failed call does to it and the version's messages.
-pub trait Guarded<M: Model>: LayerInstance<M> + Sized {
-    /// The first word of a live instance (the struct is `#[repr(C)]` with it first).
-    const MAGIC: u64;
-    /// The end of the log line of a panic: "the instance is now in state ...".
-    const AFTER_PANIC: &'static str;
-    /// The current state.
-    fn state(&mut self) -> Self::State {
-        *self.parts().2
-    }
-    /// Moves to the version's state after an error (Fatal stays Fatal).
-    fn fail(&mut self);
-    /// The log line of `fname` called in a state outside `mask`.
-    fn not_allowed(&self, fname: &str, mask: Mask<Self::State>) -> String;
-    /// Clears the magic before the instance is dropped (a stale pointer used afterwards then
-    /// fails the check while the memory is not reused).
-    fn retire(&mut self);
-}
-
-/// FreeInstance of either version: frees everything the instance behind `c` owns; NULL or a
-/// foreign pointer is ignored, a state outside `mask` refused with a log line.
-///
-/// # Safety
-/// As [`guarded`]; `c` is dangling afterwards.
-pub unsafe fn free<M: Model, I: Guarded<M>>(c: *mut std::os::raw::c_void, fname: &str, mask: Mask<I::State>) {
-    let Some(inst) = by_magic::<I>(c, I::MAGIC) else { return };
-    let state = inst.state();
-    if !mask.contains(state) {
-        inst.log().error(&format!("{fname}: not allowed in state {}", state.name()));
-        return;
-    }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        inst.log().call(|| fname.to_string());
-        inst.retire();
-        drop(Box::from_raw(c as *mut I));
-    }));
-}
-
-/// Runs `body` for the function `fname` on the instance behind `c`, for both versions.
-///
-/// NULL or foreign `c` -> the Error status without a log (there is nobody to log to); a
-/// function of the other interface (`interface` given and not the instance's) or a state
-/// outside `mask` -> logged, [`Guarded::fail`], Error; `Err(msg)` from `body` -> log
-/// "fname: msg", fail, Error; a panic in `body` -> logged, fail, Error (a panic stays inside
-/// its instance, which Reset or SetFMUState recovers, so it is an instance error, not Fatal).
-///
-/// # Safety
-/// `c` must be NULL or a pointer to a live instance of some layer (its first word a magic),
-/// one of type `I` if that word is [`Guarded::MAGIC`].
-pub unsafe fn guarded<M: Model, I: Guarded<M>>(
-    c: *mut std::os::raw::c_void,
-    fname: &'static str,
-    interface: Option<Interface>,
-    mask: Mask<I::State>,
-    body: impl FnOnce(&mut I) -> Result<I::Status, String>,
-) -> I::Status {
-    let Some(inst) = by_magic::<I>(c, I::MAGIC) else {
-        return Status::ERROR;
-    };
-    let own = inst.core().interface();
-    let refusal = match interface.filter(|i| *i != own) {
-        Some(i) => Some(format!(
-            "{fname}: a {} function, but this instance was instantiated for {}; illegal call sequence",
-            i.name(),
-            own.name()
-        )),
-        None => (!mask.contains(inst.state())).then(|| inst.not_allowed(fname, mask)),
-    };
-    if let Some(msg) = refusal {
-        inst.log().error(&msg);
-        inst.fail();
-        return Status::ERROR;
-    }
-    let result = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));
-    // re-borrow: the closure's borrow ended with the unwind
-    let inst = &mut *(c as *mut I);
-    let msg = match result {
-        Ok(Ok(status)) => return status,
-        Ok(Err(msg)) => format!("{fname}: {msg}"),
-        Err(payload) => format!(
-            "{fname}: internal error (panic: {}); the instance is now in state {}",
-            panic_message(&*payload),
-            I::AFTER_PANIC
-        ),
-    };
-    let _ = catch_unwind(AssertUnwindSafe(|| inst.log().error(&msg)));
-    inst.fail();
-    Status::ERROR
-}
-
-impl<M: Model> Guarded<M> for Instance<M> {
-    const MAGIC: u64 = INSTANCE_MAGIC;
-    const AFTER_PANIC: &'static str = "Error, fmi2Reset or fmi2SetFMUstate recovers it";
-
-    fn fail(&mut self) {
-        if self.state != State::Fatal {
-            self.state = State::Error;
-        }
-    }
-
-    fn retire(&mut self) {
-        self.magic = 0;
-    }
-
-    /// The states allowed of this instance's interface only; in StepFailed also whether
-    /// fmi2Terminated is set.
-    fn not_allowed(&self, fname: &str, mask: Mask) -> String {
-        let states = states_of(self.core.interface());
-        let mut msg = format!(
-            "{fname}: not allowed in state {} (allowed in: {}); illegal call sequence",
-            self.state.name(),
-            mask.intersect(states).names()
-        );
-        if self.state == State::StepFailed {
-            // what a master that went on after the discard needs to know
-            msg.push_str(if self.terminated {
-                "; the last fmi2DoStep was discarded with fmi2Terminated = true: the simulation cannot \
-                 continue (its logStatusDiscard message says why)"
-            } else {
-                "; the last fmi2DoStep was discarded (fmi2Terminated = false: restore an FMU state or \
-                 reset, and retry, e.g. with a shorter step)"
-            });
-        }
-        msg
-    }
-}
-
-crate::version_guards!(Instance, fmi2Component, fmi2Status, Mask);
-
-/// Defines a version's `guard` (for a function of both interfaces) and `guard_of` (of the
-/// interface given, if any): [`guarded`] for the version's instance type `$inst`, its C handle,
-/// status and mask. Used by this module and by `fmi3::instance`.
-#[macro_export]
-macro_rules! version_guards {
-    ($inst:ident, $c:ty, $st:ty, $mask:ty) => {
-        /// `fmi2::instance::guarded` for a function of both interfaces.
-        ///
-        /// # Safety
-        /// `c` NULL, or a pointer this layer instantiated for `M` and has not freed.
-        pub(crate) unsafe fn guard<M: $crate::Model>(
-            c: $c,
-            fname: &'static str,
-            mask: $mask,
-            body: impl FnOnce(&mut $inst<M>) -> Result<$st, String>,
-        ) -> $st {
-            $crate::instance::guarded(c, fname, None, mask, body)
-        }
-
-        /// As [`guard`], for a function of one interface only (`Some(interface)`): called on an
-        /// instance of the other interface it is refused (logged, the instance failed) whatever
-        /// its state.
-        ///
-        /// # Safety
-        /// `c` NULL, or a pointer this layer instantiated for `M` and has not freed.
-        pub(crate) unsafe fn guard_of<M: $crate::Model>(
-            c: $c,
-            fname: &'static str,
-            interface: Option<$crate::instance::Interface>,
-            mask: $mask,
-            body: impl FnOnce(&mut $inst<M>) -> Result<$st, String>,
-        ) -> $st {
-            $crate::instance::guarded(c, fname, interface, mask, body)
-        }
-    };
 }
 
 /// A slice from a C array; NULL is refused unless `n == 0`.

@@ -5,7 +5,7 @@
 //! [`export_fmi2!`] once in its shared library; the layer supplies every `fmi2*` function:
 //! the state machine of the standard ([`state`]), argument checks and set permissions
 //! ([`access`]), logging through the importer's callback ([`logging`]), FMU state
-//! get/set/serialize ([`snapshot`]) and panic containment ([`instance`]). All state lives in
+//! get/set/serialize ([`snapshot`]) and panic containment ([`guard`]). All state lives in
 //! the instance (no globals: many instances, in many threads). The layer knows no particular
 //! model. A discrete controller implements [`SampledModel`] instead (take a sample at an
 //! instant, write the outputs to hold) and exports [`Sampled`]`<its type>`: the adapter owns
@@ -160,6 +160,7 @@ pub mod api;
 pub mod continuous;
 mod export;
 pub mod ffi;
+pub mod guard;
 pub mod instance;
 pub mod layer;
 pub mod logging;

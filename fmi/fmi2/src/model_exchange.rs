@@ -9,7 +9,8 @@
 
 use crate::continuous::ContinuousModel;
 use crate::ffi::*;
-use crate::instance::{guard_of, Core, Instance, Interface};
+use crate::guard::guard_of;
+use crate::instance::{Core, Instance, Interface};
 use crate::layer::{ArgNames, LayerInstance, ModelExchange, Status};
 use crate::logging::Emit;
 use crate::model::{Log, Model};

@@ -15,7 +15,8 @@
 
 use crate::access::values_fit;
 use crate::ffi::*;
-use crate::instance::{fnv1a, guard_of, slice, Instance, Interface};
+use crate::guard::guard_of;
+use crate::instance::{fnv1a, slice, Instance, Interface};
 use crate::layer::{LayerInstance, Status};
 use crate::logging::Emit;
 use crate::model::Model;

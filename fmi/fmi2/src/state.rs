@@ -52,6 +52,7 @@ macro_rules! machine_states {
             const EVENT: $name = $name::EventMode;
             const CONTINUOUS_TIME: $name = $name::ContinuousTimeMode;
             const STEP: $name = $name::$step;
+            const FATAL: $name = $name::Fatal;
         }
 
         /// The set of `states`.
@@ -124,6 +125,8 @@ pub trait ModeState: MachineState + PartialEq {
     const CONTINUOUS_TIME: Self;
     /// Co-Simulation: ready for the next step (after initialization).
     const STEP: Self;
+    /// After a Fatal status: only FreeInstance.
+    const FATAL: Self;
 }
 
 /// A set of states of the state machine `S` (bit mask): where a function may be called.

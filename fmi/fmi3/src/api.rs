@@ -147,7 +147,7 @@ pub unsafe fn instantiate_other<M: Model>(
 
 /// `fmi3FreeInstance`: frees everything the instance owns (NULL is ignored).
 pub unsafe fn free_instance<M: Model>(c: fmi3Instance) {
-    fmi2::instance::free::<M, Instance<M>>(c, "fmi3FreeInstance", state::FREE_INSTANCE)
+    fmi2::guard::free::<M, Instance<M>>(c, "fmi3FreeInstance", state::FREE_INSTANCE)
 }
 
 /// `fmi3SetDebugLogging`: switches log categories (all with `n` = 0, else the named ones; an

@@ -5,7 +5,8 @@ use crate::ffi::{fmi3Instance, fmi3Status};
 use crate::layout::Layout;
 use crate::logging::Logger;
 use crate::state::{MachineState, Mask, State};
-use fmi2::instance::{by_magic, Core, Guarded, Interface};
+use fmi2::guard::Guarded;
+use fmi2::instance::{by_magic, Core, Interface};
 use fmi2::layer::{ArgNames, LayerInstance, Status};
 use fmi2::logging::Emit;
 use fmi2::{Log, Model};
@@ -92,12 +93,12 @@ impl<M: Model> Guarded<M> for Instance<M> {
     const MAGIC: u64 = INSTANCE_MAGIC;
     const AFTER_PANIC: &'static str = "Terminated, fmi3Reset or fmi3SetFMUState recovers it";
 
-    /// To Terminated after an fmi3Error (FMI 3.0, 2.3.1; Fatal stays Fatal).
-    fn fail(&mut self) {
-        if self.state != State::Fatal {
-            self.state = State::Terminated;
-            self.failed = true;
-        }
+    /// To Terminated after an fmi3Error (FMI 3.0, 2.3.1).
+    const ERROR_STATE: State = State::Terminated;
+
+    /// Terminated was entered by an error.
+    fn on_fail(&mut self) {
+        self.failed = true;
     }
 
     fn retire(&mut self) {
