@@ -11,13 +11,12 @@
 
 use crate::access::{lookup, may_set};
 use crate::ffi::*;
-use crate::instance::{
-    c_strings, fnv1a, guard, guard_of, instance, panic_message, retire, slice, slice_mut, Core, Instance, Interface,
-};
+use crate::guard::{guard, guard_of};
+use crate::instance::{c_strings, fnv1a, panic_message, slice, slice_mut, Core, Instance, Interface};
 use crate::layer::LayerInstance;
 use crate::logging::{cstring, log_without_instance, Emit, Logger};
-use crate::model::{Model, Severity, StepOutcome};
-use crate::state::{self, MachineState, State};
+use crate::model::{Model, Severity, StepOutcome, Values};
+use crate::state::{self, Mask, State};
 use model_description::{BaseType, Type, Variable};
 use std::ffi::CStr;
 use std::os::raw::{c_char, c_int};
@@ -51,9 +50,10 @@ pub unsafe fn instantiate<M: Model>(
 }
 
 /// fmi2Instantiate for either interface: `model_exchange` makes the core of a Model Exchange
-/// instance (`None`: the FMU is Co-Simulation only and refuses fmi2ModelExchange).
+/// instance (`None`: the FMU is Co-Simulation only and refuses fmi2ModelExchange;
+/// `export_fmi2!(M, model_exchange)` passes `Some(Core::new_continuous)`).
 #[allow(clippy::too_many_arguments)]
-pub(crate) unsafe fn instantiate_as<M: Model>(
+pub unsafe fn instantiate_as<M: Model>(
     instance_name: fmi2String,
     fmu_type: c_int,
     fmu_guid: fmi2String,
@@ -131,16 +131,7 @@ fn guid_of(md: &'static model_description::ModelDescription) -> &'static str {
 
 /// fmi2FreeInstance: frees everything the instance owns.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
-    let Some(inst) = instance::<M>(c) else { return };
-    if !state::FREE_INSTANCE.contains(inst.state) {
-        inst.log.error(&format!("fmi2FreeInstance: not allowed in state {}", inst.state.name()));
-        return;
-    }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        inst.log.call(|| "fmi2FreeInstance".to_string());
-        retire(inst);
-        drop(Box::from_raw(c as *mut Instance<M>));
-    }));
+    crate::guard::free::<M, Instance<M>>(c, "fmi2FreeInstance", state::FREE_INSTANCE)
 }
 
 /// `fmi2SetDebugLogging`: switches log categories (all with `n` = 0, else the named ones;
@@ -194,20 +185,6 @@ pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Statu
     })
 }
 
-/// `fmi2ExitInitializationMode`: [`Model::exit_initialization`] at the start time; then a
-/// Co-Simulation instance steps (StepComplete), a Model Exchange one is in EventMode.
-pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    guard::<M>(c, "fmi2ExitInitializationMode", state::EXIT_INITIALIZATION_MODE, |inst| {
-        inst.log.call(|| "fmi2ExitInitializationMode".to_string());
-        inst.core.exit_initialization(&mut inst.log)?;
-        inst.state = match inst.core.interface() {
-            Interface::CoSimulation => State::StepComplete,
-            Interface::ModelExchange => State::EventMode,
-        };
-        Ok(fmi2Status::fmi2OK)
-    })
-}
-
 /// `fmi2Terminate`.
 pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
     guard::<M>(c, "fmi2Terminate", state::TERMINATE, |inst| {
@@ -217,13 +194,14 @@ pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
     })
 }
 
-/// `fmi2Reset`: back to Instantiated with the start values and a new [`Model::new`].
-pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
-    guard::<M>(c, "fmi2Reset", state::RESET, |inst| {
-        inst.log.call(|| "fmi2Reset".to_string());
-        inst.reset();
-        Ok(fmi2Status::fmi2OK)
-    })
+crate::guarded_functions! {
+    guard: guard_of, instance: fmi2Component, status: fmi2Status, model: Model;
+    /// `fmi2ExitInitializationMode`: [`Model::exit_initialization`] at the start time; then a
+    /// Co-Simulation instance steps (StepComplete), a Model Exchange one is in EventMode.
+    fn exit_initialization_mode()
+        = exit_initialization_mode(), "fmi2ExitInitializationMode", None, state::EXIT_INITIALIZATION_MODE;
+    /// `fmi2Reset`: back to Instantiated with the start values and a new [`Model::new`].
+    fn reset() = reset_instance(), "fmi2Reset", None, state::RESET;
 }
 
 /// Checks every value reference of a get for existence and base type.
@@ -318,110 +296,98 @@ pub unsafe fn get_string<M: Model>(
     })
 }
 
-/// `fmi2SetReal`: checked whole (value references, base type, permission, finite values)
-/// before anything is written.
-pub unsafe fn set_real<M: Model>(
+/// A setter: checked whole (value references, base type, permission in the state, then each
+/// value by `check`, which gives what is written) before anything is written.
+#[allow(clippy::too_many_arguments)]
+unsafe fn set_values<M: Model, T: Copy, V>(
     c: fmi2Component,
+    fname: &'static str,
+    mask: Mask,
     vr: *const fmi2ValueReference,
     nvr: usize,
-    value: *const fmi2Real,
+    value: *const T,
+    ty: BaseType,
+    check: impl Fn(usize, fmi2ValueReference, &Variable, T) -> Result<V, String>,
+    write: impl Fn(&mut Values, usize, V),
 ) -> fmi2Status {
-    guard::<M>(c, "fmi2SetReal", state::SET_REAL, |inst| {
-        inst.log.call(|| format!("fmi2SetReal(nvr={nvr})"));
+    guard::<M>(c, fname, mask, |inst| {
+        inst.log.call(|| format!("{fname}(nvr={nvr})"));
         let vrs = slice(vr, nvr, "vr")?;
         let vals = slice(value, nvr, "value")?;
-        check_set(inst, vrs, BaseType::Real)?;
+        check_set(inst, vrs, ty)?;
+        let mut checked = Vec::with_capacity(nvr);
         for (k, (r, x)) in vrs.iter().zip(vals).enumerate() {
-            let v = &inst.core.md.variables[*r as usize];
-            if !x.is_finite() {
-                return Err(format!("value[{k}] = {x} for \"{}\" (vr {r}) is not finite; value unchanged", v.name));
-            }
-            if let Type::Real { min, max, .. } = v.ty {
-                in_range(k, v, *x, min, max)?;
-            }
+            checked.push(check(k, *r, &inst.core.md.variables[*r as usize], *x)?);
         }
-        for (r, x) in vrs.iter().zip(vals) {
-            inst.core.values.real[*r as usize] = *x;
+        for (r, x) in vrs.iter().zip(checked) {
+            write(&mut inst.core.values, *r as usize, x);
         }
         inst.core.dirty = true;
         Ok(fmi2Status::fmi2OK)
     })
 }
 
-/// `fmi2SetInteger`: checked whole before anything is written (also Enumerations).
-pub unsafe fn set_integer<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Integer,
-) -> fmi2Status {
-    guard::<M>(c, "fmi2SetInteger", state::SET, |inst| {
-        inst.log.call(|| format!("fmi2SetInteger(nvr={nvr})"));
-        let vrs = slice(vr, nvr, "vr")?;
-        let vals = slice(value, nvr, "value")?;
-        check_set(inst, vrs, BaseType::Integer)?;
-        for (k, (r, x)) in vrs.iter().zip(vals).enumerate() {
-            let v = &inst.core.md.variables[*r as usize];
-            if let Type::Integer { min, max, .. } = v.ty {
-                in_range(k, v, *x, min, max)?;
-            }
+/// Defines the setter of one base type: [`set_values`] with the check of each value (which
+/// gives the value written to `Values::$field`).
+macro_rules! setter {
+    ($(#[$doc:meta])* $name:ident, $fname:literal, $cty:ty, $mask:expr, $base:ident, $field:ident, $check:expr) => {
+        $(#[$doc])*
+        pub unsafe fn $name<M: Model>(
+            c: fmi2Component,
+            vr: *const fmi2ValueReference,
+            nvr: usize,
+            value: *const $cty,
+        ) -> fmi2Status {
+            set_values::<M, _, _>(c, $fname, $mask, vr, nvr, value, BaseType::$base, $check, |vals, i, x| {
+                vals.$field[i] = x
+            })
         }
-        for (r, x) in vrs.iter().zip(vals) {
-            inst.core.values.integer[*r as usize] = *x;
-        }
-        inst.core.dirty = true;
-        Ok(fmi2Status::fmi2OK)
-    })
+    };
 }
 
-/// `fmi2SetBoolean`: checked whole before anything is written.
-pub unsafe fn set_boolean<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2Boolean,
-) -> fmi2Status {
-    guard::<M>(c, "fmi2SetBoolean", state::SET, |inst| {
-        inst.log.call(|| format!("fmi2SetBoolean(nvr={nvr})"));
-        let vrs = slice(vr, nvr, "vr")?;
-        let vals = slice(value, nvr, "value")?;
-        check_set(inst, vrs, BaseType::Boolean)?;
-        for (r, x) in vrs.iter().zip(vals) {
-            inst.core.values.boolean[*r as usize] = *x != fmi2False;
+setter!(
+    /// `fmi2SetReal`: checked whole (value references, base type, permission, finite values)
+    /// before anything is written.
+    set_real, "fmi2SetReal", fmi2Real, state::SET_REAL, Real, real, real_value
+);
+setter!(
+    /// `fmi2SetInteger`: checked whole before anything is written (also Enumerations).
+    set_integer, "fmi2SetInteger", fmi2Integer, state::SET, Integer, integer, integer_value
+);
+setter!(
+    /// `fmi2SetBoolean`: checked whole before anything is written.
+    set_boolean, "fmi2SetBoolean", fmi2Boolean, state::SET, Boolean, boolean, |_, _, _, x| Ok(x != fmi2False)
+);
+setter!(
+    /// `fmi2SetString`: checked whole (non-NULL UTF-8 strings) before anything is written.
+    set_string, "fmi2SetString", fmi2String, state::SET, String, string, |k, _, _, p: fmi2String| {
+        if p.is_null() {
+            return Err(format!("value[{k}] is NULL"));
         }
-        inst.core.dirty = true;
-        Ok(fmi2Status::fmi2OK)
-    })
+        match CStr::from_ptr(p).to_str() {
+            Ok(s) => Ok(s.to_string()),
+            Err(_) => Err(format!("value[{k}] is not valid UTF-8")),
+        }
+    }
+);
+
+/// A Real to set: finite and in the declared range.
+fn real_value(k: usize, r: fmi2ValueReference, v: &Variable, x: f64) -> Result<f64, String> {
+    if !x.is_finite() {
+        return Err(format!("value[{k}] = {x} for \"{}\" (vr {r}) is not finite; value unchanged", v.name));
+    }
+    if let Type::Real { min, max, .. } = v.ty {
+        in_range(k, v, x, min, max)?;
+    }
+    Ok(x)
 }
 
-/// `fmi2SetString`: checked whole (non-NULL UTF-8 strings) before anything is written.
-pub unsafe fn set_string<M: Model>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2String,
-) -> fmi2Status {
-    guard::<M>(c, "fmi2SetString", state::SET, |inst| {
-        inst.log.call(|| format!("fmi2SetString(nvr={nvr})"));
-        let vrs = slice(vr, nvr, "vr")?;
-        let ptrs = slice(value, nvr, "value")?;
-        check_set(inst, vrs, BaseType::String)?;
-        let mut texts = Vec::with_capacity(nvr);
-        for (k, p) in ptrs.iter().enumerate() {
-            if p.is_null() {
-                return Err(format!("value[{k}] is NULL"));
-            }
-            match CStr::from_ptr(*p).to_str() {
-                Ok(s) => texts.push(s.to_string()),
-                Err(_) => return Err(format!("value[{k}] is not valid UTF-8")),
-            }
-        }
-        for (r, s) in vrs.iter().zip(texts) {
-            inst.core.values.string[*r as usize] = s;
-        }
-        inst.core.dirty = true;
-        Ok(fmi2Status::fmi2OK)
-    })
+/// An Integer to set: in the declared range.
+fn integer_value(k: usize, _: fmi2ValueReference, v: &Variable, x: i32) -> Result<i32, String> {
+    if let Type::Integer { min, max, .. } = v.ty {
+        in_range(k, v, x, min, max)?;
+    }
+    Ok(x)
 }
 
 /// `fmi2DoStep`: [`Model::do_step`] from the last communication point (checked) by `h` > 0.
@@ -501,92 +467,78 @@ fn unavailable<M: Model>(inst: &mut Instance<M>, fname: &str, kind: c_int) -> Re
     }
 }
 
-/// `fmi2GetStatus`: no status of this type is available (fmi2Discard).
-pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Status) -> fmi2Status {
-    guard_of::<M>(c, "fmi2GetStatus", Some(Interface::CoSimulation), state::GET_STATUS, |inst| {
+/// The status of `answered` read from the instance, if the function answers one.
+type Answer<M, T> = Option<(fmi2StatusKind, fn(&Instance<M>) -> T)>;
+
+impl<M: Model> Instance<M> {
+    /// The body of the fmi2Get*Status functions: `*value` the status `kind` if it is the one
+    /// the function answers, else [`unavailable`].
+    unsafe fn status<T>(
+        &mut self,
+        fname: &str,
+        kind: c_int,
+        value: *mut T,
+        answer: Answer<M, T>,
+    ) -> Result<fmi2Status, String> {
         if value.is_null() {
             return Err("argument value is NULL".to_string());
         }
-        unavailable(inst, "fmi2GetStatus", kind)
-    })
+        match answer {
+            Some((k, read)) if fmi2StatusKind::from_c(kind) == Some(k) => {
+                *value = read(self);
+                Ok(fmi2Status::fmi2OK)
+            }
+            _ => unavailable(self, fname, kind),
+        }
+    }
 }
 
-/// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
-pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Real) -> fmi2Status {
-    guard_of::<M>(c, "fmi2GetRealStatus", Some(Interface::CoSimulation), state::GET_STATUS, |inst| {
-        if value.is_null() {
-            return Err("argument value is NULL".to_string());
-        }
-        if fmi2StatusKind::from_c(kind) == Some(fmi2StatusKind::fmi2LastSuccessfulTime) {
-            *value = inst.core.last_successful_time;
-            return Ok(fmi2Status::fmi2OK);
-        }
-        unavailable(inst, "fmi2GetRealStatus", kind)
-    })
+const CS: Option<Interface> = Some(Interface::CoSimulation);
+
+crate::guarded_functions! {
+    guard: guard_of, instance: fmi2Component, status: fmi2Status, model: Model;
+    /// `fmi2GetStatus`: no status of this type is available (fmi2Discard).
+    fn get_status(kind: c_int, value: *mut fmi2Status) = status(None), "fmi2GetStatus", CS, state::GET_STATUS;
+    /// `fmi2GetRealStatus`: `fmi2LastSuccessfulTime`.
+    fn get_real_status(kind: c_int, value: *mut fmi2Real)
+        = status(Some((fmi2StatusKind::fmi2LastSuccessfulTime, |i| i.core.last_successful_time))), "fmi2GetRealStatus", CS, state::GET_STATUS;
+    /// `fmi2GetIntegerStatus`: no status of this type is available (fmi2Discard).
+    fn get_integer_status(kind: c_int, value: *mut fmi2Integer) = status(None), "fmi2GetIntegerStatus", CS, state::GET_STATUS;
+    /// `fmi2GetBooleanStatus`: `fmi2Terminated`: true after a step the model ended with
+    /// [`StepOutcome::Terminate`] (or the layer's non-finite-output discard), until fmi2Reset (or
+    /// fmi2SetFMUstate to a state taken before).
+    fn get_boolean_status(kind: c_int, value: *mut fmi2Boolean)
+        = status(Some((fmi2StatusKind::fmi2Terminated, |i| i.terminated as fmi2Boolean))), "fmi2GetBooleanStatus", CS, state::GET_STATUS;
+    /// `fmi2GetStringStatus`: no status of this type is available (fmi2Discard).
+    fn get_string_status(kind: c_int, value: *mut fmi2String) = status(None), "fmi2GetStringStatus", CS, state::GET_STATUS;
 }
 
-/// `fmi2GetIntegerStatus`: no status of this type is available (fmi2Discard).
-pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Integer) -> fmi2Status {
-    guard_of::<M>(c, "fmi2GetIntegerStatus", Some(Interface::CoSimulation), state::GET_STATUS, |inst| {
-        if value.is_null() {
-            return Err("argument value is NULL".to_string());
-        }
-        unavailable(inst, "fmi2GetIntegerStatus", kind)
-    })
+/// A function behind a capability flag that is false: state-checked, then fmi2Error with the
+/// reason.
+unsafe fn unsupported<M: Model>(
+    c: fmi2Component,
+    fname: &'static str,
+    interface: Option<Interface>,
+    mask: Mask,
+    why: &str,
+) -> fmi2Status {
+    guard_of::<M>(c, fname, interface, mask, |_| Err(format!("not supported ({why})")))
 }
 
-/// `fmi2GetBooleanStatus`: `fmi2Terminated`: true after a step the model ended with
-/// [`StepOutcome::Terminate`] (or the layer's non-finite-output discard), until fmi2Reset (or
-/// fmi2SetFMUstate to a state taken before).
-pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2Boolean) -> fmi2Status {
-    guard_of::<M>(c, "fmi2GetBooleanStatus", Some(Interface::CoSimulation), state::GET_STATUS, |inst| {
-        if value.is_null() {
-            return Err("argument value is NULL".to_string());
-        }
-        if fmi2StatusKind::from_c(kind) == Some(fmi2StatusKind::fmi2Terminated) {
-            *value = inst.terminated as fmi2Boolean;
-            return Ok(fmi2Status::fmi2OK);
-        }
-        unavailable(inst, "fmi2GetBooleanStatus", kind)
-    })
-}
-
-/// `fmi2GetStringStatus`: no status of this type is available (fmi2Discard).
-pub unsafe fn get_string_status<M: Model>(c: fmi2Component, kind: c_int, value: *mut fmi2String) -> fmi2Status {
-    guard_of::<M>(c, "fmi2GetStringStatus", Some(Interface::CoSimulation), state::GET_STATUS, |inst| {
-        if value.is_null() {
-            return Err("argument value is NULL".to_string());
-        }
-        unavailable(inst, "fmi2GetStringStatus", kind)
-    })
-}
-
-/// `fmi2GetDirectionalDerivative`, like the other functions behind capability flags that
-/// are false: state-checked, then fmi2Error with the reason.
+/// `fmi2GetDirectionalDerivative`: refused (`providesDirectionalDerivative` = false).
 pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
-    guard::<M>(c, "fmi2GetDirectionalDerivative", state::GET_DIRECTIONAL_DERIVATIVE, |_| {
-        Err("not supported (providesDirectionalDerivative = false)".to_string())
-    })
+    let why = "providesDirectionalDerivative = false";
+    unsupported::<M>(c, "fmi2GetDirectionalDerivative", None, state::GET_DIRECTIONAL_DERIVATIVE, why)
 }
 
 /// `fmi2SetRealInputDerivatives`: refused (`canInterpolateInputs` = false).
 pub unsafe fn set_real_input_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
-    guard_of::<M>(
-        c,
-        "fmi2SetRealInputDerivatives",
-        Some(Interface::CoSimulation),
-        state::SET_REAL_INPUT_DERIVATIVES,
-        |_| Err("not supported (canInterpolateInputs = false)".to_string()),
-    )
+    let why = "canInterpolateInputs = false";
+    unsupported::<M>(c, "fmi2SetRealInputDerivatives", CS, state::SET_REAL_INPUT_DERIVATIVES, why)
 }
 
 /// `fmi2GetRealOutputDerivatives`: refused (`maxOutputDerivativeOrder` = 0).
 pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
-    guard_of::<M>(
-        c,
-        "fmi2GetRealOutputDerivatives",
-        Some(Interface::CoSimulation),
-        state::GET_REAL_OUTPUT_DERIVATIVES,
-        |_| Err("not supported (maxOutputDerivativeOrder = 0)".to_string()),
-    )
+    let why = "maxOutputDerivativeOrder = 0";
+    unsupported::<M>(c, "fmi2GetRealOutputDerivatives", CS, state::GET_REAL_OUTPUT_DERIVATIVES, why)
 }

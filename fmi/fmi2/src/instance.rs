@@ -1,17 +1,15 @@
-//! One FMU instance (everything per instance, no globals) and the guard every
-//! entry point runs through: null/foreign component check, state mask, panic
-//! containment, error -> state Error.
+//! One FMU instance (everything per instance, no globals): the version-independent [`Core`],
+//! the FMI 2.0 [`Instance`] around it, and the argument readers. The guard every entry point
+//! runs through is [`crate::guard`]'s.
 
 use crate::access;
-use crate::ffi::{fmi2Component, fmi2Status};
-use crate::logging::{Emit, Logger};
+use crate::logging::Logger;
 use crate::model::{Log, Model, StepOutcome, Values};
-use crate::state::{MachineState, Mask, State};
+use crate::state::{Mask, State};
 use model_description::{BaseType, Causality, ModelDescription};
 use std::any::Any;
 use std::ffi::{CStr, CString};
 use std::os::raw::c_char;
-use std::panic::{catch_unwind, AssertUnwindSafe};
 
 /// A communication point is "the last one" if it differs from it by at most
 /// this times (1 + |t|): far above rounding of t + h, far below any real step.
@@ -21,35 +19,77 @@ pub const COMMUNICATION_POINT_RTOL: f64 = 1e-12;
 /// pointer that is not one of our instances (e.g. an fmi2FMUstate).
 pub(crate) const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"fmi2INST");
 
-/// The part of an instance that is the same in every FMI version: the description, the
-/// values, the model, the times and the strings last handed out. The FMI 2.0 [`Instance`] and
-/// the FMI 3.0 one (crate `fmi3`) embed it beside their own state machine, logger and flags.
-pub struct Core<M: Model> {
-    /// The model's description.
-    pub md: &'static ModelDescription,
-    /// Every variable's current value.
-    pub values: Values,
-    /// The model.
-    pub model: M,
-    /// The start time of the experiment.
-    pub start_time: f64,
-    /// The current communication point.
-    pub time: f64,
-    /// The end of the last step that was taken.
-    pub last_successful_time: f64,
-    /// Parameters/inputs changed since the last `Model::calculate`.
-    pub dirty: bool,
-    /// The strings last returned by the String getter, alive until its next call.
-    pub strings: Vec<CString>,
-    /// The Boolean slot of the layer parameter [`crate::policy::WARNINGS_AS_STATUS`], if the
-    /// description declares it.
-    warnings_as_status: Option<usize>,
-    /// Model Exchange instances: recomputes the values shown in Event and Continuous-Time
-    /// Mode from the model's states ([`crate::continuous`]); `None` for Co-Simulation.
-    pub continuous: Option<RefreshContinuous<M>>,
-    /// Model Exchange: why the FMU returned `terminateSimulation = true`, if it did (the
-    /// simulation cannot continue; cleared by Reset, carried by the FMU state).
-    pub terminate_reason: Option<String>,
+/// Declares [`Core`] and its FMU-state copy [`CoreSnapshot`] from one list of fields: the
+/// `saved` ones, which an FMU state takes and restores, then the others.
+macro_rules! core_and_snapshot {
+    (
+        $(#[$meta:meta])*
+        pub struct Core<M: Model> {
+            saved { $($(#[$sdoc:meta])* pub $s:ident: $st:ty,)* }
+            $($(#[$odoc:meta])* $ovis:vis $o:ident: $ot:ty,)*
+        }
+    ) => {
+        $(#[$meta])*
+        pub struct Core<M: Model> {
+            $($(#[$sdoc])* pub $s: $st,)*
+            $($(#[$odoc])* $ovis $o: $ot,)*
+        }
+
+        /// The version-independent part of an FMU state: a copy of the saved fields of an
+        /// instance's [`Core`] (not the strings handed out, which stay alive until the next
+        /// String getter). Both layers' snapshots hold one and take and restore it here.
+        #[derive(Clone)]
+        pub struct CoreSnapshot<M> {
+            $(#[doc = concat!("[`Core::", stringify!($s), "`].")] pub $s: $st,)*
+        }
+
+        impl<M: Model> CoreSnapshot<M> {
+            /// A copy of `core`.
+            pub fn take(core: &Core<M>) -> Self {
+                CoreSnapshot { $($s: Clone::clone(&core.$s),)* }
+            }
+
+            /// `core` as it was when the copy was taken.
+            pub fn restore(&self, core: &mut Core<M>) {
+                $(core.$s = Clone::clone(&self.$s);)*
+            }
+        }
+    };
+}
+
+core_and_snapshot! {
+    /// The part of an instance that is the same in every FMI version: the description, the
+    /// values, the model, the times and the strings last handed out. The FMI 2.0 [`Instance`] and
+    /// the FMI 3.0 one (crate `fmi3`) embed it beside their own state machine, logger and flags.
+    pub struct Core<M: Model> {
+        saved {
+            /// Every variable's current value.
+            pub values: Values,
+            /// The model.
+            pub model: M,
+            /// The start time of the experiment.
+            pub start_time: f64,
+            /// The current communication point.
+            pub time: f64,
+            /// The end of the last step that was taken.
+            pub last_successful_time: f64,
+            /// Parameters/inputs changed since the last `Model::calculate`.
+            pub dirty: bool,
+            /// Model Exchange: why the FMU returned `terminateSimulation = true`, if it did (the
+            /// simulation cannot continue; cleared by Reset, carried by the FMU state).
+            pub terminate_reason: Option<String>,
+        }
+        /// The model's description.
+        pub md: &'static ModelDescription,
+        /// The strings last returned by the String getter, alive until its next call.
+        pub strings: Vec<CString>,
+        /// The Boolean slot of the layer parameter [`crate::policy::WARNINGS_AS_STATUS`], if the
+        /// description declares it.
+        warnings_as_status: Option<usize>,
+        /// Model Exchange instances: recomputes the values shown in Event and Continuous-Time
+        /// Mode from the model's states ([`crate::continuous`]); `None` for Co-Simulation.
+        pub continuous: Option<RefreshContinuous<M>>,
+    }
 }
 
 /// The function that recomputes a Model Exchange instance's values ([`Core::continuous`]).
@@ -249,7 +289,7 @@ impl<M: Model> Default for Core<M> {
 /// What an `fmi2Component` points to.
 #[repr(C)]
 pub struct Instance<M: Model> {
-    magic: u64,
+    pub(crate) magic: u64,
     /// Hash of the description's GUID, for the FMU-state header.
     pub(crate) guid_hash: u64,
     pub(crate) log: Logger,
@@ -265,20 +305,6 @@ pub struct Instance<M: Model> {
 impl<M: Model> Instance<M> {
     pub(crate) fn new(log: Logger, guid_hash: u64, core: Core<M>) -> Self {
         Instance { magic: INSTANCE_MAGIC, guid_hash, log, state: State::Instantiated, core, terminated: false }
-    }
-
-    /// Back to Instantiated with start values and a fresh model (fmi2Reset).
-    pub(crate) fn reset(&mut self) {
-        self.core.reset();
-        self.state = State::Instantiated;
-        self.terminated = false;
-    }
-
-    /// Moves to Error after a failed call (Fatal stays Fatal).
-    pub(crate) fn fail(&mut self) {
-        if self.state != State::Fatal {
-            self.state = State::Error;
-        }
     }
 }
 
@@ -301,15 +327,6 @@ pub fn panic_message(p: &(dyn Any + Send)) -> String {
     }
 }
 
-/// The instance behind `c`, or `None` for NULL or a foreign pointer.
-///
-/// # Safety
-/// `c` must be NULL or a pointer returned by our fmi2Instantiate for `M` and
-/// not yet freed.
-pub(crate) unsafe fn instance<'a, M: Model>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
-    by_magic(c, INSTANCE_MAGIC)
-}
-
 /// The `T` behind a C pointer whose first word is `magic` (both layers' instances are
 /// `#[repr(C)]` with their magic first), or `None` for NULL or another first word.
 ///
@@ -320,96 +337,6 @@ pub unsafe fn by_magic<'a, T>(p: *mut std::os::raw::c_void, magic: u64) -> Optio
         return None;
     }
     (*(p as *const u64) == magic).then(|| &mut *(p as *mut T))
-}
-
-/// Runs `body` for the function `fname` on the instance behind `c`.
-///
-/// NULL or foreign `c` -> fmi2Error without a log (there is nobody to log to);
-/// a state outside `mask` -> fmi2Error with a log naming the function, the
-/// state and the allowed states (in StepFailed also whether fmi2Terminated is set); `Err(msg)` from `body` -> log
-/// "fname: msg", state Error, fmi2Error; a panic in `body` -> log, state
-/// Error, fmi2Error (a panic stays inside its instance, which fmi2Reset or
-/// fmi2SetFMUstate can recover, so it is an instance error, not fmi2Fatal).
-///
-/// # Safety
-/// As [`instance`].
-pub(crate) unsafe fn guard<M: Model>(
-    c: fmi2Component,
-    fname: &'static str,
-    mask: Mask,
-    body: impl FnOnce(&mut Instance<M>) -> Result<fmi2Status, String>,
-) -> fmi2Status {
-    guard_of(c, fname, None, mask, body)
-}
-
-/// As [`guard`], for a function of one interface only (`Some(interface)`): called on an instance
-/// of the other interface it is refused (fmi2Error, logged, state Error) whatever its state.
-///
-/// # Safety
-/// As [`instance`].
-pub(crate) unsafe fn guard_of<M: Model>(
-    c: fmi2Component,
-    fname: &'static str,
-    interface: Option<Interface>,
-    mask: Mask,
-    body: impl FnOnce(&mut Instance<M>) -> Result<fmi2Status, String>,
-) -> fmi2Status {
-    let Some(inst) = instance::<M>(c) else {
-        return fmi2Status::fmi2Error;
-    };
-    if let Some(i) = interface.filter(|i| *i != inst.core.interface()) {
-        inst.log.error(&format!(
-            "{fname}: a {} function, but this instance was instantiated for {}; illegal call sequence",
-            i.name(),
-            inst.core.interface().name()
-        ));
-        inst.fail();
-        return fmi2Status::fmi2Error;
-    }
-    if !mask.contains(inst.state) {
-        // the states of this instance's interface only
-        let states = states_of(inst.core.interface());
-        let mut msg = format!(
-            "{fname}: not allowed in state {} (allowed in: {}); illegal call sequence",
-            inst.state.name(),
-            mask.intersect(states).names()
-        );
-        if inst.state == State::StepFailed {
-            // what a master that went on after the discard needs to know
-            msg.push_str(if inst.terminated {
-                "; the last fmi2DoStep was discarded with fmi2Terminated = true: the simulation cannot \
-                 continue (its logStatusDiscard message says why)"
-            } else {
-                "; the last fmi2DoStep was discarded (fmi2Terminated = false: restore an FMU state or \
-                 reset, and retry, e.g. with a shorter step)"
-            });
-        }
-        inst.log.error(&msg);
-        inst.fail();
-        return fmi2Status::fmi2Error;
-    }
-    let result = catch_unwind(AssertUnwindSafe(|| body(&mut *inst)));
-    // re-borrow: the closure's borrow ended with the unwind
-    let inst = &mut *(c as *mut Instance<M>);
-    match result {
-        Ok(Ok(status)) => status,
-        Ok(Err(msg)) => {
-            inst.log.error(&format!("{fname}: {msg}"));
-            inst.fail();
-            fmi2Status::fmi2Error
-        }
-        Err(payload) => {
-            let msg = panic_message(&*payload);
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                inst.log.error(&format!(
-                    "{fname}: internal error (panic: {msg}); the instance is now in state Error, \
-                     fmi2Reset or fmi2SetFMUstate recovers it"
-                ))
-            }));
-            inst.fail();
-            fmi2Status::fmi2Error
-        }
-    }
 }
 
 /// A slice from a C array; NULL is refused unless `n == 0`.
@@ -440,6 +367,15 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mu
     }
 }
 
+/// Refuses the first of the named pointer arguments that is NULL (`(p.is_null(), "name")`):
+/// "argument name is NULL".
+pub fn non_null(args: &[(bool, &str)]) -> Result<(), String> {
+    match args.iter().find(|(null, _)| *null) {
+        Some((_, name)) => Err(format!("argument {name} is NULL")),
+        None => Ok(()),
+    }
+}
+
 /// The `n` strings of a C array of C strings (e.g. the category names of SetDebugLogging),
 /// read lossily; a NULL array is refused unless `n == 0`, a NULL element always
 /// (`"<what>[i] is NULL"`).
@@ -467,10 +403,4 @@ pub fn fnv1a(bytes: &[u8]) -> u64 {
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
     h
-}
-
-/// Clears the magic before an instance is dropped (a stale pointer used
-/// afterwards then fails the check while the memory is not reused).
-pub(crate) fn retire<M: Model>(inst: &mut Instance<M>) {
-    inst.magic = 0;
 }

@@ -5,7 +5,7 @@
 //! lines read as before in both versions.
 
 use crate::continuous::{ContinuousModel, Refusal};
-use crate::instance::{slice, slice_mut, Core};
+use crate::instance::{non_null, slice, slice_mut, Core, Interface};
 use crate::logging::Emit;
 use crate::model::{Log, Model, Severity};
 use crate::state::ModeState;
@@ -17,6 +17,8 @@ pub trait Status: Copy {
     const OK: Self;
     /// Not done; the instance is as before the call.
     const DISCARD: Self;
+    /// The call failed (the instance moves to the version's error state).
+    const ERROR: Self;
 }
 
 /// The version's names of the Model Exchange array arguments, for the messages.
@@ -35,11 +37,16 @@ pub struct ArgNames {
 pub trait LayerInstance<M: Model> {
     /// The version's status type (`fmi2Status`, `fmi3Status`).
     type Status: Status;
+    /// The version's state machine.
+    type State: ModeState;
     /// The version's names of the array arguments.
     const NAMES: ArgNames;
 
     /// The version-independent part, the logger and the state.
-    fn parts(&mut self) -> (&mut Core<M>, &mut (impl Emit + Log), &mut impl ModeState);
+    fn parts(&mut self) -> (&mut Core<M>, &mut (impl Emit + Log), &mut Self::State);
+
+    /// Back to Instantiated with start values and a fresh model (the version's flags cleared).
+    fn reset(&mut self);
 
     /// The version-independent part.
     fn core(&mut self) -> &mut Core<M> {
@@ -65,6 +72,26 @@ pub trait LayerInstance<M: Model> {
         } else {
             Ok(())
         }
+    }
+
+    /// ExitInitializationMode: [`Core::exit_initialization`] at the start time; then a
+    /// Co-Simulation instance steps ([`ModeState::STEP`]), a Model Exchange one is in Event Mode.
+    fn exit_initialization_mode(&mut self, fname: &str) -> Result<Self::Status, String> {
+        let (core, log, state) = self.parts();
+        log.call(|| fname.to_string());
+        core.exit_initialization(log)?;
+        *state = match core.interface() {
+            Interface::CoSimulation => ModeState::STEP,
+            Interface::ModelExchange => ModeState::EVENT,
+        };
+        Ok(Status::OK)
+    }
+
+    /// Reset: back to Instantiated with the start values and a new [`Model::new`].
+    fn reset_instance(&mut self, fname: &str) -> Result<Self::Status, String> {
+        self.log().call(|| fname.to_string());
+        self.reset();
+        Ok(Status::OK)
     }
 }
 
@@ -107,7 +134,7 @@ pub trait ModelExchange<M: ContinuousModel>: LayerInstance<M> {
         log.call(|| format!("{fname} at t = {}", core.time));
     }
 
-    /// Moves to `mode` (Event or Continuous-Time Mode).
+    /// Moves to Event Mode (`continuous_time` false) or Continuous-Time Mode.
     fn enter(&mut self, fname: &str, continuous_time: bool) -> Result<Self::Status, String> {
         self.log_call_at_time(fname);
         if continuous_time {
@@ -134,25 +161,24 @@ pub trait ModelExchange<M: ContinuousModel>: LayerInstance<M> {
     }
 
     /// CompletedIntegratorStep: `enterEventMode` always false (no step events),
-    /// `terminateSimulation` true if the model cannot go on (reason logged); `boolean` the
-    /// version's Boolean of a bool.
-    unsafe fn completed_integrator_step<B: std::fmt::Display>(
+    /// `terminateSimulation` true if the model cannot go on (reason logged); `B` the version's
+    /// Boolean.
+    unsafe fn completed_integrator_step<B: std::fmt::Display + From<bool>>(
         &mut self,
         fname: &str,
-        (no_set_prior, enter_event_mode, terminate_simulation): (B, *mut B, *mut B),
-        boolean: fn(bool) -> B,
+        no_set_prior: B,
+        enter_event_mode: *mut B,
+        terminate_simulation: *mut B,
     ) -> Result<Self::Status, String> {
         let (core, log, _) = self.parts();
         log.call(|| format!("{fname}(noSetFMUStatePriorToCurrentPoint={no_set_prior}) at t = {}", core.time));
-        if enter_event_mode.is_null() {
-            return Err("argument enterEventMode is NULL".to_string());
-        }
-        if terminate_simulation.is_null() {
-            return Err("argument terminateSimulation is NULL".to_string());
-        }
+        non_null(&[
+            (enter_event_mode.is_null(), "enterEventMode"),
+            (terminate_simulation.is_null(), "terminateSimulation"),
+        ])?;
         let why = self.core().completed_integrator_step()?;
-        *enter_event_mode = boolean(false);
-        *terminate_simulation = boolean(why.is_some());
+        *enter_event_mode = B::from(false);
+        *terminate_simulation = B::from(why.is_some());
         if let Some(w) = why {
             self.log_termination(fname, &w);
         }
@@ -241,3 +267,26 @@ pub trait ModelExchange<M: ContinuousModel>: LayerInstance<M> {
 }
 
 impl<M: ContinuousModel, I: LayerInstance<M>> ModelExchange<M> for I {}
+
+/// Defines functions of a version whose whole body is one method of its instance (mostly a
+/// [`ModelExchange`] body) run inside the version's `guard_of` with the function's C name,
+/// interface and mask. An entry `fn name(args) = method(extra), "fmiXName", interface, mask;`
+/// defines `name` calling `inst.method("fmiXName", args.., extra..)`. Used by the Model Exchange
+/// functions of this crate and of `fmi3`.
+#[macro_export]
+macro_rules! guarded_functions {
+    (
+        guard: $guard:ident, instance: $c:ty, status: $st:ty, model: $bound:path;
+        $(
+            $(#[$doc:meta])*
+            fn $fn:ident($($arg:ident: $ty:ty),*) = $method:ident($($extra:expr),*), $name:literal, $iface:expr, $mask:expr;
+        )*
+    ) => {
+        $(
+            $(#[$doc])*
+            pub unsafe fn $fn<M: $bound>(c: $c, $($arg: $ty),*) -> $st {
+                $guard::<M>(c, $name, $iface, $mask, |inst| inst.$method($name, $($arg,)* $($extra),*))
+            }
+        )*
+    };
+}

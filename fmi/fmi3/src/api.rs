@@ -9,12 +9,12 @@
 #![allow(clippy::missing_safety_doc, clippy::too_many_arguments)] // the contract is the module doc
 
 use crate::ffi::*;
-use crate::instance::{guard, instance, retire, Instance};
+use crate::instance::{guard, guard_of, Instance};
 use crate::layout::{type_name, Layout};
 use crate::logging::{log_without_instance, Logger};
 use crate::state::{self, MachineState, Mask, State};
 use fmi2::access::may_set_named;
-use fmi2::instance::{c_strings, panic_message, slice, slice_mut, Core, Interface};
+use fmi2::instance::{c_strings, non_null, panic_message, slice, slice_mut, Core, Interface};
 use fmi2::layer::LayerInstance;
 use fmi2::logging::cstring;
 use fmi2::logging::Emit;
@@ -53,13 +53,7 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     log_message: Option<fmi3LogMessageCallback>,
     _intermediate_update: Option<fmi3IntermediateUpdateCallback>,
 ) -> fmi3Instance {
-    let refuse = |msg: String| {
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            log_without_instance(log_message, instance_environment, &format!("fmi3InstantiateCoSimulation: {msg}"))
-        }));
-        std::ptr::null_mut()
-    };
-    let result = catch_unwind(AssertUnwindSafe(|| {
+    instantiate_with(log_message, instance_environment, "fmi3InstantiateCoSimulation", || {
         let layout = check_identity::<M>(instance_name, instantiation_token)?;
         let md = M::description();
         let expected = &layout.token;
@@ -79,13 +73,28 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
         let log = Logger::new(log_message, instance_environment, md, logging_on);
         let mut inst = Box::new(Instance::<M>::new(log, layout, early_return_allowed, Core::new()));
         inst.log.call(|| format!("fmi3InstantiateCoSimulation: {} instantiationToken {expected}", md.model_identifier));
-        Ok(Box::into_raw(inst) as fmi3Instance)
+        Ok(inst)
+    })
+}
+
+/// The frame of the instantiation functions: `make` (panics caught) builds the instance; its
+/// refusal or a panic is logged through `logMessage` (if not NULL) as "`fname`: reason" and
+/// gives NULL.
+pub(crate) unsafe fn instantiate_with<M: Model>(
+    log_message: Option<fmi3LogMessageCallback>,
+    instance_environment: fmi3InstanceEnvironment,
+    fname: &str,
+    make: impl FnOnce() -> Result<Box<Instance<M>>, String>,
+) -> fmi3Instance {
+    let msg = match catch_unwind(AssertUnwindSafe(make)) {
+        Ok(Ok(inst)) => return Box::into_raw(inst) as fmi3Instance,
+        Ok(Err(msg)) => msg,
+        Err(p) => format!("internal error (panic: {})", panic_message(&*p)),
+    };
+    let _ = catch_unwind(AssertUnwindSafe(|| {
+        log_without_instance(log_message, instance_environment, &format!("{fname}: {msg}"))
     }));
-    match result {
-        Ok(Ok(c)) => c,
-        Ok(Err(msg)) => refuse(msg),
-        Err(p) => refuse(format!("internal error (panic: {})", panic_message(&*p))),
-    }
+    std::ptr::null_mut()
 }
 
 /// The FMU's layout, after checking an instantiation's name (not NULL or blank) and token (this
@@ -138,16 +147,7 @@ pub unsafe fn instantiate_other<M: Model>(
 
 /// `fmi3FreeInstance`: frees everything the instance owns (NULL is ignored).
 pub unsafe fn free_instance<M: Model>(c: fmi3Instance) {
-    let Some(inst) = instance::<M>(c) else { return };
-    if !state::FREE_INSTANCE.contains(inst.state) {
-        inst.log.error(&format!("fmi3FreeInstance: not allowed in state {}", inst.state.name()));
-        return;
-    }
-    let _ = catch_unwind(AssertUnwindSafe(|| {
-        inst.log.call(|| "fmi3FreeInstance".to_string());
-        retire(inst);
-        drop(Box::from_raw(c as *mut Instance<M>));
-    }));
+    fmi2::guard::free::<M, Instance<M>>(c, "fmi3FreeInstance", state::FREE_INSTANCE)
 }
 
 /// `fmi3SetDebugLogging`: switches log categories (all with `n` = 0, else the named ones; an
@@ -197,20 +197,6 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     })
 }
 
-/// `fmi3ExitInitializationMode`: [`Model::exit_initialization`] at the start time; then a
-/// Co-Simulation instance is in StepMode (no Event Mode), a Model Exchange one in EventMode.
-pub unsafe fn exit_initialization_mode<M: Model>(c: fmi3Instance) -> fmi3Status {
-    guard::<M>(c, "fmi3ExitInitializationMode", state::EXIT_INITIALIZATION_MODE, |inst| {
-        inst.log.call(|| "fmi3ExitInitializationMode".to_string());
-        inst.core.exit_initialization(&mut inst.log)?;
-        inst.state = match inst.core.interface() {
-            Interface::CoSimulation => State::StepMode,
-            Interface::ModelExchange => State::EventMode,
-        };
-        Ok(fmi3Status::fmi3OK)
-    })
-}
-
 /// `fmi3Terminate`.
 pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
     guard::<M>(c, "fmi3Terminate", state::TERMINATE, |inst| {
@@ -221,13 +207,14 @@ pub unsafe fn terminate<M: Model>(c: fmi3Instance) -> fmi3Status {
     })
 }
 
-/// `fmi3Reset`: back to Instantiated with the start values and a new [`Model::new`].
-pub unsafe fn reset<M: Model>(c: fmi3Instance) -> fmi3Status {
-    guard::<M>(c, "fmi3Reset", state::RESET, |inst| {
-        inst.log.call(|| "fmi3Reset".to_string());
-        inst.reset();
-        Ok(fmi3Status::fmi3OK)
-    })
+fmi2::guarded_functions! {
+    guard: guard_of, instance: fmi3Instance, status: fmi3Status, model: Model;
+    /// `fmi3ExitInitializationMode`: [`Model::exit_initialization`] at the start time; then a
+    /// Co-Simulation instance is in StepMode (no Event Mode), a Model Exchange one in EventMode.
+    fn exit_initialization_mode()
+        = exit_initialization_mode(), "fmi3ExitInitializationMode", None, state::EXIT_INITIALIZATION_MODE;
+    /// `fmi3Reset`: back to Instantiated with the start values and a new [`Model::new`].
+    fn reset() = reset_instance(), "fmi3Reset", None, state::RESET;
 }
 
 /// The element ranges of `vrs`, checked to be FMI 3.0 value references of the accessor's type,
@@ -262,6 +249,24 @@ fn check_count(n_values: usize, nvr: usize, total: usize) -> Result<(), String> 
     Ok(())
 }
 
+/// The indices in `Values` of the elements the `nvr` value references at `vr` cover, checked
+/// to be of the accessor's type and to number `nValues`.
+///
+/// # Safety
+/// `vr` NULL or `nvr` readable value references.
+unsafe fn elements<M: Model>(
+    inst: &Instance<M>,
+    fname: &str,
+    (vr, nvr): (*const fmi3ValueReference, usize),
+    n_values: usize,
+    accepts: fn(&Fmi3Type) -> bool,
+) -> Result<Vec<usize>, String> {
+    let vrs = slice(vr, nvr, "valueReferences")?;
+    let (ranges, total) = resolve(inst, vrs, accepts, fname)?;
+    check_count(n_values, nvr, total)?;
+    Ok(ranges.into_iter().flatten().collect())
+}
+
 /// A getter: resolve, check nValues, refresh in initialization mode, copy element by element.
 unsafe fn get_values<M: Model, T>(
     c: fmi3Instance,
@@ -275,13 +280,10 @@ unsafe fn get_values<M: Model, T>(
 ) -> fmi3Status {
     guard::<M>(c, fname, state::GET, |inst| {
         inst.log.call(|| format!("{fname}(nValueReferences={nvr}, nValues={n_values})"));
-        let vrs = slice(vr, nvr, "valueReferences")?;
-        let (ranges, total) = resolve(inst, vrs, accepts, fname)?;
-        check_count(n_values, nvr, total)?;
+        let idx = elements(inst, fname, (vr, nvr), n_values, accepts)?;
         let out = slice_mut(values, n_values, "values")
             .map_err(|_| format!("argument values is NULL but nValues = {n_values}"))?;
         inst.refresh()?;
-        let idx: Vec<usize> = ranges.into_iter().flatten().collect();
         read(inst, &idx, out);
         Ok(fmi3Status::fmi3OK)
     })
@@ -303,12 +305,9 @@ unsafe fn set_values<M: Model, T: Copy>(
 ) -> fmi3Status {
     guard::<M>(c, fname, mask, |inst| {
         inst.log.call(|| format!("{fname}(nValueReferences={nvr}, nValues={n_values})"));
-        let vrs = slice(vr, nvr, "valueReferences")?;
-        let (ranges, total) = resolve(inst, vrs, accepts, fname)?;
-        check_count(n_values, nvr, total)?;
+        let idx = elements(inst, fname, (vr, nvr), n_values, accepts)?;
         let vals = slice(values, n_values, "values")
             .map_err(|_| format!("argument values is NULL but nValues = {n_values}"))?;
-        let idx: Vec<usize> = ranges.into_iter().flatten().collect();
         let (s2, name) = (inst.state.fmi2_equivalent(), inst.state.name());
         for (j, (i, x)) in idx.iter().zip(vals).enumerate() {
             let v = &inst.core.md.variables[*i];
@@ -360,66 +359,44 @@ fn is_string(t: &Fmi3Type) -> bool {
     matches!(t, Fmi3Type::String)
 }
 
-/// `fmi3GetFloat64` (in initialization mode computed first by [`Model::calculate`] if
-/// anything was set since).
-pub unsafe fn get_float64<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut fmi3Float64,
-    n: usize,
-) -> fmi3Status {
-    get_values::<M, _>(c, "fmi3GetFloat64", vr, nvr, values, n, is_float64, |inst, idx, out| {
-        for (o, i) in out.iter_mut().zip(idx) {
-            *o = inst.core.values.real[*i];
+/// Defines a getter of one FMI 3.0 type: [`get_values`] over the variables `accepts` takes,
+/// each element read from `Values::$field` and converted losslessly (`From`).
+macro_rules! getter {
+    ($(#[$doc:meta])* $name:ident, $fname:literal, $cty:ty, $accepts:ident, $field:ident) => {
+        $(#[$doc])*
+        pub unsafe fn $name<M: Model>(
+            c: fmi3Instance,
+            vr: *const fmi3ValueReference,
+            nvr: usize,
+            values: *mut $cty,
+            n: usize,
+        ) -> fmi3Status {
+            get_values::<M, _>(c, $fname, vr, nvr, values, n, $accepts, |inst, idx, out| {
+                for (o, i) in out.iter_mut().zip(idx) {
+                    *o = <$cty>::from(inst.core.values.$field[*i]);
+                }
+            })
         }
-    })
+    };
 }
 
-/// `fmi3GetInt32`.
-pub unsafe fn get_int32<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut fmi3Int32,
-    n: usize,
-) -> fmi3Status {
-    get_values::<M, _>(c, "fmi3GetInt32", vr, nvr, values, n, is_int32, |inst, idx, out| {
-        for (o, i) in out.iter_mut().zip(idx) {
-            *o = inst.core.values.integer[*i];
-        }
-    })
-}
-
-/// `fmi3GetInt64`: the Enumeration variables (FMI 3.0 accesses them as Int64).
-pub unsafe fn get_int64<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut fmi3Int64,
-    n: usize,
-) -> fmi3Status {
-    get_values::<M, _>(c, "fmi3GetInt64", vr, nvr, values, n, is_enumeration, |inst, idx, out| {
-        for (o, i) in out.iter_mut().zip(idx) {
-            *o = inst.core.values.integer[*i] as i64;
-        }
-    })
-}
-
-/// `fmi3GetBoolean`.
-pub unsafe fn get_boolean<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *mut fmi3Boolean,
-    n: usize,
-) -> fmi3Status {
-    get_values::<M, _>(c, "fmi3GetBoolean", vr, nvr, values, n, is_boolean, |inst, idx, out| {
-        for (o, i) in out.iter_mut().zip(idx) {
-            *o = inst.core.values.boolean[*i];
-        }
-    })
-}
+getter!(
+    /// `fmi3GetFloat64` (in initialization mode computed first by [`Model::calculate`] if
+    /// anything was set since).
+    get_float64, "fmi3GetFloat64", fmi3Float64, is_float64, real
+);
+getter!(
+    /// `fmi3GetInt32`.
+    get_int32, "fmi3GetInt32", fmi3Int32, is_int32, integer
+);
+getter!(
+    /// `fmi3GetInt64`: the Enumeration variables (FMI 3.0 accesses them as Int64).
+    get_int64, "fmi3GetInt64", fmi3Int64, is_enumeration, integer
+);
+getter!(
+    /// `fmi3GetBoolean`.
+    get_boolean, "fmi3GetBoolean", fmi3Boolean, is_boolean, boolean
+);
 
 /// `fmi3GetString`: the returned pointers stay valid until the next `fmi3GetString` (or
 /// `fmi3Reset`/`fmi3FreeInstance`) of this instance.
@@ -438,161 +415,105 @@ pub unsafe fn get_string<M: Model>(
     })
 }
 
-/// `fmi3SetFloat64`: checked whole (value references, type, nValues, permission, finite
-/// values, declared ranges) before anything is written.
-pub unsafe fn set_float64<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3Float64,
-    n: usize,
-) -> fmi3Status {
-    set_values::<M, _>(
-        c,
-        "fmi3SetFloat64",
-        state::SET_FLOAT64,
-        vr,
-        nvr,
-        values,
-        n,
-        is_float64,
-        |_, j, v, x| {
-            if !x.is_finite() {
-                return Err(format!("values[{j}] = {x} for \"{}\" is not finite; value unchanged", v.name));
-            }
-            match v.ty {
-                Type::Real { min, max, .. } => in_range(j, v, x, min, max),
-                _ => Ok(()),
-            }
-        },
-        |vals, i, x| vals.real[i] = x,
-    )
+/// Defines the setter of one FMI 3.0 type: [`set_values`] over the variables `accepts` takes,
+/// each element checked by `check`, then written by `write`.
+macro_rules! setter {
+    ($(#[$doc:meta])* $name:ident, $fname:literal, $cty:ty, $mask:expr, $accepts:ident, $check:expr, $write:expr) => {
+        $(#[$doc])*
+        pub unsafe fn $name<M: Model>(
+            c: fmi3Instance,
+            vr: *const fmi3ValueReference,
+            nvr: usize,
+            values: *const $cty,
+            n: usize,
+        ) -> fmi3Status {
+            set_values::<M, _>(c, $fname, $mask, vr, nvr, values, n, $accepts, $check, $write)
+        }
+    };
 }
 
-/// `fmi3SetInt32`: checked whole (declared ranges included) before anything is written.
-pub unsafe fn set_int32<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3Int32,
-    n: usize,
-) -> fmi3Status {
-    set_values::<M, _>(
-        c,
-        "fmi3SetInt32",
-        state::SET,
-        vr,
-        nvr,
-        values,
-        n,
-        is_int32,
-        |_, j, v, x| match v.ty {
-            Type::Integer { min, max, .. } => in_range(j, v, x, min, max),
+setter!(
+    /// `fmi3SetFloat64`: checked whole (value references, type, nValues, permission, finite
+    /// values, declared ranges) before anything is written.
+    set_float64, "fmi3SetFloat64", fmi3Float64, state::SET_FLOAT64, is_float64,
+    |_, j, v, x| {
+        if !x.is_finite() {
+            return Err(format!("values[{j}] = {x} for \"{}\" is not finite; value unchanged", v.name));
+        }
+        match v.ty {
+            Type::Real { min, max, .. } => in_range(j, v, x, min, max),
             _ => Ok(()),
-        },
-        |vals, i, x| vals.integer[i] = x,
-    )
+        }
+    },
+    |vals, i, x| vals.real[i] = x
+);
+setter!(
+    /// `fmi3SetInt32`: checked whole (declared ranges included) before anything is written.
+    set_int32, "fmi3SetInt32", fmi3Int32, state::SET, is_int32,
+    |_, j, v, x| match v.ty {
+        Type::Integer { min, max, .. } => in_range(j, v, x, min, max),
+        _ => Ok(()),
+    },
+    |vals, i, x| vals.integer[i] = x
+);
+setter!(
+    /// `fmi3SetInt64`: Enumerations; a value must be one of the type's items.
+    set_int64, "fmi3SetInt64", fmi3Int64, state::SET, is_enumeration, enumeration_item,
+    |vals, i, x| vals.integer[i] = x as i32
+);
+setter!(
+    /// `fmi3SetBoolean`: checked whole before anything is written (any non-zero byte is true).
+    set_boolean, "fmi3SetBoolean", fmi3BooleanByte, state::SET, is_boolean, |_, _, _, _| Ok(()),
+    |vals, i, x| vals.boolean[i] = x != 0
+);
+setter!(
+    /// `fmi3SetString`: checked whole (non-NULL UTF-8 strings) before anything is written: the
+    /// texts are checked per element, then copied in the write.
+    set_string, "fmi3SetString", fmi3String, state::SET, is_string,
+    |_, j, v, p| match text(p) {
+        Some(_) => Ok(()),
+        None if p.is_null() => Err(format!("values[{j}] for \"{}\" is NULL", v.name)),
+        None => Err(format!("values[{j}] for \"{}\" is not valid UTF-8", v.name)),
+    },
+    |vals, i, p| vals.string[i] = text(p).unwrap_or_default().to_string()
+);
+
+/// The UTF-8 text of a C string, `None` for NULL or invalid UTF-8.
+///
+/// # Safety
+/// `p` NULL or a NUL-terminated string.
+unsafe fn text<'a>(p: fmi3String) -> Option<&'a str> {
+    (!p.is_null()).then(|| CStr::from_ptr(p).to_str().ok()).flatten()
 }
 
-/// `fmi3SetInt64`: Enumerations; a value must be one of the type's items.
-pub unsafe fn set_int64<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3Int64,
-    n: usize,
-) -> fmi3Status {
-    set_values::<M, _>(
-        c,
-        "fmi3SetInt64",
-        state::SET,
-        vr,
-        nvr,
-        values,
-        n,
-        is_enumeration,
-        |inst, j, v, x| {
-            // the items: a choice's (an Integer in FMI 2.0), or the declared Enumeration type's
-            let i = v.value_reference;
-            let (type_name, items): (String, Vec<(String, i32)>) =
-                match (&v.ty, inst.core.md.choices.iter().find(|c| c.value_reference == i)) {
-                    (_, Some(c)) => {
-                        (format!("{}Type", v.name), c.items.iter().map(|(n, val, _)| (n.clone(), *val)).collect())
-                    }
-                    (Type::Enumeration { declared_type, .. }, None) => (
-                        declared_type.to_string(),
-                        inst.core
-                            .md
-                            .enum_types
-                            .iter()
-                            .find(|e| e.name == *declared_type)
-                            .map(|e| e.items.iter().map(|(n, val, _)| (n.to_string(), *val)).collect())
-                            .unwrap_or_default(),
-                    ),
-                    _ => return Ok(()),
-                };
-            if items.iter().any(|(_, val)| *val as i64 == x) {
-                return Ok(());
-            }
-            let known: Vec<String> = items.iter().map(|(n, val)| format!("{val} = {n}")).collect();
-            Err(format!(
-                "values[{j}] = {x} for \"{}\" is not an item of {type_name} ({}); value unchanged",
-                v.name,
-                known.join(", ")
-            ))
-        },
-        |vals, i, x| vals.integer[i] = x as i32,
-    )
-}
-
-/// `fmi3SetBoolean`: checked whole before anything is written (any non-zero byte is true).
-pub unsafe fn set_boolean<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3BooleanByte,
-    n: usize,
-) -> fmi3Status {
-    set_values::<M, _>(
-        c,
-        "fmi3SetBoolean",
-        state::SET,
-        vr,
-        nvr,
-        values,
-        n,
-        is_boolean,
-        |_, _, _, _| Ok(()),
-        |vals, i, x| vals.boolean[i] = x != 0,
-    )
-}
-
-/// `fmi3SetString`: checked whole (non-NULL UTF-8 strings) before anything is written.
-pub unsafe fn set_string<M: Model>(
-    c: fmi3Instance,
-    vr: *const fmi3ValueReference,
-    nvr: usize,
-    values: *const fmi3String,
-    n: usize,
-) -> fmi3Status {
-    // the texts are checked in the per-element check, then copied in the write
-    let text = |p: fmi3String| -> Option<&str> { (!p.is_null()).then(|| CStr::from_ptr(p).to_str().ok()).flatten() };
-    set_values::<M, _>(
-        c,
-        "fmi3SetString",
-        state::SET,
-        vr,
-        nvr,
-        values,
-        n,
-        is_string,
-        |_, j, v, p| match text(p) {
-            Some(_) => Ok(()),
-            None if p.is_null() => Err(format!("values[{j}] for \"{}\" is NULL", v.name)),
-            None => Err(format!("values[{j}] for \"{}\" is not valid UTF-8", v.name)),
-        },
-        |vals, i, p| vals.string[i] = text(p).unwrap_or_default().to_string(),
-    )
+/// An Enumeration value to set: one of the items of the variable's type (a choice's, an
+/// Integer in FMI 2.0, or the declared Enumeration type's).
+fn enumeration_item<M: Model>(inst: &Instance<M>, j: usize, v: &Variable, x: i64) -> Result<(), String> {
+    let i = v.value_reference;
+    let (type_name, items): (String, Vec<(String, i32)>) =
+        match (&v.ty, inst.core.md.choices.iter().find(|c| c.value_reference == i)) {
+            (_, Some(c)) => (format!("{}Type", v.name), c.items.iter().map(|(n, val, _)| (n.clone(), *val)).collect()),
+            (Type::Enumeration { declared_type, .. }, None) => (
+                declared_type.to_string(),
+                inst.core
+                    .md
+                    .enum_types
+                    .iter()
+                    .find(|e| e.name == *declared_type)
+                    .map(|e| e.items.iter().map(|(n, val, _)| (n.to_string(), *val)).collect())
+                    .unwrap_or_default(),
+            ),
+            _ => return Ok(()),
+        };
+    if items.iter().any(|(_, val)| *val as i64 == x) {
+        return Ok(());
+    }
+    let known: Vec<String> = items.iter().map(|(n, val)| format!("{val} = {n}")).collect();
+    Err(format!(
+        "values[{j}] = {x} for \"{}\" is not an item of {type_name} ({}); value unchanged",
+        v.name,
+        known.join(", ")
+    ))
 }
 
 /// The accessors of types no variable of the FMU has (Float32, Int8 .. UInt64, Binary,
@@ -657,23 +578,19 @@ pub unsafe fn do_step<M: Model>(
     early_return: *mut fmi3Boolean,
     last_successful_time: *mut fmi3Float64,
 ) -> fmi3Status {
-    crate::instance::guard_of::<M>(c, "fmi3DoStep", Some(Interface::CoSimulation), state::DO_STEP, |inst| {
+    guard_of::<M>(c, "fmi3DoStep", Some(Interface::CoSimulation), state::DO_STEP, |inst| {
         inst.log.call(|| {
             format!(
                 "fmi3DoStep(currentCommunicationPoint={current}, communicationStepSize={h}, \
                  noSetFMUStatePriorToCurrentPoint={no_set_prior})"
             )
         });
-        for (p, name) in [
+        non_null(&[
             (event_handling_needed.is_null(), "eventHandlingNeeded"),
             (terminate_simulation.is_null(), "terminateSimulation"),
             (early_return.is_null(), "earlyReturn"),
             (last_successful_time.is_null(), "lastSuccessfulTime"),
-        ] {
-            if p {
-                return Err(format!("argument {name} is NULL"));
-            }
-        }
+        ])?;
         *event_handling_needed = false;
         *terminate_simulation = inst.terminate_simulation;
         *early_return = false;

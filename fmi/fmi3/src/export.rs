@@ -47,61 +47,117 @@ macro_rules! export_fmi3 {
 
             const ME: &str = "Model Exchange";
             const NO_CLOCKS: &str = "Clock";
+            const NO_DEPENDENCIES: &str =
+                "providesPerElementDependencies = false: the ModelStructure declares the dependencies";
 
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetVersion() -> *const c_char {
                 __a::get_version()
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetDebugLogging(
-                instance: fmi3Instance,
-                loggingOn: fmi3Boolean,
-                nCategories: usize,
-                categories: *const fmi3String,
-            ) -> fmi3Status {
-                __a::set_debug_logging::<__M>(instance, loggingOn, nCategories, categories)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-                instanceName: fmi3String,
-                instantiationToken: fmi3String,
-                resourcePath: fmi3String,
-                visible: fmi3Boolean,
-                loggingOn: fmi3Boolean,
-                instanceEnvironment: fmi3InstanceEnvironment,
-                logMessage: Option<fmi3LogMessageCallback>,
-            ) -> fmi3Instance {
-                __me::instantiate_model_exchange::<__M>(instanceName, instantiationToken, resourcePath, visible, loggingOn, instanceEnvironment, logMessage)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
-                instanceName: fmi3String,
-                instantiationToken: fmi3String,
-                resourcePath: fmi3String,
-                visible: fmi3Boolean,
-                loggingOn: fmi3Boolean,
-                eventModeUsed: fmi3Boolean,
-                earlyReturnAllowed: fmi3Boolean,
-                requiredIntermediateVariables: VR,
-                nRequiredIntermediateVariables: usize,
-                instanceEnvironment: fmi3InstanceEnvironment,
-                logMessage: Option<fmi3LogMessageCallback>,
-                intermediateUpdate: Option<fmi3IntermediateUpdateCallback>,
-            ) -> fmi3Instance {
-                __a::instantiate_co_simulation::<__M>(
-                    instanceName,
-                    instantiationToken,
-                    resourcePath,
-                    visible,
-                    loggingOn,
-                    eventModeUsed,
-                    earlyReturnAllowed,
-                    requiredIntermediateVariables,
-                    nRequiredIntermediateVariables,
-                    instanceEnvironment,
-                    logMessage,
-                    intermediateUpdate,
-                )
+            $crate::__fmi2::c_symbols! { __M;
+                fmi3SetDebugLogging(
+                    instance: fmi3Instance,
+                    loggingOn: fmi3Boolean,
+                    nCategories: usize,
+                    categories: *const fmi3String,
+                ) -> fmi3Status => __a::set_debug_logging;
+                fmi3InstantiateModelExchange(
+                    instanceName: fmi3String,
+                    instantiationToken: fmi3String,
+                    resourcePath: fmi3String,
+                    visible: fmi3Boolean,
+                    loggingOn: fmi3Boolean,
+                    instanceEnvironment: fmi3InstanceEnvironment,
+                    logMessage: Option<fmi3LogMessageCallback>,
+                ) -> fmi3Instance => __me::instantiate_model_exchange;
+                fmi3InstantiateCoSimulation(
+                    instanceName: fmi3String,
+                    instantiationToken: fmi3String,
+                    resourcePath: fmi3String,
+                    visible: fmi3Boolean,
+                    loggingOn: fmi3Boolean,
+                    eventModeUsed: fmi3Boolean,
+                    earlyReturnAllowed: fmi3Boolean,
+                    requiredIntermediateVariables: VR,
+                    nRequiredIntermediateVariables: usize,
+                    instanceEnvironment: fmi3InstanceEnvironment,
+                    logMessage: Option<fmi3LogMessageCallback>,
+                    intermediateUpdate: Option<fmi3IntermediateUpdateCallback>,
+                ) -> fmi3Instance => __a::instantiate_co_simulation;
+                fmi3FreeInstance(instance: fmi3Instance) => __a::free_instance;
+                fmi3EnterInitializationMode(
+                    instance: fmi3Instance,
+                    toleranceDefined: fmi3Boolean,
+                    tolerance: fmi3Float64,
+                    startTime: fmi3Float64,
+                    stopTimeDefined: fmi3Boolean,
+                    stopTime: fmi3Float64,
+                ) -> fmi3Status => __a::enter_initialization_mode;
+                fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status => __a::exit_initialization_mode;
+                fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status => __me::enter_event_mode;
+                fmi3Terminate(instance: fmi3Instance) -> fmi3Status => __a::terminate;
+                fmi3Reset(instance: fmi3Instance) -> fmi3Status => __a::reset;
+                fmi3GetFMUState(
+                    instance: fmi3Instance,
+                    FMUState: *mut fmi3FMUState,
+                ) -> fmi3Status => __s::get_fmu_state;
+                fmi3SetFMUState(instance: fmi3Instance, FMUState: fmi3FMUState) -> fmi3Status => __s::set_fmu_state;
+                fmi3FreeFMUState(
+                    instance: fmi3Instance,
+                    FMUState: *mut fmi3FMUState,
+                ) -> fmi3Status => __s::free_fmu_state;
+                fmi3SerializedFMUStateSize(
+                    instance: fmi3Instance,
+                    FMUState: fmi3FMUState,
+                    size: *mut usize,
+                ) -> fmi3Status => __s::serialized_fmu_state_size;
+                fmi3SerializeFMUState(
+                    instance: fmi3Instance,
+                    FMUState: fmi3FMUState,
+                    serializedState: *mut fmi3Byte,
+                    size: usize,
+                ) -> fmi3Status => __s::serialize_fmu_state;
+                fmi3DeserializeFMUState(
+                    instance: fmi3Instance,
+                    serializedState: *const fmi3Byte,
+                    size: usize,
+                    FMUState: *mut fmi3FMUState,
+                ) -> fmi3Status => __s::deserialize_fmu_state;
+                fmi3UpdateDiscreteStates(
+                    instance: fmi3Instance,
+                    discreteStatesNeedUpdate: *mut fmi3Boolean,
+                    terminateSimulation: *mut fmi3Boolean,
+                    nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
+                    valuesOfContinuousStatesChanged: *mut fmi3Boolean,
+                    nextEventTimeDefined: *mut fmi3Boolean,
+                    nextEventTime: *mut fmi3Float64,
+                ) -> fmi3Status => __me::update_discrete_states;
+                fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status => __me::enter_continuous_time_mode;
+                fmi3CompletedIntegratorStep(
+                    instance: fmi3Instance,
+                    noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+                    enterEventMode: *mut fmi3Boolean,
+                    terminateSimulation: *mut fmi3Boolean,
+                ) -> fmi3Status => __me::completed_integrator_step;
+                fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status => __me::set_time;
+                fmi3GetNumberOfEventIndicators(
+                    instance: fmi3Instance,
+                    nEventIndicators: *mut usize,
+                ) -> fmi3Status => __me::get_number_of_event_indicators;
+                fmi3GetNumberOfContinuousStates(
+                    instance: fmi3Instance,
+                    nContinuousStates: *mut usize,
+                ) -> fmi3Status => __me::get_number_of_continuous_states;
+                fmi3DoStep(
+                    instance: fmi3Instance,
+                    currentCommunicationPoint: fmi3Float64,
+                    communicationStepSize: fmi3Float64,
+                    noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+                    eventHandlingNeeded: *mut fmi3Boolean,
+                    terminateSimulation: *mut fmi3Boolean,
+                    earlyReturn: *mut fmi3Boolean,
+                    lastSuccessfulTime: *mut fmi3Float64,
+                ) -> fmi3Status => __a::do_step;
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
@@ -123,706 +179,168 @@ macro_rules! export_fmi3 {
                     logMessage,
                 )
             }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
-                __a::free_instance::<__M>(instance)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterInitializationMode(
-                instance: fmi3Instance,
-                toleranceDefined: fmi3Boolean,
-                tolerance: fmi3Float64,
-                startTime: fmi3Float64,
-                stopTimeDefined: fmi3Boolean,
-                stopTime: fmi3Float64,
-            ) -> fmi3Status {
-                __a::enter_initialization_mode::<__M>(
-                    instance,
-                    toleranceDefined,
-                    tolerance,
-                    startTime,
-                    stopTimeDefined,
-                    stopTime,
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
-                __a::exit_initialization_mode::<__M>(instance)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
-                __me::enter_event_mode::<__M>(instance)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
-                __a::terminate::<__M>(instance)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
-                __a::reset::<__M>(instance)
-            }
-
             // getters
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFloat32(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Float32,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetFloat32", __st::GET, vr, nvr, "Float32")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFloat64(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Float64,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::get_float64::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt8(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Int8,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetInt8", __st::GET, vr, nvr, "Int8")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt8(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3UInt8,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetUInt8", __st::GET, vr, nvr, "UInt8")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt16(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Int16,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetInt16", __st::GET, vr, nvr, "Int16")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt16(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3UInt16,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetUInt16", __st::GET, vr, nvr, "UInt16")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt32(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Int32,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::get_int32::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt32(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3UInt32,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetUInt32", __st::GET, vr, nvr, "UInt32")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt64(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Int64,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::get_int64::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt64(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3UInt64,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetUInt64", __st::GET, vr, nvr, "UInt64")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetBoolean(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Boolean,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::get_boolean::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetString(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3String,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::get_string::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetBinary(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                valueSizes: *mut usize,
-                values: *mut fmi3Binary,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetBinary", __st::GET, vr, nvr, "Binary")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetClock(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *mut fmi3Clock,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetClock", __st::GET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-
             // setters
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFloat32(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Float32,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetFloat32", __st::SET, vr, nvr, "Float32")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFloat64(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Float64,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::set_float64::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt8(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Int8,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetInt8", __st::SET, vr, nvr, "Int8")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt8(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3UInt8,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetUInt8", __st::SET, vr, nvr, "UInt8")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt16(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Int16,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetInt16", __st::SET, vr, nvr, "Int16")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt16(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3UInt16,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetUInt16", __st::SET, vr, nvr, "UInt16")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt32(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Int32,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::set_int32::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt32(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3UInt32,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetUInt32", __st::SET, vr, nvr, "UInt32")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt64(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Int64,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::set_int64::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt64(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3UInt64,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetUInt64", __st::SET, vr, nvr, "UInt64")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetBoolean(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3BooleanByte,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::set_boolean::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetString(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3String,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::set_string::<__M>(instance, vr, nvr, values, nValues)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetBinary(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                valueSizes: *const usize,
-                values: *const fmi3Binary,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetBinary", __st::SET, vr, nvr, "Binary")
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetClock(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                values: *const fmi3Clock,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetClock", __st::SET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-
-            // variable dependencies
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
-                instance: fmi3Instance,
-                valueReference: fmi3ValueReference,
-                nDependencies: *mut usize,
-            ) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3GetNumberOfVariableDependencies",
-                    __st::VARIABLE_DEPENDENCIES,
-                    "providesPerElementDependencies = false: the ModelStructure declares the dependencies",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetVariableDependencies(
-                instance: fmi3Instance,
-                dependent: fmi3ValueReference,
-                elementIndicesOfDependent: *mut usize,
-                independents: *mut fmi3ValueReference,
-                elementIndicesOfIndependents: *mut usize,
-                dependencyKinds: *mut fmi3DependencyKind,
-                nDependencies: usize,
-            ) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3GetVariableDependencies",
-                    __st::VARIABLE_DEPENDENCIES,
-                    "providesPerElementDependencies = false: the ModelStructure declares the dependencies",
-                )
-            }
-
             // FMU state
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFMUState(
-                instance: fmi3Instance,
-                FMUState: *mut fmi3FMUState,
-            ) -> fmi3Status {
-                __s::get_fmu_state::<__M>(instance, FMUState)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFMUState(instance: fmi3Instance, FMUState: fmi3FMUState) -> fmi3Status {
-                __s::set_fmu_state::<__M>(instance, FMUState)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3FreeFMUState(
-                instance: fmi3Instance,
-                FMUState: *mut fmi3FMUState,
-            ) -> fmi3Status {
-                __s::free_fmu_state::<__M>(instance, FMUState)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
-                instance: fmi3Instance,
-                FMUState: fmi3FMUState,
-                size: *mut usize,
-            ) -> fmi3Status {
-                __s::serialized_fmu_state_size::<__M>(instance, FMUState, size)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SerializeFMUState(
-                instance: fmi3Instance,
-                FMUState: fmi3FMUState,
-                serializedState: *mut fmi3Byte,
-                size: usize,
-            ) -> fmi3Status {
-                __s::serialize_fmu_state::<__M>(instance, FMUState, serializedState, size)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3DeserializeFMUState(
-                instance: fmi3Instance,
-                serializedState: *const fmi3Byte,
-                size: usize,
-                FMUState: *mut fmi3FMUState,
-            ) -> fmi3Status {
-                __s::deserialize_fmu_state::<__M>(instance, serializedState, size, FMUState)
-            }
-
-            // partial derivatives
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
-                instance: fmi3Instance,
-                unknowns: VR,
-                nUnknowns: usize,
-                knowns: VR,
-                nKnowns: usize,
-                seed: *const fmi3Float64,
-                nSeed: usize,
-                sensitivity: *mut fmi3Float64,
-                nSensitivity: usize,
-            ) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3GetDirectionalDerivative",
-                    __st::DERIVATIVES,
-                    "providesDirectionalDerivatives = false",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetAdjointDerivative(
-                instance: fmi3Instance,
-                unknowns: VR,
-                nUnknowns: usize,
-                knowns: VR,
-                nKnowns: usize,
-                seed: *const fmi3Float64,
-                nSeed: usize,
-                sensitivity: *mut fmi3Float64,
-                nSensitivity: usize,
-            ) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3GetAdjointDerivative",
-                    __st::DERIVATIVES,
-                    "providesAdjointDerivatives = false",
-                )
-            }
-
-            // configuration mode
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3EnterConfigurationMode",
-                    __st::ENTER_CONFIGURATION_MODE,
-                    "the FMU has no structural parameters",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3ExitConfigurationMode",
-                    __st::EXIT_CONFIGURATION_MODE,
-                    "the FMU has no structural parameters",
-                )
-            }
-
-            // clocks
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetIntervalDecimal(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                intervals: *mut fmi3Float64,
-                qualifiers: *mut fmi3IntervalQualifier,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetIntervalDecimal", __st::GET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetIntervalFraction(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                counters: *mut fmi3UInt64,
-                resolutions: *mut fmi3UInt64,
-                qualifiers: *mut fmi3IntervalQualifier,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetIntervalFraction", __st::GET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetShiftDecimal(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                shifts: *mut fmi3Float64,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetShiftDecimal", __st::GET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetShiftFraction(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                counters: *mut fmi3UInt64,
-                resolutions: *mut fmi3UInt64,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3GetShiftFraction", __st::GET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetIntervalDecimal(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                intervals: *const fmi3Float64,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetIntervalDecimal", __st::SET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetIntervalFraction(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                counters: *const fmi3UInt64,
-                resolutions: *const fmi3UInt64,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetIntervalFraction", __st::SET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetShiftDecimal(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                shifts: *const fmi3Float64,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetShiftDecimal", __st::SET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetShiftFraction(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                counters: *const fmi3UInt64,
-                resolutions: *const fmi3UInt64,
-            ) -> fmi3Status {
-                __a::no_such_type::<__M>(instance, "fmi3SetShiftFraction", __st::SET_CLOCK, vr, nvr, NO_CLOCKS)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3EvaluateDiscreteStates",
-                    __st::DISCRETE_STATES,
-                    "hasEventMode = false: the FMU has no Event Mode",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
-                instance: fmi3Instance,
-                discreteStatesNeedUpdate: *mut fmi3Boolean,
-                terminateSimulation: *mut fmi3Boolean,
-                nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
-                valuesOfContinuousStatesChanged: *mut fmi3Boolean,
-                nextEventTimeDefined: *mut fmi3Boolean,
-                nextEventTime: *mut fmi3Float64,
-            ) -> fmi3Status {
-                __me::update_discrete_states::<__M>(instance, discreteStatesNeedUpdate, terminateSimulation, nominalsOfContinuousStatesChanged, valuesOfContinuousStatesChanged, nextEventTimeDefined, nextEventTime)
-            }
-
             // Model Exchange (refused by a Co-Simulation-only FMU)
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
-                __me::enter_continuous_time_mode::<__M>(instance)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
-                instance: fmi3Instance,
-                noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
-                enterEventMode: *mut fmi3Boolean,
-                terminateSimulation: *mut fmi3Boolean,
-            ) -> fmi3Status {
-                __me::completed_integrator_step::<__M>(instance, noSetFMUStatePriorToCurrentPoint, enterEventMode, terminateSimulation)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
-                __me::set_time::<__M>(instance, time)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetContinuousStates(
-                instance: fmi3Instance,
-                continuousStates: *const fmi3Float64,
-                nContinuousStates: usize,
-            ) -> fmi3Status {
-                __me::set_continuous_states::<__M>(instance, continuousStates, nContinuousStates)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
-                instance: fmi3Instance,
-                derivatives: *mut fmi3Float64,
-                nContinuousStates: usize,
-            ) -> fmi3Status {
-                __me::get_continuous_state_derivatives::<__M>(instance, derivatives, nContinuousStates)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetEventIndicators(
-                instance: fmi3Instance,
-                eventIndicators: *mut fmi3Float64,
-                nEventIndicators: usize,
-            ) -> fmi3Status {
-                __me::get_event_indicators::<__M>(instance, eventIndicators, nEventIndicators)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetContinuousStates(
-                instance: fmi3Instance,
-                continuousStates: *mut fmi3Float64,
-                nContinuousStates: usize,
-            ) -> fmi3Status {
-                __me::get_continuous_states::<__M>(instance, continuousStates, nContinuousStates)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
-                instance: fmi3Instance,
-                nominals: *mut fmi3Float64,
-                nContinuousStates: usize,
-            ) -> fmi3Status {
-                __me::get_nominals_of_continuous_states::<__M>(instance, nominals, nContinuousStates)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
-                instance: fmi3Instance,
-                nEventIndicators: *mut usize,
-            ) -> fmi3Status {
-                __me::get_number_of_event_indicators::<__M>(instance, nEventIndicators)
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
-                instance: fmi3Instance,
-                nContinuousStates: *mut usize,
-            ) -> fmi3Status {
-                __me::get_number_of_continuous_states::<__M>(instance, nContinuousStates)
-            }
-
             // Co-Simulation
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3EnterStepMode(instance: fmi3Instance) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3EnterStepMode",
-                    __st::ENTER_STEP_MODE,
-                    "hasEventMode = false: fmi3ExitInitializationMode enters Step Mode",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetOutputDerivatives(
-                instance: fmi3Instance,
-                vr: VR,
-                nvr: usize,
-                orders: *const fmi3Int32,
-                values: *mut fmi3Float64,
-                nValues: usize,
-            ) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3GetOutputDerivatives",
-                    __st::GET_OUTPUT_DERIVATIVES,
-                    "maxOutputDerivativeOrder = 0",
-                )
-            }
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3DoStep(
-                instance: fmi3Instance,
-                currentCommunicationPoint: fmi3Float64,
-                communicationStepSize: fmi3Float64,
-                noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
-                eventHandlingNeeded: *mut fmi3Boolean,
-                terminateSimulation: *mut fmi3Boolean,
-                earlyReturn: *mut fmi3Boolean,
-                lastSuccessfulTime: *mut fmi3Float64,
-            ) -> fmi3Status {
-                __a::do_step::<__M>(
-                    instance,
-                    currentCommunicationPoint,
-                    communicationStepSize,
-                    noSetFMUStatePriorToCurrentPoint,
-                    eventHandlingNeeded,
-                    terminateSimulation,
-                    earlyReturn,
-                    lastSuccessfulTime,
-                )
+            $crate::__fmi2::c_symbols! { __M; arrays(fmi3Float64, fmi3Instance) -> fmi3Status;
+                fmi3SetContinuousStates(const) => __me::set_continuous_states;
+                fmi3GetContinuousStateDerivatives(mut) => __me::get_continuous_state_derivatives;
+                fmi3GetEventIndicators(mut) => __me::get_event_indicators;
+                fmi3GetContinuousStates(mut) => __me::get_continuous_states;
+                fmi3GetNominalsOfContinuousStates(mut) => __me::get_nominals_of_continuous_states;
             }
 
-            // Scheduled Execution (not this FMU's interface)
-            #[no_mangle]
-            pub unsafe extern "C" fn fmi3ActivateModelPartition(
-                instance: fmi3Instance,
-                clockReference: fmi3ValueReference,
-                activationTime: fmi3Float64,
-            ) -> fmi3Status {
-                __a::unsupported::<__M>(
-                    instance,
-                    "fmi3ActivateModelPartition",
-                    __st::OTHER_INTERFACE,
-                    "Scheduled Execution",
-                )
-            }
+            // the accessors of the types the variables have
+            $crate::export_fmi3!(@values
+                fmi3GetFloat64: fmi3Float64 => get_float64, fmi3SetFloat64: fmi3Float64 => set_float64;
+                fmi3GetInt32: fmi3Int32 => get_int32, fmi3SetInt32: fmi3Int32 => set_int32;
+                fmi3GetInt64: fmi3Int64 => get_int64, fmi3SetInt64: fmi3Int64 => set_int64;
+                fmi3GetBoolean: fmi3Boolean => get_boolean, fmi3SetBoolean: fmi3BooleanByte => set_boolean;
+                fmi3GetString: fmi3String => get_string, fmi3SetString: fmi3String => set_string;
+            );
+
+            // the accessors of types no variable has: refused naming the variable's type
+            $crate::export_fmi3!(@no_such_value_type
+                fmi3GetFloat32, fmi3SetFloat32: fmi3Float32 => "Float32";
+                fmi3GetInt8, fmi3SetInt8: fmi3Int8 => "Int8";
+                fmi3GetUInt8, fmi3SetUInt8: fmi3UInt8 => "UInt8";
+                fmi3GetInt16, fmi3SetInt16: fmi3Int16 => "Int16";
+                fmi3GetUInt16, fmi3SetUInt16: fmi3UInt16 => "UInt16";
+                fmi3GetUInt32, fmi3SetUInt32: fmi3UInt32 => "UInt32";
+                fmi3GetUInt64, fmi3SetUInt64: fmi3UInt64 => "UInt64";
+            );
+            $crate::export_fmi3!(@no_such_type
+                GET {
+                    fmi3GetBinary(valueSizes: *mut usize, values: *mut fmi3Binary, nValues: usize) => "Binary";
+                }
+                GET_CLOCK {
+                    fmi3GetClock(values: *mut fmi3Clock) => NO_CLOCKS;
+                    fmi3GetIntervalDecimal(
+                        intervals: *mut fmi3Float64,
+                        qualifiers: *mut fmi3IntervalQualifier,
+                    ) => NO_CLOCKS;
+                    fmi3GetIntervalFraction(
+                        counters: *mut fmi3UInt64,
+                        resolutions: *mut fmi3UInt64,
+                        qualifiers: *mut fmi3IntervalQualifier,
+                    ) => NO_CLOCKS;
+                    fmi3GetShiftDecimal(shifts: *mut fmi3Float64) => NO_CLOCKS;
+                    fmi3GetShiftFraction(counters: *mut fmi3UInt64, resolutions: *mut fmi3UInt64) => NO_CLOCKS;
+                }
+                SET {
+                    fmi3SetBinary(valueSizes: *const usize, values: *const fmi3Binary, nValues: usize) => "Binary";
+                }
+                SET_CLOCK {
+                    fmi3SetClock(values: *const fmi3Clock) => NO_CLOCKS;
+                    fmi3SetIntervalDecimal(intervals: *const fmi3Float64) => NO_CLOCKS;
+                    fmi3SetIntervalFraction(counters: *const fmi3UInt64, resolutions: *const fmi3UInt64) => NO_CLOCKS;
+                    fmi3SetShiftDecimal(shifts: *const fmi3Float64) => NO_CLOCKS;
+                    fmi3SetShiftFraction(counters: *const fmi3UInt64, resolutions: *const fmi3UInt64) => NO_CLOCKS;
+                }
+            );
+
+            // functions behind capability flags that are false, and of other interfaces
+            $crate::export_fmi3!(@unsupported
+                fmi3GetNumberOfVariableDependencies(
+                    valueReference: fmi3ValueReference,
+                    nDependencies: *mut usize,
+                ) in VARIABLE_DEPENDENCIES => NO_DEPENDENCIES;
+                fmi3GetVariableDependencies(
+                    dependent: fmi3ValueReference,
+                    elementIndicesOfDependent: *mut usize,
+                    independents: *mut fmi3ValueReference,
+                    elementIndicesOfIndependents: *mut usize,
+                    dependencyKinds: *mut fmi3DependencyKind,
+                    nDependencies: usize,
+                ) in VARIABLE_DEPENDENCIES => NO_DEPENDENCIES;
+                fmi3GetDirectionalDerivative(
+                    unknowns: VR,
+                    nUnknowns: usize,
+                    knowns: VR,
+                    nKnowns: usize,
+                    seed: *const fmi3Float64,
+                    nSeed: usize,
+                    sensitivity: *mut fmi3Float64,
+                    nSensitivity: usize,
+                ) in DERIVATIVES => "providesDirectionalDerivatives = false";
+                fmi3GetAdjointDerivative(
+                    unknowns: VR,
+                    nUnknowns: usize,
+                    knowns: VR,
+                    nKnowns: usize,
+                    seed: *const fmi3Float64,
+                    nSeed: usize,
+                    sensitivity: *mut fmi3Float64,
+                    nSensitivity: usize,
+                ) in DERIVATIVES => "providesAdjointDerivatives = false";
+                fmi3EnterConfigurationMode() in ENTER_CONFIGURATION_MODE => "the FMU has no structural parameters";
+                fmi3ExitConfigurationMode() in EXIT_CONFIGURATION_MODE => "the FMU has no structural parameters";
+                fmi3EvaluateDiscreteStates() in DISCRETE_STATES => "hasEventMode = false: the FMU has no Event Mode";
+                fmi3EnterStepMode(
+                    ,
+                ) in ENTER_STEP_MODE => "hasEventMode = false: fmi3ExitInitializationMode enters Step Mode";
+                fmi3GetOutputDerivatives(
+                    vr: VR,
+                    nvr: usize,
+                    orders: *const fmi3Int32,
+                    values: *mut fmi3Float64,
+                    nValues: usize,
+                ) in GET_OUTPUT_DERIVATIVES => "maxOutputDerivativeOrder = 0";
+                fmi3ActivateModelPartition(
+                    clockReference: fmi3ValueReference,
+                    activationTime: fmi3Float64,
+                ) in OTHER_INTERFACE => "Scheduled Execution";
+            );
         }
         pub use __fmi3_exports::*;
+    };
+    (@no_such_type $($mask:ident { $($name:ident($($arg:ident: $ty:ty),* $(,)?) => $what:expr;)* })*) => {
+        $($(
+            #[no_mangle]
+            pub unsafe extern "C" fn $name(instance: fmi3Instance, vr: VR, nvr: usize, $($arg: $ty),*) -> fmi3Status {
+                __a::no_such_type::<__M>(instance, stringify!($name), __st::$mask, vr, nvr, $what)
+            }
+        )*)*
+    };
+    (@values $($get:ident: $gt:ty => $gf:ident, $set:ident: $stt:ty => $sf:ident;)*) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $get(
+                instance: fmi3Instance,
+                vr: VR,
+                nvr: usize,
+                values: *mut $gt,
+                nValues: usize,
+            ) -> fmi3Status {
+                __a::$gf::<__M>(instance, vr, nvr, values, nValues)
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn $set(
+                instance: fmi3Instance,
+                vr: VR,
+                nvr: usize,
+                values: *const $stt,
+                nValues: usize,
+            ) -> fmi3Status {
+                __a::$sf::<__M>(instance, vr, nvr, values, nValues)
+            }
+        )*
+    };
+    (@no_such_value_type $($get:ident, $set:ident: $t:ty => $what:expr;)*) => {
+        $crate::export_fmi3!(@no_such_type
+            GET { $($get(values: *mut $t, nValues: usize) => $what;)* }
+            SET { $($set(values: *const $t, nValues: usize) => $what;)* }
+        );
+    };
+    (@unsupported $($name:ident($($arg:ident: $ty:ty),* $(,)?) in $mask:ident => $why:expr;)*) => {
+        $(
+            #[no_mangle]
+            pub unsafe extern "C" fn $name(instance: fmi3Instance, $($arg: $ty),*) -> fmi3Status {
+                __a::unsupported::<__M>(instance, stringify!($name), __st::$mask, $why)
+            }
+        )*
     };
 }
 

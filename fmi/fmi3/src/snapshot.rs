@@ -11,12 +11,11 @@
 #![allow(clippy::missing_safety_doc)]
 
 use crate::ffi::*;
-use crate::instance::{guard, Instance};
+use crate::instance::{guard_of, Instance};
 use crate::state::{self, State};
 use fmi2::access::values_fit;
-use fmi2::snapshot::{fmu_state, taken_in, CoreSnapshot, FmuStates, StateBoxes};
+use fmi2::snapshot::{taken_in, CoreSnapshot, FmuStates, StateBoxes};
 use fmi2::Model;
-use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 const MAGIC: [u8; 8] = *b"fmi3STAT";
 /// Bump when the snapshot layout changes.
@@ -34,47 +33,10 @@ pub struct Snapshot<M> {
     failed: bool,
 }
 
-// The serialized payload, field after field (format version 2): state, values, model,
-// start_time, stop_time, time, last_successful_time, terminate_simulation, failed, dirty,
-// terminate_reason.
-impl<M: Serialize> Serialize for Snapshot<M> {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let c = &self.core;
-        (
-            self.state,
-            &c.values,
-            &c.model,
-            c.start_time,
-            self.stop_time,
-            c.time,
-            c.last_successful_time,
-            self.terminate_simulation,
-            self.failed,
-            c.dirty,
-            &c.terminate_reason,
-        )
-            .serialize(s)
-    }
-}
-
-impl<'de, M: serde::de::DeserializeOwned> Deserialize<'de> for Snapshot<M> {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        let (
-            state,
-            values,
-            model,
-            start_time,
-            stop_time,
-            time,
-            last_successful_time,
-            terminate_simulation,
-            failed,
-            dirty,
-            terminate_reason,
-        ) = Deserialize::deserialize(d)?;
-        let core = CoreSnapshot { values, model, start_time, time, last_successful_time, dirty, terminate_reason };
-        Ok(Snapshot { state, core, stop_time, terminate_simulation, failed })
-    }
+// The serialized payload, field after field (format version 2).
+fmi2::snapshot_payload! {
+    Snapshot { state: own, values: core, model: core, start_time: core, stop_time: own, time: core,
+        last_successful_time: core, terminate_simulation: own, failed: own, dirty: core, terminate_reason: core }
 }
 
 impl<M: Model> FmuStates<M> for Instance<M> {
@@ -111,47 +73,11 @@ impl<M: Model> FmuStates<M> for Instance<M> {
     }
 }
 
-/// `fmi3GetFMUState`: a copy of the instance (a new one, or the given one updated in place).
-pub unsafe fn get_fmu_state<M: Model>(c: fmi3Instance, s: *mut fmi3FMUState) -> fmi3Status {
-    guard::<M>(c, "fmi3GetFMUState", state::FMU_STATE, |inst| fmu_state::get(inst, "fmi3GetFMUState", s))
-}
-
-/// `fmi3SetFMUState`: the instance as it was when the state was taken.
-pub unsafe fn set_fmu_state<M: Model>(c: fmi3Instance, s: fmi3FMUState) -> fmi3Status {
-    guard::<M>(c, "fmi3SetFMUState", state::FMU_STATE, |inst| fmu_state::set(inst, "fmi3SetFMUState", s))
-}
-
-/// `fmi3FreeFMUState` (a NULL state is ignored).
-pub unsafe fn free_fmu_state<M: Model>(c: fmi3Instance, s: *mut fmi3FMUState) -> fmi3Status {
-    guard::<M>(c, "fmi3FreeFMUState", state::FMU_STATE, |inst| fmu_state::free(inst, "fmi3FreeFMUState", s))
-}
-
-/// `fmi3SerializedFMUStateSize`: the length of the serialized form (module doc).
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi3Instance, s: fmi3FMUState, size: *mut usize) -> fmi3Status {
-    guard::<M>(c, "fmi3SerializedFMUStateSize", state::FMU_STATE, |inst| fmu_state::size(inst, s, size))
-}
-
-/// `fmi3SerializeFMUState`: the state in the serialized form (module doc).
-pub unsafe fn serialize_fmu_state<M: Model>(
-    c: fmi3Instance,
-    s: fmi3FMUState,
-    buf: *mut fmi3Byte,
-    size: usize,
-) -> fmi3Status {
-    guard::<M>(c, "fmi3SerializeFMUState", state::FMU_STATE, |inst| {
-        fmu_state::serialize_into(inst, s, buf, size, "fmi3SerializedFMUStateSize")
-    })
-}
-
-/// `fmi3DeserializeFMUState`: a state from its serialized form, checked (magic, version, this
-/// FMU's token, length, checksum, fitting values) before it is used.
-pub unsafe fn deserialize_fmu_state<M: Model>(
-    c: fmi3Instance,
-    buf: *const fmi3Byte,
-    size: usize,
-    s: *mut fmi3FMUState,
-) -> fmi3Status {
-    guard::<M>(c, "fmi3DeserializeFMUState", state::FMU_STATE, |inst| fmu_state::deserialize_from(inst, buf, size, s))
+fmi2::fmu_state_functions! {
+    guard: guard_of, instance: fmi3Instance, status: fmi3Status, state: fmi3FMUState, byte: fmi3Byte;
+    mask: state::FMU_STATE;
+    names: "fmi3GetFMUState", "fmi3SetFMUState", "fmi3FreeFMUState",
+        "fmi3SerializedFMUStateSize", "fmi3SerializeFMUState", "fmi3DeserializeFMUState";
 }
 
 #[cfg(test)]
@@ -159,6 +85,7 @@ mod tests {
     use super::*;
     use fmi2::snapshot::{decode, encode};
     use fmi2::Values;
+    use serde::Serialize;
 
     /// The payload as format version 2 writes it: one flat struct.
     #[derive(Serialize)]
