@@ -65,7 +65,7 @@ pub fn atwb(a: &DMatrix<f64>, b: &DMatrix<f64>, w: &[f64]) -> DMatrix<f64> {
 /// that their independent sums overlap.
 pub fn tr_mul_vec(m: &[f64], nr: usize, x: &[f64], out: &mut [f64]) {
     let nc = out.len();
-    assert!(m.len() >= nr * nc && x.len() >= nr && nr > 0);
+    assert!(m.len() >= nr * nc && x.len() >= nr && (nr > 0 || nc == 0));
     let mut c = 0;
     while c + 4 <= nc {
         let (c0, c1, c2, c3) = (

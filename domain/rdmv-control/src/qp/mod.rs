@@ -36,6 +36,12 @@ pub use stagewise::{StageOcp, StageOcpData, StageOcpSpec};
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 
+/// Whether two slices are equal bit for bit (one pass without early exit, which vectorizes: the
+/// backends check every solve's H or A, B against the last one's).
+pub(crate) fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).fold(0u64, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits())) == 0
+}
+
 /// The QP an OCP holds: one of the backends behind the [`QpSolver`] role.
 pub struct Qp {
     solver: QpImpl,

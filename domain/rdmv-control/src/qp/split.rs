@@ -2,8 +2,9 @@
 //! G in one block: the LMPC's input channels, the DMPC's yaw against surge and sway), solved by
 //! the active set block by block: [`SplitQp`], one [`ActiveSetQp`] and warm start per block.
 
-use super::active_set::{same_bits, ActiveSetQp};
+use super::active_set::ActiveSetQp;
 use super::backend::{QpBackend, QpSolver};
+use super::same_bits;
 use super::solution::{QpSolution, QpStatus};
 use nalgebra::{DMatrix, DVector};
 use std::time::Instant;
