@@ -126,16 +126,39 @@ impl LackiOnline {
     }
 }
 
-/// A nonparametric learner of f (eq. 30/32): record samples, predict f_hat.
+/// What a learner's KI predictor reads: its stored samples and the constants L, e_bar (eqs. 49, 50).
+pub struct KiData<'a> {
+    pub samples: &'a VecDeque<Sample>,
+    pub l: f64,
+    pub e_bar: f64,
+}
+
+/// A nonparametric learner of f (eq. 30/32): record samples (each learner its rule), predict
+/// f_hat by KI over the stored ones.
 pub trait Npl {
     /// Add the sample (s(r), f~(s(r))).
     fn record(&mut self, smp: Sample);
+    /// The samples and constants the predictor uses.
+    fn ki_data(&self) -> KiData<'_>;
     /// f_hat at s (eq. 48).
-    fn predict(&self, s: &[f64], out: &mut [f64]);
+    fn predict(&self, s: &[f64], out: &mut [f64]) {
+        let d = self.ki_data();
+        ki_predict_iter(d.samples.iter(), s, d.l, d.e_bar, out);
+    }
     /// Number of samples used by the predictor.
-    fn len(&self) -> usize;
+    fn len(&self) -> usize {
+        self.ki_data().samples.len()
+    }
     fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+}
+
+/// Append a sample and drop the oldest ones beyond `cap`.
+fn push_capped(samples: &mut VecDeque<Sample>, smp: Sample, cap: usize) {
+    samples.push_back(smp);
+    while samples.len() > cap {
+        samples.pop_front();
     }
 }
 
@@ -157,16 +180,10 @@ impl KiWindow {
 impl Npl for KiWindow {
     /// Learning rule eq. 51: keep the latest N samples.
     fn record(&mut self, smp: Sample) {
-        self.window.push_back(smp);
-        while self.window.len() > self.cap {
-            self.window.pop_front();
-        }
+        push_capped(&mut self.window, smp, self.cap);
     }
-    fn predict(&self, s: &[f64], out: &mut [f64]) {
-        ki_predict_iter(self.window.iter(), s, self.l, self.e_bar, out);
-    }
-    fn len(&self) -> usize {
-        self.window.len()
+    fn ki_data(&self) -> KiData<'_> {
+        KiData { samples: &self.window, l: self.l, e_bar: self.e_bar }
     }
 }
 
@@ -194,19 +211,11 @@ impl Npl for DistanceNpl {
             self.data.iter().enumerate().map(|(i, o)| (i, dist_inf(&o.s, &smp.s))).min_by(|a, b| a.1.total_cmp(&b.1));
         match nearest {
             Some((i, d)) if d <= self.eps => self.data[i] = smp,
-            _ => {
-                self.data.push_back(smp);
-                while self.data.len() > self.cap {
-                    self.data.pop_front();
-                }
-            }
+            _ => push_capped(&mut self.data, smp, self.cap),
         }
     }
-    fn predict(&self, s: &[f64], out: &mut [f64]) {
-        ki_predict_iter(self.data.iter(), s, self.l, self.e_bar, out);
-    }
-    fn len(&self) -> usize {
-        self.data.len()
+    fn ki_data(&self) -> KiData<'_> {
+        KiData { samples: &self.data, l: self.l, e_bar: self.e_bar }
     }
 }
 
@@ -224,16 +233,10 @@ impl Npl for Learner {
             Learner::Distance(d) => d.record(smp),
         }
     }
-    fn predict(&self, s: &[f64], out: &mut [f64]) {
+    fn ki_data(&self) -> KiData<'_> {
         match self {
-            Learner::Window(w) => w.predict(s, out),
-            Learner::Distance(d) => d.predict(s, out),
-        }
-    }
-    fn len(&self) -> usize {
-        match self {
-            Learner::Window(w) => w.len(),
-            Learner::Distance(d) => d.len(),
+            Learner::Window(w) => w.ki_data(),
+            Learner::Distance(d) => d.ki_data(),
         }
     }
 }
