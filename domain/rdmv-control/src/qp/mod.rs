@@ -91,19 +91,6 @@ impl Qp {
         Self { solver, g: Arc::new(g.clone()) }
     }
 
-    /// The active set's QP solved as the independent QPs of `blocks` ([`SplitQp::new`]; None if coupled).
-    pub fn split(
-        n: usize,
-        g: &DMatrix<f64>,
-        h: &DMatrix<f64>,
-        blocks: &[Vec<usize>],
-        max_iter: u32,
-        tol: f64,
-    ) -> Option<Self> {
-        let split = SplitQp::new(n, g, h, blocks, max_iter, tol)?;
-        Some(Self { solver: QpImpl::Split(Box::new(split)), g: Arc::new(g.clone()) })
-    }
-
     /// The constant constraint matrix G.
     pub fn g(&self) -> &DMatrix<f64> {
         &self.g
@@ -222,9 +209,9 @@ mod tests {
         let (h, g) = channel_qp(nu, n, &mut seed);
         let channels: Vec<Vec<usize>> = (0..nu).map(|j| (0..n).map(|i| i * nu + j).collect()).collect();
         let mut whole = Qp::new(QpBackend::ActiveSet, nu * n, &g, None, &h, 200, 1e-9);
-        let mut split = Qp::split(nu * n, &g, &h, &channels, 200, 1e-9).expect("decoupled");
+        let mut split = SplitQp::new(nu * n, &g, &h, &channels, 200, 1e-9).expect("decoupled");
         assert_eq!((split.blocks(), whole.blocks(), split.backend()), (nu, 1, QpBackend::ActiveSet));
-        let mut restored: Option<Qp> = None;
+        let mut restored: Option<SplitQp> = None;
         let mut active = 0;
         for k in 0..40 {
             let q = DVector::from_fn(nu * n, |_, _| 8.0 * draw(&mut seed));
@@ -248,7 +235,7 @@ mod tests {
                 );
             }
             if k == 10 {
-                let mut r = Qp::split(nu * n, &g, &h, &channels, 200, 1e-9).unwrap();
+                let mut r = SplitQp::new(nu * n, &g, &h, &channels, 200, 1e-9).unwrap();
                 r.set_warm_start(split.warm_start());
                 assert_eq!(r.warm_start(), split.warm_start());
                 restored = Some(r);
@@ -259,11 +246,11 @@ mod tests {
         let mut hc = h.clone();
         hc[(0, 1)] = 1e-3;
         hc[(1, 0)] = 1e-3;
-        assert!(Qp::split(nu * n, &g, &hc, &channels, 200, 1e-9).is_none());
+        assert!(SplitQp::new(nu * n, &g, &hc, &channels, 200, 1e-9).is_none());
         let mut gc = g.clone();
         gc[(0, 1)] = 1.0;
-        assert!(Qp::split(nu * n, &gc, &h, &channels, 200, 1e-9).is_none());
-        assert!(Qp::split(nu * n, &g, &h, &channels[..2], 200, 1e-9).is_none());
+        assert!(SplitQp::new(nu * n, &gc, &h, &channels, 200, 1e-9).is_none());
+        assert!(SplitQp::new(nu * n, &g, &h, &channels[..2], 200, 1e-9).is_none());
         // a solve's H that couples them is refused
         let q = DVector::zeros(nu * n);
         let hb = DVector::from_element(g.nrows(), 1.0);
