@@ -20,6 +20,22 @@ struct Case {
     b: DMatrix<f64>,
 }
 
+impl Case {
+    /// The OCP of x(i+1) = A x(i) + B u(i), outputs C, output weights (stages 1..N-1, N), input
+    /// weights and rate weights; A's and B's nonzeros as their patterns, qp.tol 1e-9.
+    fn new(
+        n: usize,
+        [a, b, c]: [DMatrix<f64>; 3],
+        [w_mid, w_end, r_input]: [Vec<f64>; 3],
+        rate: Option<Vec<f64>>,
+        max_iter: u32,
+    ) -> Self {
+        let (a_pattern, b_pattern) = (a.abs(), b.abs());
+        let spec = StageOcpSpec { n, c, w_mid, w_end, r_input, rate, a_pattern, b_pattern, max_iter, tol: 1e-9 };
+        Case { spec, a, b }
+    }
+}
+
 fn lmpc_like(rng: &mut ChaCha8Rng, n: usize, nu: usize) -> Case {
     // channel j: state j (first-order), channel 0 also drives an integrator (state nu)
     let nx = nu + 1;
@@ -42,19 +58,7 @@ fn lmpc_like(rng: &mut ChaCha8Rng, n: usize, nu: usize) -> Case {
     let w_end: Vec<f64> = w_mid.iter().map(|w| w * rng.random_range(1.0..10.0)).collect();
     let rw: Vec<f64> = (0..nu).map(|_| rng.random_range(0.01..1.0)).collect();
     let rate = (0..n).flat_map(|_| rw.clone()).collect();
-    let spec = StageOcpSpec {
-        n,
-        c,
-        w_mid,
-        w_end,
-        r_input: vec![0.0; nu],
-        rate: Some(rate),
-        a_pattern: a.abs(),
-        b_pattern: b.abs(),
-        max_iter: 400,
-        tol: 1e-9,
-    };
-    Case { spec, a, b }
+    Case::new(n, [a, b, c], [w_mid, w_end, vec![0.0; nu]], Some(rate), 400)
 }
 
 fn dmpc_like(rng: &mut ChaCha8Rng, n: usize) -> Case {
@@ -238,19 +242,8 @@ fn stagewise_ramps_into_the_box_like_the_dense_active_set() {
     for n in [3usize, 5, 9, 20, 40] {
         let a = DMatrix::from_row_slice(1, 1, &[0.9]);
         let b = DMatrix::from_row_slice(1, 1, &[1.0]);
-        let spec = StageOcpSpec {
-            n,
-            c: DMatrix::identity(1, 1),
-            w_mid: vec![10.0],
-            w_end: vec![50.0],
-            r_input: vec![0.0],
-            rate: Some(vec![0.05; n]),
-            a_pattern: a.clone(),
-            b_pattern: b.clone(),
-            max_iter: 1000,
-            tol: 1e-9,
-        };
-        let case = Case { spec, a, b };
+        let weights = [vec![10.0], vec![50.0], vec![0.0]];
+        let case = Case::new(n, [a, b, DMatrix::identity(1, 1)], weights, Some(vec![0.05; n]), 1000);
         let mut stage = StageOcp::new(case.spec.clone());
         for k in 0..40 {
             let mut s = sample(&mut rng, &case, 1.0);
@@ -293,19 +286,9 @@ fn stagewise_any_block_size_solves_like_the_dense_active_set() {
     for n in [4usize, 15, 40] {
         let a = DMatrix::from_fn(3, 3, |i, j| if i == j { 0.9 } else { rng.random_range(-0.05..0.05) });
         let b = DMatrix::from_fn(3, 2, |_, _| rng.random_range(-0.5..0.5));
-        let spec = StageOcpSpec {
-            n,
-            c: DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 0.5, 0.0, 1.0, 0.0]),
-            w_mid: vec![20.0, 5.0],
-            w_end: vec![80.0, 20.0],
-            r_input: vec![0.01, 0.02],
-            rate: Some(vec![0.1; 2 * n]),
-            a_pattern: a.abs(),
-            b_pattern: b.abs(),
-            max_iter: 1000,
-            tol: 1e-9,
-        };
-        let case = Case { spec, a, b };
+        let c = DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 0.5, 0.0, 1.0, 0.0]);
+        let weights = [vec![20.0, 5.0], vec![80.0, 20.0], vec![0.01, 0.02]];
+        let case = Case::new(n, [a, b, c], weights, Some(vec![0.1; 2 * n]), 1000);
         let mut stage = StageOcp::new(case.spec.clone());
         assert_eq!(stage.blocks(), 1);
         for k in 0..20 {
