@@ -35,7 +35,6 @@
 //! rows are +-e_i (box) and +-(e_i - e_j) (increments), so `G x`, `J' n_p` cost O(n) per row.
 //! H is factorized when it differs from the last one (bit for bit): the LMPC's constant H once.
 //! A non positive definite (or non-finite) H, q or h gives NumericalError.
-
 //!
 //! The parts: `factor` (H = L L', J0 = L^-T), `updates` (a row added to or dropped from the
 //! factors, the minimizer on the working set), `working_set` (the method's steps).
