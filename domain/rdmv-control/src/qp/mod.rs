@@ -36,6 +36,12 @@ pub use stagewise::{StageOcp, StageOcpData, StageOcpSpec};
 use nalgebra::{DMatrix, DVector};
 use std::sync::Arc;
 
+/// Whether two slices are equal bit for bit (one pass without early exit, which vectorizes: the
+/// backends check every solve's H or A, B against the last one's).
+pub(crate) fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).fold(0u64, |acc, (x, y)| acc | (x.to_bits() ^ y.to_bits())) == 0
+}
+
 /// The QP an OCP holds: one of the backends behind the [`QpSolver`] role.
 pub struct Qp {
     solver: QpImpl,
@@ -83,19 +89,6 @@ impl Qp {
             }
         };
         Self { solver, g: Arc::new(g.clone()) }
-    }
-
-    /// The active set's QP solved as the independent QPs of `blocks` ([`SplitQp::new`]; None if coupled).
-    pub fn split(
-        n: usize,
-        g: &DMatrix<f64>,
-        h: &DMatrix<f64>,
-        blocks: &[Vec<usize>],
-        max_iter: u32,
-        tol: f64,
-    ) -> Option<Self> {
-        let split = SplitQp::new(n, g, h, blocks, max_iter, tol)?;
-        Some(Self { solver: QpImpl::Split(Box::new(split)), g: Arc::new(g.clone()) })
     }
 
     /// The constant constraint matrix G.
@@ -216,9 +209,9 @@ mod tests {
         let (h, g) = channel_qp(nu, n, &mut seed);
         let channels: Vec<Vec<usize>> = (0..nu).map(|j| (0..n).map(|i| i * nu + j).collect()).collect();
         let mut whole = Qp::new(QpBackend::ActiveSet, nu * n, &g, None, &h, 200, 1e-9);
-        let mut split = Qp::split(nu * n, &g, &h, &channels, 200, 1e-9).expect("decoupled");
+        let mut split = SplitQp::new(nu * n, &g, &h, &channels, 200, 1e-9).expect("decoupled");
         assert_eq!((split.blocks(), whole.blocks(), split.backend()), (nu, 1, QpBackend::ActiveSet));
-        let mut restored: Option<Qp> = None;
+        let mut restored: Option<SplitQp> = None;
         let mut active = 0;
         for k in 0..40 {
             let q = DVector::from_fn(nu * n, |_, _| 8.0 * draw(&mut seed));
@@ -242,7 +235,7 @@ mod tests {
                 );
             }
             if k == 10 {
-                let mut r = Qp::split(nu * n, &g, &h, &channels, 200, 1e-9).unwrap();
+                let mut r = SplitQp::new(nu * n, &g, &h, &channels, 200, 1e-9).unwrap();
                 r.set_warm_start(split.warm_start());
                 assert_eq!(r.warm_start(), split.warm_start());
                 restored = Some(r);
@@ -253,11 +246,11 @@ mod tests {
         let mut hc = h.clone();
         hc[(0, 1)] = 1e-3;
         hc[(1, 0)] = 1e-3;
-        assert!(Qp::split(nu * n, &g, &hc, &channels, 200, 1e-9).is_none());
+        assert!(SplitQp::new(nu * n, &g, &hc, &channels, 200, 1e-9).is_none());
         let mut gc = g.clone();
         gc[(0, 1)] = 1.0;
-        assert!(Qp::split(nu * n, &gc, &h, &channels, 200, 1e-9).is_none());
-        assert!(Qp::split(nu * n, &g, &h, &channels[..2], 200, 1e-9).is_none());
+        assert!(SplitQp::new(nu * n, &gc, &h, &channels, 200, 1e-9).is_none());
+        assert!(SplitQp::new(nu * n, &g, &h, &channels[..2], 200, 1e-9).is_none());
         // a solve's H that couples them is refused
         let q = DVector::zeros(nu * n);
         let hb = DVector::from_element(g.nrows(), 1.0);
