@@ -1,4 +1,4 @@
-//! The FMI 2.0 life cycle: platform, version, instantiation, free, debug logging, experiment setup, initialization, terminate, reset.
+//! The FMI 2.0 life cycle: instantiation, free, debug logging, experiment, initialization, terminate, reset.
 
 use crate::ffi::*;
 use crate::guard::{guard, guard_of};

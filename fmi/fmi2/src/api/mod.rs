@@ -7,8 +7,8 @@
 //! 2.0 standard (NULL where the layer checks for it is handled, anything else
 //! must be valid for the documented length).
 //!
-//! By role: [`lifecycle`] (instantiation, logging switch, experiment setup, initialization,
-//! terminate, reset), [`access`] (the getters and setters of every FMI 2.0 type) and [`step`]
+//! By role: `lifecycle` (instantiation, logging switch, experiment setup, initialization,
+//! terminate, reset), `access` (the getters and setters of every FMI 2.0 type) and `step`
 //! (fmi2DoStep, fmi2CancelStep, the status queries and the functions behind false capability
 //! flags).
 
