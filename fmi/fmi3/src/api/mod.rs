@@ -7,8 +7,8 @@
 //! (NULL where the layer checks for it is handled, anything else must be valid for the
 //! documented length).
 //!
-//! By role: [`lifecycle`] (instantiation, logging switch, initialization, terminate, reset),
-//! [`access`] (the getters and setters of every FMI 3.0 type) and [`step`] (fmi3DoStep and the
+//! By role: `lifecycle` (instantiation, logging switch, initialization, terminate, reset),
+//! `access` (the getters and setters of every FMI 3.0 type) and `step` (fmi3DoStep and the
 //! functions the FMU does not support).
 #![allow(clippy::missing_safety_doc, clippy::too_many_arguments)] // the contract is the module doc
 
