@@ -5,6 +5,15 @@ use fmi2::state as sm;
 use std::ffi::c_void;
 use std::os::raw::c_char;
 
+fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= *b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
 impl Seq {
     pub(super) fn fmu_state(&mut self) -> R {
         let Call { state, before, c, api } = self.start();

@@ -213,15 +213,6 @@ const STEPS: [f64; 20] = [
 ];
 const STARTS: [f64; 10] = [0.0, 0.0, 0.0, 10.5, -3.0, 1e6, 1e9, 1e300, f64::NAN, f64::NEG_INFINITY];
 
-fn fnv1a(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in bytes {
-        h ^= *b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
-
 #[test]
 fn fuzz_call_sequences() {
     let _x = exclusive();
