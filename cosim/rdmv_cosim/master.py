@@ -172,8 +172,6 @@ class _Port:
                 inst.call("set inputs", g.put, c, g.vrs, g.n, g.buf)
 
 
-
-
 def _with_count(fn, n_values: int):
     """An fmi3Get*/fmi3Set* called as its FMI 2.0 counterpart: nValues appended."""
     return lambda c, vrs, nvr, buf: fn(c, vrs, nvr, buf, n_values)
